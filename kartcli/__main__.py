@@ -1,0 +1,3 @@
+from kartcli.cli import main
+
+main()

@@ -1,0 +1,320 @@
+"""The ``kartcli`` command line: parse arguments, load karts, call the core, render.
+
+Start-up matters (kartcli runs in shell loops), so this module imports only
+typer and the light kartcli modules; numpy, yaml, rich and polars are imported
+by the commands that use them. Every failure passes through
+:meth:`KartcliGroup.main`, the one place that turns exceptions into messages
+and exit statuses.
+"""
+
+from __future__ import annotations
+
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn
+
+import typer
+from typer._click import exceptions as click_exceptions
+from typer.core import TyperGroup
+
+from kartcli import __version__
+from kartcli.errors import ExitStatus, InputError, KartcliError
+from kartcli.manoeuvre import Manoeuvre
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
+    from kartcli.config import KartConfig
+    from kartcli.render import Result
+
+
+def fail(message: str, status: int) -> NoReturn:
+    """Print one line on stderr and exit with ``status``."""
+    sys.stderr.write(f"kartcli: error: {message}\n")
+    sys.stderr.flush()
+    sys.exit(status)
+
+
+class KartcliGroup(TyperGroup):
+    """Typer's group with kartcli's error handling: one line on stderr, a documented status."""
+
+    def main(  # type: ignore[override]
+        self,
+        args: list[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        **extra: Any,
+    ) -> Any:
+        try:
+            status = super().main(
+                args, prog_name or "kartcli", complete_var, standalone_mode=False, **extra
+            )
+        except click_exceptions.NoArgsIsHelpError as error:
+            sys.stderr.write(error.format_message() + "\n")
+            sys.exit(ExitStatus.USAGE)
+        except click_exceptions.UsageError as error:
+            command = error.ctx.command_path if error.ctx else "kartcli"
+            fail(f"{error.format_message()} (see '{command} --help')", ExitStatus.USAGE)
+        except click_exceptions.ClickException as error:
+            fail(error.format_message(), ExitStatus.USAGE)
+        except typer.Abort:
+            fail("aborted", ExitStatus.INTERRUPTED)
+        except KartcliError as error:
+            if error.status == ExitStatus.BROKEN_PIPE:
+                sys.exit(error.status)
+            fail(str(error), error.status)
+        sys.exit(status if isinstance(status, int) else ExitStatus.OK)
+
+
+app = typer.Typer(
+    cls=KartcliGroup,
+    name="kartcli",
+    help=(
+        "Steady-state handling and stability of karts and other vehicles with a locked rear "
+        "axle (SAE 2002-01-2179). Every command reports the kart and its ordinary "
+        "counterpart (the same kart with a differential)."
+    ),
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+class Format(StrEnum):
+    table = "table"
+    csv = "csv"
+    json = "json"
+
+
+class SweepFormat(StrEnum):
+    table = "table"
+    csv = "csv"
+    json = "json"
+    parquet = "parquet"
+
+
+class ModelChoice(StrEnum):
+    kart = "kart"
+    ordinary = "ordinary"
+    both = "both"
+
+
+def _version(value: bool) -> None:
+    if value:
+        sys.stdout.write(f"kartcli {__version__}\n")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
+    ] = False,
+) -> None:
+    """Steady-state handling and stability of locked-axle vehicles."""
+
+
+Configs = Annotated[
+    list[str],
+    typer.Argument(
+        metavar="CONFIG...",
+        help="Kart YAML files, or names of shipped configs (reference, oversteer).",
+        show_default=False,
+    ),
+]
+Sets = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set", metavar="KEY=VALUE",
+        help="Override a kart-file key for this run, units allowed (repeatable).",
+    ),
+]
+FormatOption = Annotated[
+    Format, typer.Option("--format", "-f", help="table (engineering units) or csv/json (SI).")
+]
+Output = Annotated[
+    Path | None,
+    typer.Option(
+        "--output", "-o", metavar="FILE", help="Write to FILE (complete or not at all).",
+        show_default=False,
+    ),
+]
+
+
+def _load(configs: list[str], sets: list[str] | None) -> list[KartConfig]:
+    from kartcli.config import load_kart, parse_assignment
+
+    overrides = dict(parse_assignment(item) for item in sets or [])
+    return [load_kart(spec, overrides) for spec in configs]
+
+
+def _emit(result: Result, fmt: str, output: Path | None) -> None:
+    from kartcli.output import check_output_path, write_text
+    from kartcli.render import render
+
+    if output is not None:
+        check_output_path(output)
+    colour = output is None and fmt == "table" and sys.stdout.isatty()
+    write_text(render(result, fmt, colour=colour), output)
+
+
+def _values(
+    text: str, dimension: str, option: str, *, positive: bool = True
+) -> npt.NDArray[np.float64]:
+    from kartcli.ranges import parse_values
+
+    values = parse_values(text, dimension, option)
+    if positive and not (values > 0).all():
+        raise InputError(f"{option} {text!r}: every value must be greater than zero")
+    return values
+
+
+def _precheck(output: Path | None) -> None:
+    if output is not None:
+        from kartcli.output import check_output_path
+
+        check_output_path(output)
+
+
+@app.command()
+def understeer(
+    configs: Configs,
+    manoeuvre: Annotated[
+        Manoeuvre, typer.Option("--manoeuvre", "-m", help="The quantity held constant.")
+    ] = Manoeuvre.CONSTANT_SPEED,
+    speed: Annotated[
+        str | None, typer.Option(help="Held speed(s) for constant-speed, e.g. 15, 40km/h, 5:30:5.")
+    ] = None,
+    radius: Annotated[
+        str | None, typer.Option(help="Held radius/radii for constant-radius, e.g. 10,20,40.")
+    ] = None,
+    steer: Annotated[
+        str | None, typer.Option(help="Held steer angle(s) for constant-steer; bare = rad, 2deg.")
+    ] = None,
+    sets: Sets = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Understeer gradient K and handling-line intercept for one manoeuvre."""
+    from kartcli import reports
+
+    given = {"speed": speed, "radius": radius, "steer_angle": steer}
+    option_of = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
+    needed = manoeuvre.held
+    for name, value in given.items():
+        if value is not None and name != needed:
+            raise InputError(f"{option_of[name]} does not apply to --manoeuvre {manoeuvre.value}")
+    text = given[needed]
+    if text is None:
+        raise InputError(f"--manoeuvre {manoeuvre.value} needs {option_of[needed]}")
+    dimension = {"speed": "speed", "radius": "length", "steer_angle": "angle"}[needed]
+    held = _values(text, dimension, option_of[needed], positive=needed != "steer_angle")
+    _precheck(output)
+    _emit(reports.understeer(_load(configs, sets), manoeuvre, held), fmt.value, output)
+
+
+@app.command("critical-speed")
+def critical_speed(
+    configs: Configs, sets: Sets = None, fmt: FormatOption = Format.table, output: Output = None
+) -> None:
+    """Critical speed of the kart and of its ordinary counterpart, side by side."""
+    from kartcli import reports
+
+    _precheck(output)
+    _emit(reports.critical_speed(_load(configs, sets)), fmt.value, output)
+
+
+@app.command()
+def stability(
+    configs: Configs,
+    speed: Annotated[
+        str, typer.Option(help="Speed(s): 15, 5,10,15, or START:STOP:STEP such as 20:140:20km/h.")
+    ] = "5:40:5",
+    check: Annotated[
+        bool, typer.Option("--check", help="Exit 4 if the kart is unstable at any speed given.")
+    ] = False,
+    sets: Sets = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Eigenvalues, natural frequency and damping of straight running at each speed."""
+    from kartcli import reports
+    from kartcli.errors import CheckFailed
+
+    speeds = _values(speed, "speed", "--speed")
+    _precheck(output)
+    result = reports.stability(_load(configs, sets), speeds)
+    _emit(result, fmt.value, output)
+    if check:
+        unstable = [r for r in result.rows if r["model"] == "kart" and not r["stable"]]
+        if unstable:
+            listed = ", ".join(f"{r['config']} at {r['speed']:g} m/s" for r in unstable[:5])
+            more = f" and {len(unstable) - 5} more" if len(unstable) > 5 else ""
+            raise CheckFailed(f"--check: the kart is unstable: {listed}{more}")
+
+
+@app.command()
+def show(
+    configs: Configs, sets: Sets = None, fmt: FormatOption = Format.table, output: Output = None
+) -> None:
+    """The parsed parameters in SI and engineering units, with derived a, b and weight split."""
+    from kartcli import reports
+
+    _precheck(output)
+    _emit(reports.show(_load(configs, sets)), fmt.value, output)
+
+
+@app.command()
+def sweep(
+    configs: Configs,
+    vary: Annotated[
+        list[str] | None,
+        typer.Option(
+            metavar="NAME=SPEC",
+            help="A key, speed, radius or steer_angle and its values: START:STOP:STEP or V1,V2,... "
+            "(repeatable: the grid is the cartesian product).",
+        ),
+    ] = None,
+    figures: Annotated[
+        str | None,
+        typer.Option(help="Comma-separated figures (default: all that the grid allows)."),
+    ] = None,
+    manoeuvre: Annotated[
+        Manoeuvre, typer.Option("--manoeuvre", "-m", help="Manoeuvre for understeer_gradient.")
+    ] = Manoeuvre.CONSTANT_SPEED,
+    model: Annotated[ModelChoice, typer.Option(help="Which vehicle(s) to report.")] = (
+        ModelChoice.both
+    ),
+    max_points: Annotated[
+        int, typer.Option(help="Refuse grids with more points than this, per config.")
+    ] = 50_000_000,
+    sets: Sets = None,
+    fmt: Annotated[
+        SweepFormat, typer.Option("--format", "-f", help="table, csv, json or parquet (SI).")
+    ] = SweepFormat.table,
+    output: Output = None,
+) -> None:
+    """Evaluate figures over a grid of parameters, speeds, radii or steer angles."""
+    from kartcli import sweep as sweeping
+
+    plan = sweeping.plan(
+        vary or [], figures, manoeuvre, model.value, max_points=max_points
+    )
+    if fmt is SweepFormat.parquet and output is None:
+        raise InputError("--format parquet needs -o FILE (Parquet is not written to a terminal)")
+    _precheck(output)
+    karts = _load(configs, sets)
+    if fmt is SweepFormat.table:
+        _emit(sweeping.table(plan, karts), "table", output)
+    else:
+        sweeping.run(plan, karts, fmt.value, output)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    app()

@@ -1,0 +1,323 @@
+"""Kart parameter files: YAML in, a validated :class:`~kartcli.core.Kart` out.
+
+One kart per file, a mapping of the keys in :data:`KEYS`. Values are SI
+numbers or strings with a unit. Every problem becomes an :class:`InputError`
+whose message names the file (or ``--set``), the key and what was expected.
+"""
+
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from kartcli.core import CG_PLACEMENTS, Kart, ParameterError, kart_from_keys
+
+__all__ = ["CG_PLACEMENTS", "KEYS", "NUMERIC_KEYS", "KartConfig", "load_kart"]
+from kartcli.errors import InputError
+from kartcli.units import UnitError, describe, parse_quantity, split_quantity
+
+#: Larger than any kart file needs to be; keeps a wrong file from being parsed at all.
+MAX_FILE_BYTES = 1_000_000
+
+#: Where shipped configs live; `configs/` at the top of the repository points here.
+SHIPPED_DIR = Path(__file__).parent / "configs"
+
+
+@dataclass(frozen=True)
+class KeySpec:
+    """One kart-file key: its dimension (None for text), meaning, and whether required."""
+
+    dimension: str | None
+    meaning: str
+    required: bool = True
+    used: bool = True
+
+
+KEYS: dict[str, KeySpec] = {
+    "name": KeySpec(None, "label shown in tables", required=False),
+    "description": KeySpec(None, "free text", required=False),
+    "mass": KeySpec("mass", "kart + driver"),
+    "yaw_inertia": KeySpec("inertia", "yaw moment of inertia about G"),
+    "wheelbase": KeySpec("length", "front to rear axle"),
+    "cg_to_front_axle": KeySpec("length", "G behind the front axle (a)", required=False),
+    "cg_to_rear_axle": KeySpec("length", "G ahead of the rear axle (b)", required=False),
+    "rear_weight_fraction": KeySpec("fraction", "static weight on the rear axle", required=False),
+    "rear_track": KeySpec("length", "rear track (t2)"),
+    "front_cornering_stiffness": KeySpec("cornering stiffness", "whole front axle (C1)"),
+    "rear_cornering_stiffness": KeySpec("cornering stiffness", "whole rear axle (C2)"),
+    "rear_slip_stiffness": KeySpec("slip stiffness", "whole rear axle, per unit slip (Cx2)"),
+    "front_track": KeySpec("length", "front track", required=False, used=False),
+    "cg_height": KeySpec("length", "height of G", required=False, used=False),
+    "rolling_radius": KeySpec("length", "rear tyre rolling radius", required=False, used=False),
+}
+
+#: Keys that take a number, i.e. that `--set` and `sweep --vary` can give a value.
+NUMERIC_KEYS = tuple(key for key, spec in KEYS.items() if spec.dimension is not None)
+
+
+@dataclass(frozen=True)
+class KartConfig:
+    """A loaded kart file.
+
+    Attributes
+    ----------
+    label : str
+        The file's stem, used in the ``config`` column of every output.
+    source : str
+        The file as the user named it, for messages.
+    values : dict
+        Every numeric key given (after ``--set``), in SI.
+    text : dict
+        ``name`` and ``description`` when given.
+    kart : Kart
+        The validated model parameters.
+    """
+
+    label: str
+    source: str
+    values: dict[str, float]
+    text: dict[str, str]
+    kart: Kart
+    origins: dict[str, tuple[str, object]] = field(default_factory=dict)
+
+
+def shipped_configs() -> list[str]:
+    """Names of the configs installed with kartcli."""
+    return sorted(p.stem for p in SHIPPED_DIR.glob("*.yaml"))
+
+
+def resolve(spec: str) -> Path:
+    """A config argument as a path: an existing file, or the name of a shipped config."""
+    path = Path(spec)
+    if path.is_file():
+        return path
+    if path.exists():
+        raise InputError(f"{spec}: is not a file; expected a YAML kart file")
+    looks_like_name = path.name == spec and not path.suffix
+    if looks_like_name and (SHIPPED_DIR / f"{spec}.yaml").is_file():
+        return SHIPPED_DIR / f"{spec}.yaml"
+    shipped = ", ".join(shipped_configs())
+    hint = f", and no shipped config is called that (shipped: {shipped})" if looks_like_name else ""
+    raise InputError(f"{spec}: no such file{hint}")
+
+
+def read_document(spec: str) -> tuple[Path, dict[str, Any]]:
+    """Read a kart file and return its top-level mapping, refusing anything unsafe."""
+    path = resolve(spec)
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(
+                f"{spec}: file is {size:,} bytes; a kart file is at most {MAX_FILE_BYTES:,} bytes"
+            )
+        raw = path.read_bytes()
+    except OSError as error:
+        raise InputError(f"{spec}: cannot read file: {error.strerror or error}") from None
+    try:
+        text = raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise InputError(
+            f"{spec}: not a UTF-8 text file (byte {error.start}); expected a YAML kart file"
+        ) from None
+    document = _parse_yaml(spec, text)
+    if document is None:
+        raise InputError(f"{spec}: file is empty; expected a mapping of kart parameters")
+    if not isinstance(document, dict):
+        kind = {list: "a list"}.get(type(document), "a single value")
+        raise InputError(f"{spec}: top level is {kind}; expected a mapping of kart parameters")
+    return path, document
+
+
+def _parse_yaml(spec: str, text: str) -> Any:
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_loader_class())
+    except _DuplicateKey as error:
+        raise InputError(f"{spec}:{error.line}: key {error.key!r} appears twice") from None
+    except yaml.constructor.ConstructorError as error:
+        where = _mark(spec, error.problem_mark)
+        tag = str(error.problem or "").removeprefix("could not determine a constructor for the tag")
+        if "tag" in str(error.problem):
+            raise InputError(
+                f"{where}: YAML tag{tag} is refused; kart files are plain YAML (safe loader)"
+            ) from None
+        raise InputError(f"{where}: YAML error: {error.problem}") from None
+    except yaml.MarkedYAMLError as error:
+        raise InputError(
+            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}"
+        ) from None
+    except yaml.YAMLError as error:
+        raise InputError(f"{spec}: YAML error: {_first_line(str(error))}") from None
+    except RecursionError:
+        raise InputError(f"{spec}: YAML nested too deeply; expected a flat mapping") from None
+
+
+def _mark(spec: str, mark: Any) -> str:
+    return f"{spec}:{mark.line + 1}:{mark.column + 1}" if mark is not None else spec
+
+
+def _first_line(text: str) -> str:
+    return text.strip().splitlines()[0] if text.strip() else "unreadable"
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, key: object, line: int) -> None:
+        self.key = key
+        self.line = line
+
+
+_LOADER: Any = None
+
+
+def _loader_class() -> Any:
+    """A safe loader that also refuses duplicate keys (PyYAML keeps the last silently)."""
+    global _LOADER
+    if _LOADER is None:
+        import yaml
+
+        base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+        def construct_mapping(loader: Any, node: Any, deep: bool = False) -> Any:
+            seen: set[object] = set()
+            for key_node, _value in node.value:
+                key = loader.construct_object(key_node, deep=deep)
+                try:
+                    duplicate = key in seen
+                except TypeError:
+                    continue  # unhashable: the base constructor reports it with a mark
+                if duplicate:
+                    raise _DuplicateKey(key, key_node.start_mark.line + 1)
+                seen.add(key)
+            return base.construct_mapping(loader, node, deep)
+
+        _LOADER = type("KartLoader", (base,), {})
+        _LOADER.add_constructor("tag:yaml.org,2002:map", _mapping_constructor(construct_mapping))
+    return _LOADER
+
+
+def _mapping_constructor(construct_mapping: Any) -> Any:
+    def construct(loader: Any, node: Any) -> Any:
+        data: dict[object, object] = {}
+        yield data
+        data.update(construct_mapping(loader, node))
+
+    return construct
+
+
+def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
+    """`` (did you mean 'mass'?)`` for a near miss, else the empty string."""
+    close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def parse_value(key: str, value: object, origin: str) -> float:
+    """One numeric key's value in SI, or an :class:`InputError` naming origin and key."""
+    dimension = KEYS[key].dimension
+    assert dimension is not None
+    try:
+        si = parse_quantity(value, dimension)
+    except UnitError as error:
+        raise InputError(f"{origin}: {key}: {error}") from None
+    if dimension == "fraction" and 1 < si <= 100 and not isinstance(value, str):
+        raise InputError(
+            f"{origin}: {key}: expected {describe(dimension)}, "
+            f"got {value} (did you mean '{value} %'?)"
+        )
+    return si
+
+
+def load_kart(spec: str, overrides: dict[str, str] | None = None) -> KartConfig:
+    """Load, check and build one kart.
+
+    Parameters
+    ----------
+    spec : str
+        A path to a YAML file, or the name of a shipped config.
+    overrides : dict, optional
+        ``--set`` values by key, as text with optional units. Setting one way of
+        placing G replaces the way the file uses.
+    """
+    path, document = read_document(spec)
+    values: dict[str, float] = {}
+    text: dict[str, str] = {}
+    origins: dict[str, tuple[str, object]] = {}
+    for key, value in document.items():
+        if not isinstance(key, str) or key not in KEYS:
+            shown = key if isinstance(key, str) else repr(key)[:40]
+            hint = suggest(str(key), list(KEYS))
+            raise InputError(f"{spec}: unknown key '{shown}'{hint}")
+        _store(key, value, spec, values, text, origins)
+    for key, value in (overrides or {}).items():
+        if key in CG_PLACEMENTS:
+            for other in CG_PLACEMENTS:
+                values.pop(other, None)
+        _store(key, value, f"--set {key}", values, text, origins)
+    return build(spec, path.stem, values, text, origins)
+
+
+def _store(
+    key: str,
+    value: object,
+    origin: str,
+    values: dict[str, float],
+    text: dict[str, str],
+    origins: dict[str, tuple[str, object]],
+) -> None:
+    origins[key] = (origin, value)
+    if KEYS[key].dimension is None:
+        if isinstance(value, bool) or not isinstance(value, str | int | float):
+            raise InputError(f"{origin}: {key}: expected text, got {type(value).__name__}")
+        text[key] = str(value)
+    else:
+        values[key] = parse_value(key, value, origin)
+
+
+def build(
+    spec: str,
+    label: str,
+    values: dict[str, float],
+    text: dict[str, str],
+    origins: dict[str, tuple[str, object]],
+) -> KartConfig:
+    """Check completeness and physical ranges, and make the :class:`KartConfig`."""
+    missing = [k for k, s in KEYS.items() if s.required and k not in values]
+    if missing:
+        listed = ", ".join(f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))})" for k in missing)
+        raise InputError(f"{spec}: missing key{'s' if len(missing) > 1 else ''} {listed}")
+    placements = [k for k in CG_PLACEMENTS if k in values]
+    if len(placements) != 1:
+        given = " and ".join(placements) if placements else "none of them"
+        raise InputError(
+            f"{spec}: G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}; "
+            f"the file gives {given}"
+        )
+    try:
+        kart = kart_from_keys(**{k: v for k, v in values.items() if KEYS[k].used})
+    except ParameterError as error:
+        # A rule on a derived symbol (b from a, say) is reported on the key given.
+        key = error.key if error.key in values else placements[0]
+        origin, raw = origins.get(key, (spec, values.get(key)))
+        raise InputError(f"{origin}: {key}: {error.rule}, got {str(raw)[:40]!r}") from None
+    return KartConfig(label, spec, values, text, kart, origins)
+
+
+def _dim(key: str) -> str:
+    dimension = KEYS[key].dimension
+    assert dimension is not None
+    return dimension
+
+
+def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
+    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key."""
+    key, sep, value = item.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} mass=170kg")
+    if key not in KEYS:
+        raise InputError(f"{option} {key}: unknown key{suggest(key, list(KEYS))}")
+    if KEYS[key].dimension is not None and split_quantity(value) is None:
+        raise InputError(f"{option} {key}: expected {describe(_dim(key))}, got {value!r}")
+    return key, value.strip()

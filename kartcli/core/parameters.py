@@ -1,0 +1,180 @@
+"""Kart parameters in SI units, as the symbols of MODEL.md.
+
+Every field may be a Python float or a numpy array; arrays broadcast against
+each other and against speeds, radii and steer angles, so one :class:`Kart`
+can stand for a whole grid of setups.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+from typing import TypeAlias
+
+import numpy as np
+import numpy.typing as npt
+
+from kartcli.core.errors import ParameterError
+
+#: A scalar or an array of float64 values.
+ArrayLike: TypeAlias = float | npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Kart:
+    """A kart (or any locked-axle vehicle) for the linear single-track model.
+
+    Parameters
+    ----------
+    m : float or ndarray
+        Mass of kart and driver, kg.
+    J : float or ndarray
+        Yaw moment of inertia about the vertical axis through G, kg m².
+    a, b : float or ndarray
+        Distance of G from the front and from the rear axle, m.
+    t2 : float or ndarray
+        Rear track, m.
+    C1, C2 : float or ndarray
+        Cornering stiffness of the whole front and rear axle, N/rad.
+    Cx2 : float or ndarray
+        Longitudinal slip stiffness of the whole rear axle, N per unit slip.
+        Zero makes the kart its ordinary counterpart.
+    """
+
+    m: ArrayLike
+    J: ArrayLike
+    a: ArrayLike
+    b: ArrayLike
+    t2: ArrayLike
+    C1: ArrayLike
+    C2: ArrayLike
+    Cx2: ArrayLike
+
+    @property
+    def l(self) -> ArrayLike:  # noqa: E743 - the wheelbase is l in every textbook
+        """Wheelbase ``a + b``, m."""
+        return self.a + self.b
+
+    @property
+    def rear_weight_fraction(self) -> ArrayLike:
+        """Static share of the weight on the rear axle, ``a / l``."""
+        return self.a / self.l
+
+    def ordinary(self) -> Kart:
+        """The ordinary vehicle: the same kart with a differential (``Cx2 = 0``)."""
+        return replace(self, Cx2=np.zeros_like(self.Cx2) if np.ndim(self.Cx2) else 0.0)
+
+    def validate(self) -> Kart:
+        """Check that every value is finite and physically meaningful.
+
+        Returns the kart itself so that construction can be chained.
+
+        Raises
+        ------
+        ParameterError
+            Naming the parameter (by its config key) and the rule it breaks.
+        """
+        for f in fields(self):
+            value = np.asarray(getattr(self, f.name), dtype=float)
+            if not np.all(np.isfinite(value)):
+                raise ParameterError(KEY_OF_SYMBOL[f.name], "must be a finite number")
+        for symbol in ("m", "J", "C1", "C2"):
+            _require(symbol, np.asarray(getattr(self, symbol)) > 0, "must be greater than zero")
+        for symbol in ("t2", "Cx2"):
+            _require(symbol, np.asarray(getattr(self, symbol)) >= 0, "must not be negative")
+        _require("l", np.asarray(self.l) > 0, "must be greater than zero")
+        inside = (np.asarray(self.a) > 0) & (np.asarray(self.b) > 0)
+        _require("a", inside, "puts G outside the wheelbase (need 0 < a < l)")
+        return self
+
+
+def _require(symbol: str, condition: npt.NDArray[np.bool_], rule: str) -> None:
+    if not np.all(condition):
+        raise ParameterError(KEY_OF_SYMBOL[symbol], rule)
+
+
+#: Config-file key for each symbol, so that errors speak the user's language.
+KEY_OF_SYMBOL = {
+    "m": "mass",
+    "J": "yaw_inertia",
+    "a": "cg_to_front_axle",
+    "b": "cg_to_rear_axle",
+    "l": "wheelbase",
+    "t2": "rear_track",
+    "C1": "front_cornering_stiffness",
+    "C2": "rear_cornering_stiffness",
+    "Cx2": "rear_slip_stiffness",
+}
+
+#: The ways of placing G along the wheelbase; a kart is given exactly one.
+CG_PLACEMENTS = ("cg_to_front_axle", "cg_to_rear_axle", "rear_weight_fraction")
+
+
+def kart_from_keys(
+    *,
+    mass: ArrayLike,
+    yaw_inertia: ArrayLike,
+    wheelbase: ArrayLike,
+    rear_track: ArrayLike,
+    front_cornering_stiffness: ArrayLike,
+    rear_cornering_stiffness: ArrayLike,
+    rear_slip_stiffness: ArrayLike,
+    cg_to_front_axle: ArrayLike | None = None,
+    cg_to_rear_axle: ArrayLike | None = None,
+    rear_weight_fraction: ArrayLike | None = None,
+) -> Kart:
+    """Build and validate a :class:`Kart` from parameters named as in a kart file.
+
+    Exactly one of ``cg_to_front_axle``, ``cg_to_rear_axle`` and
+    ``rear_weight_fraction`` places G; the static rear weight fraction is
+    ``a / l`` because the rear axle carries ``m g a / l``.
+
+    Raises
+    ------
+    ParameterError
+        When G is placed more or less than once, or a value is out of range.
+    """
+    given = {
+        key: value
+        for key, value in zip(
+            CG_PLACEMENTS, (cg_to_front_axle, cg_to_rear_axle, rear_weight_fraction), strict=True
+        )
+        if value is not None
+    }
+    if len(given) != 1:
+        raise ParameterError(
+            "cg_to_front_axle", f"G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}"
+        )
+    (key, value), = given.items()
+    l = np.asarray(wheelbase, dtype=float)  # noqa: E741
+    if not np.all(np.isfinite(l)) or not np.all(l > 0):
+        raise ParameterError("wheelbase", "must be a finite number greater than zero")
+    if key == "rear_weight_fraction":
+        fraction = np.asarray(value, dtype=float)
+        if not np.all((fraction > 0) & (fraction < 1)):
+            raise ParameterError(key, "must lie strictly between 0 and 1 (0 % and 100 %)")
+        a = fraction * l
+        b = l - a
+    elif key == "cg_to_front_axle":
+        a = np.asarray(value, dtype=float)
+        b = l - a
+    else:
+        b = np.asarray(value, dtype=float)
+        a = l - b
+    if not np.all((a > 0) & (b > 0)):
+        raise ParameterError(key, "puts G outside the wheelbase (need 0 < a < wheelbase)")
+    kart = Kart(
+        m=_float(mass),
+        J=_float(yaw_inertia),
+        a=_float(a),
+        b=_float(b),
+        t2=_float(rear_track),
+        C1=_float(front_cornering_stiffness),
+        C2=_float(rear_cornering_stiffness),
+        Cx2=_float(rear_slip_stiffness),
+    )
+    return kart.validate()
+
+
+def _float(value: ArrayLike) -> ArrayLike:
+    array = np.asarray(value, dtype=float)
+    return float(array) if array.ndim == 0 else array

@@ -1,0 +1,119 @@
+"""Stability of straight running: the state matrix, its eigenvalues, critical speed.
+
+The state equations ``ẇ = A w + B δ`` with ``w = [v, r]`` (MODEL.md). The
+locked axle only adds the yaw damping ``Cx2 t2² / (4 J u)`` to ``A22``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from kartcli.core._arrays import scalar_or_array
+from kartcli.core.parameters import ArrayLike, Kart
+from kartcli.core.steady_state import oversteer_moment
+
+
+def state_matrix(kart: Kart, speed: ArrayLike) -> npt.NDArray[np.float64]:
+    """The state matrix ``A`` for the state ``[v, r]``, shape ``(..., 2, 2)``, SI."""
+    m, J, a, b, C1, C2 = kart.m, kart.J, kart.a, kart.b, kart.C1, kart.C2
+    u = np.asarray(speed, dtype=float)
+    yaw_damping = a**2 * C1 + b**2 * C2 + kart.Cx2 * kart.t2**2 / 4
+    A11 = -(C1 + C2) / (m * u)
+    A12 = -(a * C1 - b * C2) / (m * u) - u
+    A21 = -(a * C1 - b * C2) / (J * u)
+    A22 = -yaw_damping / (J * u)
+    A11, A12, A21, A22 = np.broadcast_arrays(A11, A12, A21, A22)
+    return np.stack([np.stack([A11, A12], -1), np.stack([A21, A22], -1)], -2)
+
+
+def input_matrix(kart: Kart) -> npt.NDArray[np.float64]:
+    """The input vector ``B = [C1/m, a C1/J]`` for the steer angle, shape ``(..., 2)``."""
+    first, second = np.broadcast_arrays(
+        np.asarray(kart.C1 / kart.m, dtype=float), np.asarray(kart.a * kart.C1 / kart.J)
+    )
+    return np.stack([first, second], -1)
+
+
+def trace(kart: Kart, speed: ArrayLike) -> ArrayLike:
+    """``tr A``, 1/s; negative for every forward speed."""
+    u = np.asarray(speed, dtype=float)
+    yaw_damping = kart.a**2 * kart.C1 + kart.b**2 * kart.C2 + kart.Cx2 * kart.t2**2 / 4
+    return scalar_or_array(-(kart.C1 + kart.C2) / (kart.m * u) - yaw_damping / (kart.J * u))
+
+
+def determinant(kart: Kart, speed: ArrayLike) -> ArrayLike:
+    """``det A = [C1 C2 l² + (C1 + C2) Cx2 t2²/4] / (m J u²) − (a C1 − b C2) / J``, 1/s²."""
+    u = np.asarray(speed, dtype=float)
+    return scalar_or_array(
+        _stiffness_sum(kart) / (kart.m * kart.J * u**2) - oversteer_moment(kart) / kart.J
+    )
+
+
+def _stiffness_sum(kart: Kart) -> ArrayLike:
+    """``C1 C2 l² + (C1 + C2) Cx2 t2² / 4``, N²."""
+    return kart.C1 * kart.C2 * kart.l**2 + (kart.C1 + kart.C2) * kart.Cx2 * kart.t2**2 / 4
+
+
+def critical_speed(kart: Kart) -> ArrayLike:
+    """Speed above which straight running is unstable, m/s; NaN when stable at every speed.
+
+    ``u_cr² = [C1 C2 l² + (C1 + C2) Cx2 t2²/4] / (m (a C1 − b C2))`` exists
+    only when ``a C1 > b C2``, and equals ``u_cr,c² + u*²``.
+    """
+    D = np.asarray(oversteer_moment(kart), dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return scalar_or_array(
+            np.where(D > 0, np.sqrt(_stiffness_sum(kart) / (kart.m * D)), np.nan)
+        )
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Eigenvalues of ``A`` and what they say (SI); ``λ1`` has the larger real part."""
+
+    trace: ArrayLike  #: tr A, 1/s
+    determinant: ArrayLike  #: det A, 1/s²
+    eigenvalue_1: npt.NDArray[np.complex128]  #: λ1, 1/s
+    eigenvalue_2: npt.NDArray[np.complex128]  #: λ2, 1/s
+    natural_frequency: ArrayLike  #: ωn = √det, rad/s; NaN when det ≤ 0
+    damping_ratio: ArrayLike  #: ζ = −tr / (2 √det); NaN when det ≤ 0
+    stable: npt.NDArray[np.bool_]  #: both real parts negative
+
+
+def modes(kart: Kart, speed: ArrayLike) -> Modes:
+    """Eigenvalues ``λ = tr/2 ± √(tr²/4 − det)`` in closed form, with ωn and ζ.
+
+    Real roots are computed without cancellation: the larger-magnitude root
+    first, the other as ``det / λ``. An overdamped pair gives two real
+    eigenvalues and ``ζ > 1``; after the critical speed ``det < 0`` and there
+    is no natural frequency.
+    """
+    tr = np.asarray(trace(kart, speed), dtype=float)
+    det = np.asarray(determinant(kart, speed), dtype=float)
+    tr, det = np.broadcast_arrays(tr, det)
+    half = tr / 2
+    discriminant = half**2 - det
+    root = np.sqrt(np.abs(discriminant))
+    real_roots = discriminant >= 0
+    # tr < 0, so half - root is the larger-magnitude real root.
+    big = half - root
+    with np.errstate(divide="ignore", invalid="ignore"):
+        small = np.where(big != 0, det / big, 0.0)
+    lambda_1 = np.where(real_roots, small + 0j, half + 1j * root)
+    lambda_2 = np.where(real_roots, big + 0j, half - 1j * root)
+    positive = det > 0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega_n = np.where(positive, np.sqrt(np.where(positive, det, 1.0)), np.nan)
+        zeta = np.where(positive, -tr / (2 * omega_n), np.nan)
+    return Modes(
+        trace=scalar_or_array(tr),
+        determinant=scalar_or_array(det),
+        eigenvalue_1=lambda_1,
+        eigenvalue_2=lambda_2,
+        natural_frequency=scalar_or_array(omega_n),
+        damping_ratio=scalar_or_array(zeta),
+        stable=(tr < 0) & positive,
+    )

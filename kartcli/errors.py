@@ -1,0 +1,55 @@
+"""Exit statuses and the errors that map to them.
+
+Every failure a user can cause is a :class:`KartcliError`; the CLI turns it
+into one line on stderr and its exit status, in one place (``cli.main``).
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+
+class ExitStatus(IntEnum):
+    """The documented exit statuses of kartcli (README, "Errors and exit codes")."""
+
+    OK = 0
+    #: A figure was asked for that cannot be computed for this kart.
+    NOT_COMPUTABLE = 1
+    #: Bad command line, bad kart file, bad value: nothing was computed.
+    USAGE = 2
+    #: The output could not be written (disk full, I/O error); no file was left.
+    OUTPUT_FAILED = 3
+    #: ``stability --check`` found an unstable speed.
+    CHECK_FAILED = 4
+    #: Interrupted by Ctrl-C (128 + SIGINT); no partial output file was left.
+    INTERRUPTED = 130
+    #: The reader of stdout went away (128 + SIGPIPE), as in ``kartcli sweep … | head``.
+    BROKEN_PIPE = 141
+
+
+class KartcliError(Exception):
+    """A failure to report to the user as one line, with an exit status."""
+
+    status = ExitStatus.USAGE
+
+
+class InputError(KartcliError):
+    """A kart file, option or value is not what kartcli expects."""
+
+
+class NotComputableError(KartcliError):
+    """The input is valid but the requested figure does not follow from it."""
+
+    status = ExitStatus.NOT_COMPUTABLE
+
+
+class OutputError(KartcliError):
+    """The output could not be written completely."""
+
+    status = ExitStatus.OUTPUT_FAILED
+
+
+class CheckFailed(KartcliError):
+    """A ``--check`` gate failed; the data was still written."""
+
+    status = ExitStatus.CHECK_FAILED

@@ -1,0 +1,375 @@
+"""Sweeps: figures over the cartesian product of ``--vary`` axes, streamed in chunks.
+
+A grid point is addressed by its flat index; each chunk of indices is turned
+into per-axis values with ``numpy.unravel_index`` and evaluated as one array
+expression, so memory stays flat however many points there are. Rows are
+written by polars (CSV, JSON, Parquet), imported only here.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import sys
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from kartcli import core
+from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, suggest
+from kartcli.errors import InputError, NotComputableError
+from kartcli.manoeuvre import Manoeuvre
+from kartcli.ranges import parse_values
+from kartcli.render import Result, Value, clean
+
+Array = npt.NDArray[Any]
+
+#: Grid points evaluated at once; about 30 MB of float64 columns per chunk.
+CHUNK_POINTS = 1 << 17
+#: Rows a table may hold; bigger sweeps belong in CSV or Parquet.
+MAX_TABLE_ROWS = 10_000
+#: Points from which a progress bar is shown (when stderr is a terminal).
+PROGRESS_POINTS = 1_000_000
+
+OPERATING = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A sweep figure: the operating variables it needs and how to compute it (SI)."""
+
+    compute: Callable[[core.Kart, dict[str, Array], Manoeuvre], Any]
+    needs: Callable[[Manoeuvre], tuple[str, ...]]
+
+
+def _always(*names: str) -> Callable[[Manoeuvre], tuple[str, ...]]:
+    return lambda _manoeuvre: names
+
+
+def _speed_modes(attribute: str) -> Figure:
+    return Figure(
+        lambda kart, grid, _m: getattr(core.modes(kart, grid["speed"]), attribute),
+        _always("speed"),
+    )
+
+
+FIGURES: dict[str, Figure] = {
+    "understeer_gradient": Figure(
+        lambda kart, grid, m: core.understeer_gradient(kart, m, speed=grid.get("speed")),
+        lambda m: ("speed",) if m is Manoeuvre.CONSTANT_SPEED else (),
+    ),
+    "intercept": Figure(
+        lambda kart, grid, m: core.handling_line_intercept(
+            kart, m, radius=grid.get("radius"), steer_angle=grid.get("steer_angle")
+        ),
+        lambda m: () if m is Manoeuvre.CONSTANT_SPEED else (m.held,),
+    ),
+    "locked_axle_coefficient": Figure(
+        lambda kart, _g, _m: core.locked_axle_coefficient(kart), _always()
+    ),
+    "critical_speed": Figure(lambda kart, _g, _m: core.critical_speed(kart), _always()),
+    "neutral_steer_speed": Figure(lambda kart, _g, _m: core.neutral_steer_speed(kart), _always()),
+    "characteristic_speed": Figure(
+        lambda kart, _g, _m: core.characteristic_speed(kart), _always()
+    ),
+    "trace": _speed_modes("trace"),
+    "determinant": _speed_modes("determinant"),
+    "natural_frequency": _speed_modes("natural_frequency"),
+    "damping_ratio": _speed_modes("damping_ratio"),
+    "stable": _speed_modes("stable"),
+    "yaw_rate_gain": Figure(
+        lambda kart, grid, _m: core.yaw_rate_gain(kart, grid["speed"]), _always("speed")
+    ),
+    "lateral_acceleration_gain": Figure(
+        lambda kart, grid, _m: core.lateral_acceleration_gain(kart, grid["speed"]),
+        _always("speed"),
+    ),
+}
+
+VARIABLES = (*NUMERIC_KEYS, *OPERATING)
+
+
+@dataclass(frozen=True)
+class Axis:
+    """One ``--vary`` axis: a name and its SI values."""
+
+    name: str
+    values: npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A checked sweep request, independent of the configs it will run on."""
+
+    axes: tuple[Axis, ...]
+    figures: tuple[str, ...]
+    manoeuvre: Manoeuvre
+    models: tuple[str, ...]
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(axis.values) for axis in self.axes)
+
+    @property
+    def points(self) -> int:
+        return math.prod(self.shape)
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        return ("config", *(a.name for a in self.axes), "model", *self.figures)
+
+
+def plan(
+    vary: list[str],
+    figures: str | None,
+    manoeuvre: Manoeuvre,
+    model: str,
+    *,
+    max_points: int,
+) -> Plan:
+    """Parse and check ``--vary``, ``--figures`` and ``--model`` before anything is read."""
+    if max_points < 1:
+        raise InputError(f"--max-points {max_points}: must be at least 1")
+    axes: list[Axis] = []
+    for item in vary:
+        name, _, spec = item.partition("=")
+        name = name.strip()
+        if name not in VARIABLES:
+            raise InputError(
+                f"--vary {name}: not a variable; expected a numeric kart-file key or "
+                f"speed, radius, steer_angle{suggest(name, list(VARIABLES))}"
+            )
+        if any(a.name == name for a in axes):
+            raise InputError(f"--vary {name}: given twice; list every value in one SPEC")
+        if not spec.strip():
+            raise InputError(f"--vary {item!r}: expected NAME=SPEC, e.g. --vary speed=5:40:5")
+        option = f"--vary {name}"
+        if name in OPERATING:
+            values = parse_values(spec, OPERATING[name], option, max_points=max_points)
+            if name != "steer_angle" and not (values > 0).all():
+                raise InputError(f"{option}: every {name} must be greater than zero")
+        else:
+            dimension = KEYS[name].dimension
+            assert dimension is not None
+            values = parse_values(spec, dimension, option, max_points=max_points)
+        axes.append(Axis(name, values))
+    placements = [a.name for a in axes if a.name in CG_PLACEMENTS]
+    if len(placements) > 1:
+        raise InputError(f"--vary: {' and '.join(placements)} both place G; vary only one")
+    result = Plan(tuple(axes), (), manoeuvre, _models(model))
+    if result.points > max_points:
+        raise InputError(
+            f"--vary: the grid has {result.points:,} points; at most {max_points:,} allowed "
+            "(raise --max-points)"
+        )
+    varied = {a.name for a in axes}
+    chosen = _figures(figures, varied, manoeuvre)
+    return Plan(result.axes, chosen, manoeuvre, result.models)
+
+
+def _models(model: str) -> tuple[str, ...]:
+    return ("kart", "ordinary") if model == "both" else (model,)
+
+
+def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[str, ...]:
+    if text is None:
+        names = [n for n, f in FIGURES.items() if set(f.needs(manoeuvre)) <= varied]
+        return tuple(names)
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise InputError("--figures: expected a comma-separated list of figures")
+    for name in names:
+        if name not in FIGURES:
+            raise InputError(
+                f"--figures {name}: unknown figure{suggest(name, list(FIGURES))}; "
+                f"expected some of {', '.join(FIGURES)}"
+            )
+        missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
+        if missing:
+            raise NotComputableError(
+                f"--figures {name}: needs {missing[0]} for --manoeuvre {manoeuvre.value}; "
+                f"add --vary {missing[0]}=..."
+            )
+    if len(set(names)) != len(names):
+        raise InputError("--figures: a figure is listed twice")
+    return tuple(names)
+
+
+def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[str, core.Kart]:
+    """The kart (and ordinary) arrays for one chunk of grid points."""
+    values: dict[str, Any] = dict(config.values)
+    for axis in plan.axes:
+        if axis.name in CG_PLACEMENTS:
+            for other in CG_PLACEMENTS:
+                values.pop(other, None)
+    used = {k: v for k, v in values.items() if KEYS[k].used}
+    used.update({k: v for k, v in columns.items() if k in KEYS and KEYS[k].used})
+    try:
+        kart = core.kart_from_keys(**used)
+    except core.ParameterError as error:
+        varied = [a.name for a in plan.axes if a.name in KEYS]
+        where = f"--vary {error.key}" if error.key in varied else f"{config.source}: {error.key}"
+        if error.key not in varied and varied:
+            where = f"{config.source} with --vary {', '.join(varied)}: {error.key}"
+        raise InputError(f"{where}: {error.rule}") from None
+    karts = {"kart": kart, "ordinary": kart.ordinary()}
+    return {m: karts[m] for m in plan.models}
+
+
+def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
+    """Columns of the output rows, chunk by chunk: varied values, then figures (SI)."""
+    total = plan.points
+    n_models = len(plan.models)
+    for start in range(0, total, CHUNK_POINTS):
+        flat = np.arange(start, min(start + CHUNK_POINTS, total))
+        index = np.unravel_index(flat, plan.shape) if plan.axes else ()
+        grid = {a.name: a.values[i] for a, i in zip(plan.axes, index, strict=True)}
+        karts = _karts(plan, config, grid)
+        columns: dict[str, Array] = {
+            name: np.repeat(values, n_models) for name, values in grid.items()
+        }
+        columns["model"] = np.tile(np.array(plan.models), len(flat))
+        for name in plan.figures:
+            per_model = [
+                np.broadcast_to(FIGURES[name].compute(kart, grid, plan.manoeuvre), flat.shape)
+                for kart in karts.values()
+            ]
+            columns[name] = np.stack(per_model, axis=1).reshape(-1)
+        yield columns
+
+
+def validate(plan: Plan, config: KartConfig) -> None:
+    """Build every chunk's karts once, so bad combinations fail before output starts."""
+    if not any(a.name in KEYS for a in plan.axes):
+        return
+    total = plan.points
+    for start in range(0, total, CHUNK_POINTS):
+        flat = np.arange(start, min(start + CHUNK_POINTS, total))
+        index = np.unravel_index(flat, plan.shape)
+        grid = {a.name: a.values[i] for a, i in zip(plan.axes, index, strict=True)}
+        _karts(plan, config, grid)
+
+
+def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) -> None:
+    """Evaluate the plan on every config and stream the rows as csv, json or parquet."""
+    for config in configs:
+        validate(plan, config)
+    import polars as pl
+
+    from kartcli.output import open_output
+
+    with open_output(output) as stream, _progress(plan.points * len(configs)) as advance:
+        frames = _frames(plan, configs, advance)
+        if fmt == "parquet":
+            _parquet(plan, frames, stream)
+            return
+        writer = _write_csv if fmt == "csv" else _write_json
+        writer(frames, stream, pl)
+
+
+def _frames(plan: Plan, configs: list[KartConfig], advance: Callable[[int], None]) -> Iterator[Any]:
+    import polars as pl
+
+    n_models = len(plan.models)
+    for config in configs:
+        for columns in chunks(plan, config):
+            rows = len(columns["model"])
+            data: dict[str, Any] = {"config": pl.repeat(config.label, rows, eager=True)}
+            data.update({name: columns[name] for name in plan.columns[1:]})
+            frame = pl.DataFrame(data)
+            floats = [n for n, t in frame.schema.items() if t == pl.Float64]
+            yield frame.with_columns(pl.col(floats).fill_nan(None))
+            advance(rows // n_models)
+
+
+def _write_csv(frames: Iterator[Any], stream: Any, pl: Any) -> None:
+    for i, frame in enumerate(frames):
+        buffer = io.BytesIO()
+        frame.write_csv(buffer, include_header=i == 0)
+        stream.write(buffer.getbuffer())
+
+
+def _write_json(frames: Iterator[Any], stream: Any, pl: Any) -> None:
+    stream.write(b"[")
+    first = True
+    for frame in frames:
+        if frame.height == 0:
+            continue
+        lines = frame.write_ndjson().rstrip("\n").replace("\n", ",\n")
+        stream.write(("\n" if first else ",\n").encode() + lines.encode())
+        first = False
+    stream.write(b"\n]\n" if not first else b"]\n")
+
+
+def _parquet(plan: Plan, frames: Iterator[Any], stream: Any) -> None:
+    from polars.io.plugins import register_io_source
+
+    schema = _schema(plan)
+
+    def source(*_args: Any) -> Iterator[Any]:
+        for frame in frames:
+            yield frame.cast(schema)
+
+    register_io_source(source, schema=schema).sink_parquet(stream)
+
+
+def _schema(plan: Plan) -> dict[str, Any]:
+    import polars as pl
+
+    types: dict[str, Any] = {"config": pl.String, "model": pl.String}
+    for name in plan.columns:
+        types.setdefault(name, pl.Boolean if name == "stable" else pl.Float64)
+    return {name: types[name] for name in plan.columns}
+
+
+def table(plan: Plan, configs: list[KartConfig]) -> Result:
+    """The sweep as one :class:`Result` for a table; refused when too long to read."""
+    rows_total = plan.points * len(plan.models) * len(configs)
+    if rows_total > MAX_TABLE_ROWS:
+        raise InputError(
+            f"--format table: {rows_total:,} rows is too many for a table "
+            f"(at most {MAX_TABLE_ROWS:,}); use --format csv or parquet with -o FILE"
+        )
+    for config in configs:
+        validate(plan, config)
+    rows: list[dict[str, Value]] = []
+    for config in configs:
+        for columns in chunks(plan, config):
+            for i in range(len(columns["model"])):
+                row: dict[str, Value] = {"config": config.label}
+                row.update({n: _cell(columns[n][i]) for n in plan.columns[1:]})
+                rows.append(row)
+    return Result("Sweep", plan.columns, rows)
+
+
+def _cell(value: Any) -> Value:
+    return str(value) if isinstance(value, np.str_) else clean(value)
+
+
+class _NoProgress:
+    def __enter__(self) -> Callable[[int], None]:
+        return lambda _n: None
+
+    def __exit__(self, *_exc: object) -> None:
+        return None
+
+
+def _progress(points: int) -> Any:
+    if points < PROGRESS_POINTS or not sys.stderr.isatty():
+        return _NoProgress()
+    import contextlib
+
+    from rich.console import Console
+    from rich.progress import Progress
+
+    @contextlib.contextmanager
+    def bar() -> Iterator[Callable[[int], None]]:
+        with Progress(console=Console(stderr=True), transient=True) as progress:
+            task = progress.add_task("sweep", total=points)
+            yield lambda n: progress.advance(task, n)
+
+    return bar()
