@@ -1,0 +1,74 @@
+"""Shared fixtures: parameter sets and a CLI runner with stdout and stderr apart."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import pytest
+from typer.testing import CliRunner
+
+from kartcli.cli import app
+from kartcli.config import load_kart
+from kartcli.core import Kart, kart_from_keys
+
+#: Parameter sets the core is checked on: the shipped karts, a kart whose
+#: ordinary counterpart is exactly neutral, a heavy spool-diff formula car, and
+#: a light kart with a wide rear track.
+PARAMETER_SETS: dict[str, Kart] = {
+    "reference": load_kart("reference").kart,
+    "oversteer": load_kart("oversteer").kart,
+    "neutral": kart_from_keys(
+        mass=160.0, yaw_inertia=24.0, wheelbase=1.04, cg_to_front_axle=0.64, rear_track=1.2,
+        front_cornering_stiffness=30000.0, rear_cornering_stiffness=30000.0 * 0.64 / 0.40,
+        rear_slip_stiffness=20000.0,
+    ),
+    "formula_spool": kart_from_keys(
+        mass=650.0, yaw_inertia=900.0, wheelbase=3.0, rear_weight_fraction=0.6,
+        rear_track=1.5, front_cornering_stiffness=90000.0, rear_cornering_stiffness=110000.0,
+        rear_slip_stiffness=150000.0,
+    ),
+    "wide_light": kart_from_keys(
+        mass=140.0, yaw_inertia=20.0, wheelbase=1.01, cg_to_rear_axle=0.38, rear_track=1.40,
+        front_cornering_stiffness=22000.0, rear_cornering_stiffness=30000.0,
+        rear_slip_stiffness=30000.0,
+    ),
+}
+
+
+@pytest.fixture(params=sorted(PARAMETER_SETS), ids=sorted(PARAMETER_SETS))
+def kart(request: pytest.FixtureRequest) -> Kart:
+    return PARAMETER_SETS[request.param]
+
+
+@dataclass
+class Run:
+    exit_code: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture
+def cli() -> object:
+    """``cli(*args)`` runs kartcli in-process and returns exit code, stdout and stderr."""
+    runner = CliRunner()
+
+    def run(*args: str) -> Run:
+        result = runner.invoke(app, list(args), catch_exceptions=False)
+        return Run(result.exit_code, result.stdout, result.stderr)
+
+    return run
+
+
+def read_csv(text: str) -> tuple[list[str], list[dict[str, str]]]:
+    """Header and rows of CSV output."""
+    import csv
+    import io
+
+    reader = csv.DictReader(io.StringIO(text))
+    rows = list(reader)
+    return list(reader.fieldnames or []), rows
+
+
+def number(cell: str) -> float | None:
+    """A CSV cell as the float it round-trips to; None when empty."""
+    return None if cell == "" else float(cell)

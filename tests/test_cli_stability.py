@@ -1,0 +1,67 @@
+"""`kartcli stability`: eigenvalues per speed and the --check gate."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kartcli import core
+from kartcli.config import load_kart
+from tests.conftest import number, read_csv
+
+COLUMNS = ["config", "model", "speed", "trace", "determinant", "eigenvalue_1_re",
+           "eigenvalue_1_im", "eigenvalue_2_re", "eigenvalue_2_im", "natural_frequency",
+           "damping_ratio", "stable"]
+
+
+def test_csv_matches_numpy_eigenvalues_of_the_state_matrix(cli) -> None:
+    run = cli("stability", "oversteer", "--speed", "5:40:5", "-f", "csv")
+    assert run.exit_code == 0
+    header, rows = read_csv(run.stdout)
+    assert header == COLUMNS
+    assert [number(r["speed"]) for r in rows[::2]] == [5.0, 10, 15, 20, 25, 30, 35, 40]
+    kart = load_kart("oversteer").kart
+    for row in rows:
+        vehicle = kart if row["model"] == "kart" else kart.ordinary()
+        A = core.state_matrix(vehicle, number(row["speed"]))
+        expected = sorted(np.linalg.eigvals(A), key=lambda z: -z.real)
+        got = [complex(number(row["eigenvalue_1_re"]), number(row["eigenvalue_1_im"])),
+               complex(number(row["eigenvalue_2_re"]), number(row["eigenvalue_2_im"]))]
+        np.testing.assert_allclose(got, expected, rtol=1e-9)
+        assert row["stable"] == ("true" if max(z.real for z in expected) < 0 else "false")
+        if row["stable"] == "false":
+            assert row["natural_frequency"] == "" and row["damping_ratio"] == ""
+    by_model = {m: [r["stable"] for r in rows if r["model"] == m] for m in ("kart", "ordinary")}
+    assert by_model["kart"] == ["true"] * 7 + ["false"]  # u_cr = 36.4 m/s
+    assert by_model["ordinary"] == ["true"] * 5 + ["false"] * 3  # u_cr = 29.9 m/s
+
+
+def test_default_speed_range_and_table(cli) -> None:
+    run = cli("stability", "reference")
+    assert run.exit_code == 0
+    assert "natural_frequency (Hz)" in run.stdout and "speed (km/h)" in run.stdout
+    assert run.stdout.count("│ reference │ kart ") == 8
+
+
+def test_check_passes_below_and_fails_above_the_critical_speed(cli) -> None:
+    ok = cli("stability", "oversteer", "--speed", "30", "--check", "-f", "csv")
+    assert ok.exit_code == 0 and ok.stderr == ""
+    bad = cli("stability", "oversteer", "--speed", "30,40", "--check", "-f", "csv")
+    assert bad.exit_code == 4
+    assert bad.stderr == "kartcli: error: --check: the kart is unstable: oversteer at 40 m/s\n"
+    assert bad.stdout == ok.stdout + bad.stdout[len(ok.stdout):]  # the data is still printed
+    assert len(read_csv(bad.stdout)[1]) == 4
+
+
+def test_overdamped_roots_are_two_real_eigenvalues(cli) -> None:
+    _, rows = read_csv(cli("stability", "reference", "--speed", "10", "-f", "csv").stdout)
+    kart = rows[0]
+    assert kart["eigenvalue_1_im"] == kart["eigenvalue_2_im"] == "0.0"
+    assert number(kart["damping_ratio"]) > 1
+    assert number(kart["eigenvalue_1_re"]) != number(kart["eigenvalue_2_re"])
+
+
+def test_bad_speed_range(cli) -> None:
+    run = cli("stability", "reference", "--speed", "40:5:5")
+    assert run.exit_code == 2 and run.stdout == ""
+    assert run.stderr == ("kartcli: error: --speed '40:5:5': the step 5 goes away from STOP; "
+                          "use a negative step\n")
