@@ -130,7 +130,8 @@ Configs = Annotated[
 Sets = Annotated[
     list[str] | None,
     typer.Option(
-        "--set", metavar="KEY=VALUE",
+        "--set",
+        metavar="KEY=VALUE",
         help="Override a kart-file key for this run, units allowed (repeatable).",
     ),
 ]
@@ -140,7 +141,10 @@ FormatOption = Annotated[
 Output = Annotated[
     Path | None,
     typer.Option(
-        "--output", "-o", metavar="FILE", help="Write to FILE (complete or not at all).",
+        "--output",
+        "-o",
+        metavar="FILE",
+        help="Write to FILE (complete or not at all).",
         show_default=False,
     ),
 ]
@@ -302,9 +306,7 @@ def sweep(
     """Evaluate figures over a grid of parameters, speeds, radii or steer angles."""
     from kartcli import sweep as sweeping
 
-    plan = sweeping.plan(
-        vary or [], figures, manoeuvre, model.value, max_points=max_points
-    )
+    plan = sweeping.plan(vary or [], figures, manoeuvre, model.value, max_points=max_points)
     if fmt is SweepFormat.parquet and output is None:
         raise InputError("--format parquet needs -o FILE (Parquet is not written to a terminal)")
     _precheck(output)

@@ -139,12 +139,20 @@ def _parse_yaml(spec: str, text: str) -> Any:
         raise InputError(f"{spec}:{error.line}: key {error.key!r} appears twice") from None
     except yaml.constructor.ConstructorError as error:
         where = _mark(spec, error.problem_mark)
-        tag = str(error.problem or "").removeprefix("could not determine a constructor for the tag")
-        if "tag" in str(error.problem):
+        problem = str(error.problem or "")
+        if "constructor for the tag" in problem:
+            tag = problem.rpartition(" ")[2].strip("'").replace("tag:yaml.org,2002:", "!!")
             raise InputError(
-                f"{where}: YAML tag{tag} is refused; kart files are plain YAML (safe loader)"
+                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)"
             ) from None
-        raise InputError(f"{where}: YAML error: {error.problem}") from None
+        raise InputError(f"{where}: YAML error: {problem}") from None
+    except yaml.reader.ReaderError as error:
+        line = text.count("\n", 0, error.position) + 1
+        column = error.position - (text.rfind("\n", 0, error.position) + 1) + 1
+        raise InputError(
+            f"{spec}:{line}:{column}: YAML syntax error: character #x{error.character:04x} "
+            "is not allowed in YAML"
+        ) from None
     except yaml.MarkedYAMLError as error:
         raise InputError(
             f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}"

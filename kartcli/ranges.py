@@ -8,6 +8,7 @@ number is SI.
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import numpy.typing as npt
@@ -38,7 +39,8 @@ def parse_values(
         raise InputError(f"{option} {text!r}: a range is START:STOP:STEP, e.g. 5:40:5")
     if any(not p for p in parts):
         raise InputError(f"{option} {text!r}: empty value; expected e.g. 5,10,15 or 5:40:5")
-    values = [_one(p, dimension, option, _shared_unit(parts)) for p in parts]
+    shared = _shared_unit(parts)
+    values = [_one(p, dimension, option, shared) for p in parts]
     if not is_range:
         if len(values) > max_points:
             raise InputError(f"{option}: {len(values)} values; at most {max_points:,} allowed")
@@ -58,10 +60,44 @@ def parse_values(
             f"{option} {text!r}: {count:,} points; at most {max_points:,} allowed "
             "(use a coarser step or raise --max-points)"
         )
+    return _grid(parts, shared, dimension, count, on_grid=abs(span - round(span)) <= 1e-9)
+
+
+def _grid(
+    parts: list[str], shared: str | None, dimension: str, count: int, *, on_grid: bool
+) -> npt.NDArray[np.float64]:
+    """``start + step·i`` in the numbers as written, rounded to their decimals, then to SI.
+
+    Working in the written numbers keeps ``55:65:5 %`` at exactly 0.55, 0.6,
+    0.65 and ``0.1:0.5:0.1`` at exactly 0.1 … 0.5, as a reader expects.
+    """
+    written = [q for p in parts if (q := split_quantity(p)) is not None]
+    units = {shared or unit for _, unit in written}
+    if len(units) == 1:
+        (unit,) = units
+        factor = parse_quantity(f"1 {unit}", dimension) if unit else 1.0
+        start, stop, step = (number for number, _ in written)
+    else:  # each value with its own unit: count in SI
+        factor = 1.0
+        start, stop, step = (parse_quantity(p, dimension) for p in parts)
     grid = start + step * np.arange(count, dtype=float)
-    if abs(span - round(span)) <= 1e-9:
+    decimals = [_decimals(p) for p in parts]
+    if len(units) == 1 and all(d is not None for d in decimals):
+        grid = np.round(grid, max(d for d in decimals if d is not None))
+    if on_grid:
         grid[-1] = stop
-    return grid
+    return grid * factor
+
+
+_WRITTEN_NUMBER = re.compile(r"\s*[-+]?(\d*)(?:\.(\d*))?([eE])?")
+
+
+def _decimals(part: str) -> int | None:
+    """Digits after the decimal point as written; None for scientific notation."""
+    match = _WRITTEN_NUMBER.match(part)
+    if match is None or match[3]:
+        return None
+    return len(match[2] or "")
 
 
 def _shared_unit(parts: list[str]) -> str | None:

@@ -158,11 +158,14 @@ def to_table(result: Result, *, colour: bool) -> str:
     from rich.table import Table
 
     table = Table(title=result.title, title_justify="left", header_style="bold")
-    for name in result.columns:
+    # A column with no value in any row (radius in a constant-speed table) only
+    # takes width from people; machine formats keep every column.
+    shown = [c for c in result.columns if any(row[c] is not None for row in result.rows)]
+    for name in shown:
         numeric = COLUMNS[name].si_unit != "" or name == "damping_ratio"
         table.add_column(header(name), justify="right" if numeric else "left")
     for row in result.rows:
-        table.add_row(*(table_cell(c, row[c]) for c in result.columns))
+        table.add_row(*(table_cell(c, row[c]) for c in shown))
     buffer = io.StringIO()
     console = Console(file=buffer, force_terminal=colour, width=10_000, no_color=not colour)
     console.print(table, crop=False)

@@ -18,15 +18,38 @@ from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import Result, Value, clean
 
 UNDERSTEER_COLUMNS = (
-    "config", "model", "manoeuvre", "speed", "radius", "steer_angle", "understeer_gradient",
-    "intercept", "behaviour", "locked_axle_coefficient", "neutral_steer_speed",
+    "config",
+    "model",
+    "manoeuvre",
+    "speed",
+    "radius",
+    "steer_angle",
+    "understeer_gradient",
+    "intercept",
+    "behaviour",
+    "locked_axle_coefficient",
+    "neutral_steer_speed",
 )
 CRITICAL_SPEED_COLUMNS = (
-    "config", "model", "critical_speed", "neutral_steer_speed", "characteristic_speed",
+    "config",
+    "model",
+    "critical_speed",
+    "neutral_steer_speed",
+    "characteristic_speed",
 )
 STABILITY_COLUMNS = (
-    "config", "model", "speed", "trace", "determinant", "eigenvalue_1_re", "eigenvalue_1_im",
-    "eigenvalue_2_re", "eigenvalue_2_im", "natural_frequency", "damping_ratio", "stable",
+    "config",
+    "model",
+    "speed",
+    "trace",
+    "determinant",
+    "eigenvalue_1_re",
+    "eigenvalue_1_im",
+    "eigenvalue_2_re",
+    "eigenvalue_2_im",
+    "natural_frequency",
+    "damping_ratio",
+    "stable",
 )
 SHOW_COLUMNS = ("config", "parameter", "value", "unit", "engineering", "source")
 
@@ -62,26 +85,30 @@ def understeer(
                 given = {manoeuvre.held: float(value)}
                 K = float(core.understeer_gradient(kart, manoeuvre, speed=given.get("speed")))
                 intercept = core.handling_line_intercept(
-                    kart, manoeuvre, radius=given.get("radius"),
+                    kart,
+                    manoeuvre,
+                    radius=given.get("radius"),
                     steer_angle=given.get("steer_angle"),
                 )
                 KR = float(core.locked_axle_coefficient(kart))
                 scale = float(kart.m / kart.l * (kart.b / kart.C1 + kart.a / kart.C2))
                 if manoeuvre is Manoeuvre.CONSTANT_SPEED:
                     scale += KR / float(value) ** 2
-                rows.append({
-                    "config": config.label,
-                    "model": model,
-                    "manoeuvre": manoeuvre.value,
-                    "speed": given.get("speed"),
-                    "radius": given.get("radius"),
-                    "steer_angle": given.get("steer_angle"),
-                    "understeer_gradient": clean(K),
-                    "intercept": clean(intercept),
-                    "behaviour": behaviour(K, scale),
-                    "locked_axle_coefficient": clean(KR),
-                    "neutral_steer_speed": clean(core.neutral_steer_speed(kart)),
-                })
+                rows.append(
+                    {
+                        "config": config.label,
+                        "model": model,
+                        "manoeuvre": manoeuvre.value,
+                        "speed": given.get("speed"),
+                        "radius": given.get("radius"),
+                        "steer_angle": given.get("steer_angle"),
+                        "understeer_gradient": clean(K),
+                        "intercept": clean(intercept),
+                        "behaviour": behaviour(K, scale),
+                        "locked_axle_coefficient": clean(KR),
+                        "neutral_steer_speed": clean(core.neutral_steer_speed(kart)),
+                    }
+                )
     return Result(f"Understeer gradient, {manoeuvre.value}", UNDERSTEER_COLUMNS, rows)
 
 
@@ -93,13 +120,15 @@ def critical_speed(configs: list[KartConfig]) -> Result:
         speeds = {}
         for model, kart in models(config):
             speeds[model] = clean(core.critical_speed(kart))
-            rows.append({
-                "config": config.label,
-                "model": model,
-                "critical_speed": speeds[model],
-                "neutral_steer_speed": clean(core.neutral_steer_speed(kart)),
-                "characteristic_speed": clean(core.characteristic_speed(kart)),
-            })
+            rows.append(
+                {
+                    "config": config.label,
+                    "model": model,
+                    "critical_speed": speeds[model],
+                    "neutral_steer_speed": clean(core.neutral_steer_speed(kart)),
+                    "characteristic_speed": clean(core.characteristic_speed(kart)),
+                }
+            )
         notes.append(_stability_sentence(config.label, speeds["kart"], speeds["ordinary"]))
     return Result("Critical speed", CRITICAL_SPEED_COLUMNS, rows, notes)
 
@@ -125,20 +154,22 @@ def stability(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Res
         by_model = {model: core.modes(kart, speeds) for model, kart in models(config)}
         for i, u in enumerate(speeds):
             for model, m in by_model.items():
-                rows.append({
-                    "config": config.label,
-                    "model": model,
-                    "speed": float(u),
-                    "trace": clean(np.asarray(m.trace)[i]),
-                    "determinant": clean(np.asarray(m.determinant)[i]),
-                    "eigenvalue_1_re": clean(m.eigenvalue_1[i].real),
-                    "eigenvalue_1_im": clean(m.eigenvalue_1[i].imag),
-                    "eigenvalue_2_re": clean(m.eigenvalue_2[i].real),
-                    "eigenvalue_2_im": clean(m.eigenvalue_2[i].imag),
-                    "natural_frequency": clean(np.asarray(m.natural_frequency)[i]),
-                    "damping_ratio": clean(np.asarray(m.damping_ratio)[i]),
-                    "stable": bool(m.stable[i]),
-                })
+                rows.append(
+                    {
+                        "config": config.label,
+                        "model": model,
+                        "speed": float(u),
+                        "trace": clean(np.asarray(m.trace)[i]),
+                        "determinant": clean(np.asarray(m.determinant)[i]),
+                        "eigenvalue_1_re": clean(m.eigenvalue_1[i].real),
+                        "eigenvalue_1_im": clean(m.eigenvalue_1[i].imag),
+                        "eigenvalue_2_re": clean(m.eigenvalue_2[i].real),
+                        "eigenvalue_2_im": clean(m.eigenvalue_2[i].imag),
+                        "natural_frequency": clean(np.asarray(m.natural_frequency)[i]),
+                        "damping_ratio": clean(np.asarray(m.damping_ratio)[i]),
+                        "stable": bool(m.stable[i]),
+                    }
+                )
     return Result("Stability of straight running", STABILITY_COLUMNS, rows)
 
 
@@ -155,9 +186,11 @@ def show(configs: list[KartConfig]) -> Result:
                 source = config.origins[key][0]
                 origin = "--set" if source.startswith("--set") else "file"
                 unused = "" if spec.used else " (unused by the model)"
-                rows.append(_show_row(
-                    config, key, config.values[key], COLUMNS[key].si_unit, origin + unused
-                ))
+                rows.append(
+                    _show_row(
+                        config, key, config.values[key], COLUMNS[key].si_unit, origin + unused
+                    )
+                )
         kart = config.kart
         derived = {
             "cg_to_front_axle": kart.a,
@@ -168,9 +201,11 @@ def show(configs: list[KartConfig]) -> Result:
         for key, value in derived.items():
             if key not in config.values:
                 rows.append(_show_row(config, key, value, COLUMNS[key].si_unit, "derived"))
-        rows.append(_show_row(
-            config, "front_weight_fraction", 1 - float(kart.rear_weight_fraction), "", "derived"
-        ))
+        rows.append(
+            _show_row(
+                config, "front_weight_fraction", 1 - float(kart.rear_weight_fraction), "", "derived"
+            )
+        )
     return Result("Kart parameters", SHOW_COLUMNS, rows)
 
 
@@ -181,11 +216,17 @@ def _show_row(
 
     if isinstance(value, str):
         shown: Value = value
-        engineering = value
+        engineering = ""
     else:
         shown = clean(value)
         column = COLUMNS.get(key, Column("", "%", 100.0))
         number = float(value) * column.scale  # type: ignore[arg-type]
         engineering = f"{number:.6g} {column.table_unit}".rstrip()
-    return {"config": config.label, "parameter": key, "value": shown, "unit": unit,
-            "engineering": engineering, "source": source}
+    return {
+        "config": config.label,
+        "parameter": key,
+        "value": shown,
+        "unit": unit,
+        "engineering": engineering,
+        "source": source,
+    }

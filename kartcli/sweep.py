@@ -73,9 +73,7 @@ FIGURES: dict[str, Figure] = {
     ),
     "critical_speed": Figure(lambda kart, _g, _m: core.critical_speed(kart), _always()),
     "neutral_steer_speed": Figure(lambda kart, _g, _m: core.neutral_steer_speed(kart), _always()),
-    "characteristic_speed": Figure(
-        lambda kart, _g, _m: core.characteristic_speed(kart), _always()
-    ),
+    "characteristic_speed": Figure(lambda kart, _g, _m: core.characteristic_speed(kart), _always()),
     "trace": _speed_modes("trace"),
     "determinant": _speed_modes("determinant"),
     "natural_frequency": _speed_modes("natural_frequency"),

@@ -27,18 +27,23 @@ class Dimension:
 DIMENSIONS: dict[str, Dimension] = {
     d.name: d
     for d in (
-        Dimension("length", "m", {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3, "in": 0.0254,
-                                  "ft": 0.3048}),
+        Dimension(
+            "length", "m", {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3, "in": 0.0254, "ft": 0.3048}
+        ),
         Dimension("mass", "kg", {"kg": 1.0, "g": 1e-3, "lb": 0.45359237}),
         Dimension("inertia", "kg m²", {"kg m²": 1.0, "kg m^2": 1.0, "kg m2": 1.0}),
-        Dimension("cornering stiffness", "N/rad", {"N/rad": 1.0, "kN/rad": 1e3,
-                                                   "N/deg": 1 / _DEG, "kN/deg": 1e3 / _DEG}),
+        Dimension(
+            "cornering stiffness",
+            "N/rad",
+            {"N/rad": 1.0, "kN/rad": 1e3, "N/deg": 1 / _DEG, "kN/deg": 1e3 / _DEG},
+        ),
         Dimension("slip stiffness", "N", {"N": 1.0, "kN": 1e3}),
         Dimension("fraction", "", {"": 1.0, "%": 0.01}),
         Dimension("speed", "m/s", {"m/s": 1.0, "km/h": 1 / 3.6, "kph": 1 / 3.6, "mph": 0.44704}),
         Dimension("angle", "rad", {"rad": 1.0, "mrad": 1e-3, "deg": _DEG, "°": _DEG}),
-        Dimension("acceleration", "m/s²", {"m/s²": 1.0, "m/s^2": 1.0, "m/s2": 1.0,
-                                           "g": STANDARD_GRAVITY}),
+        Dimension(
+            "acceleration", "m/s²", {"m/s²": 1.0, "m/s^2": 1.0, "m/s2": 1.0, "g": STANDARD_GRAVITY}
+        ),
     )
 }
 
@@ -54,8 +59,12 @@ _QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>.*?)\s*")
 def _normal(unit: str) -> str:
     """Spelling-insensitive form: no spaces, dots or carets, ``²`` as ``2``, lower case."""
     return (
-        unit.replace("²", "2").replace("^", "").replace("·", "").replace("*", "")
-        .replace(" ", "").lower()
+        unit.replace("²", "2")
+        .replace("^", "")
+        .replace("·", "")
+        .replace("*", "")
+        .replace(" ", "")
+        .lower()
     )
 
 

@@ -13,11 +13,19 @@ def test_csv_columns_and_values(cli) -> None:
     run = cli("critical-speed", "oversteer", "reference", "-f", "csv")
     assert run.exit_code == 0 and run.stderr == ""
     header, rows = read_csv(run.stdout)
-    assert header == ["config", "model", "critical_speed", "neutral_steer_speed",
-                      "characteristic_speed"]
+    assert header == [
+        "config",
+        "model",
+        "critical_speed",
+        "neutral_steer_speed",
+        "characteristic_speed",
+    ]
     assert [(r["config"], r["model"]) for r in rows] == [
-        ("oversteer", "kart"), ("oversteer", "ordinary"),
-        ("reference", "kart"), ("reference", "ordinary")]
+        ("oversteer", "kart"),
+        ("oversteer", "ordinary"),
+        ("reference", "kart"),
+        ("reference", "ordinary"),
+    ]
     kart = load_kart("oversteer").kart
     assert number(rows[0]["critical_speed"]) == core.critical_speed(kart)
     assert number(rows[1]["critical_speed"]) == core.critical_speed(kart.ordinary())
@@ -38,8 +46,10 @@ def test_table_says_in_words_when_stable_at_every_speed(cli) -> None:
     run = cli("critical-speed", "reference", "oversteer")
     assert "critical_speed (km/h)" in run.stdout
     assert "reference: the kart and the ordinary vehicle are stable at every speed" in run.stdout
-    assert ("oversteer: the kart is stable up to 131.1 km/h, 23.3 km/h above the ordinary "
-            "vehicle's 107.8 km/h.") in run.stdout
+    assert (
+        "oversteer: the kart is stable up to 131.1 km/h, 23.3 km/h above the ordinary "
+        "vehicle's 107.8 km/h."
+    ) in run.stdout
 
 
 def test_output_file_gets_the_data_and_stdout_stays_empty(cli, tmp_path) -> None:

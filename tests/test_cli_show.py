@@ -11,9 +11,14 @@ def test_show_lists_si_values_and_derived_split(cli) -> None:
     assert header == ["config", "parameter", "value", "unit", "engineering", "source"]
     by_key = {r["parameter"]: r for r in rows}
     assert by_key["mass"]["value"] == "170.0" and by_key["mass"]["source"] == "--set"
-    assert by_key["wheelbase"] == {"config": "reference", "parameter": "wheelbase",
-                                   "value": "1.045", "unit": "m", "engineering": "1045 mm",
-                                   "source": "file"}
+    assert by_key["wheelbase"] == {
+        "config": "reference",
+        "parameter": "wheelbase",
+        "value": "1.045",
+        "unit": "m",
+        "engineering": "1045 mm",
+        "source": "file",
+    }
     assert by_key["cg_to_front_axle"]["source"] == "derived"
     assert float(by_key["cg_to_front_axle"]["value"]) == 1.045 - 0.4
     assert by_key["front_cornering_stiffness"]["engineering"] == "436.332 N/deg"

@@ -8,9 +8,20 @@ from kartcli import core
 from kartcli.config import load_kart
 from tests.conftest import number, read_csv
 
-COLUMNS = ["config", "model", "speed", "trace", "determinant", "eigenvalue_1_re",
-           "eigenvalue_1_im", "eigenvalue_2_re", "eigenvalue_2_im", "natural_frequency",
-           "damping_ratio", "stable"]
+COLUMNS = [
+    "config",
+    "model",
+    "speed",
+    "trace",
+    "determinant",
+    "eigenvalue_1_re",
+    "eigenvalue_1_im",
+    "eigenvalue_2_re",
+    "eigenvalue_2_im",
+    "natural_frequency",
+    "damping_ratio",
+    "stable",
+]
 
 
 def test_csv_matches_numpy_eigenvalues_of_the_state_matrix(cli) -> None:
@@ -24,8 +35,10 @@ def test_csv_matches_numpy_eigenvalues_of_the_state_matrix(cli) -> None:
         vehicle = kart if row["model"] == "kart" else kart.ordinary()
         A = core.state_matrix(vehicle, number(row["speed"]))
         expected = sorted(np.linalg.eigvals(A), key=lambda z: -z.real)
-        got = [complex(number(row["eigenvalue_1_re"]), number(row["eigenvalue_1_im"])),
-               complex(number(row["eigenvalue_2_re"]), number(row["eigenvalue_2_im"]))]
+        got = [
+            complex(number(row["eigenvalue_1_re"]), number(row["eigenvalue_1_im"])),
+            complex(number(row["eigenvalue_2_re"]), number(row["eigenvalue_2_im"])),
+        ]
         np.testing.assert_allclose(got, expected, rtol=1e-9)
         assert row["stable"] == ("true" if max(z.real for z in expected) < 0 else "false")
         if row["stable"] == "false":
@@ -48,7 +61,7 @@ def test_check_passes_below_and_fails_above_the_critical_speed(cli) -> None:
     bad = cli("stability", "oversteer", "--speed", "30,40", "--check", "-f", "csv")
     assert bad.exit_code == 4
     assert bad.stderr == "kartcli: error: --check: the kart is unstable: oversteer at 40 m/s\n"
-    assert bad.stdout == ok.stdout + bad.stdout[len(ok.stdout):]  # the data is still printed
+    assert bad.stdout == ok.stdout + bad.stdout[len(ok.stdout) :]  # the data is still printed
     assert len(read_csv(bad.stdout)[1]) == 4
 
 
@@ -63,5 +76,6 @@ def test_overdamped_roots_are_two_real_eigenvalues(cli) -> None:
 def test_bad_speed_range(cli) -> None:
     run = cli("stability", "reference", "--speed", "40:5:5")
     assert run.exit_code == 2 and run.stdout == ""
-    assert run.stderr == ("kartcli: error: --speed '40:5:5': the step 5 goes away from STOP; "
-                          "use a negative step\n")
+    assert run.stderr == (
+        "kartcli: error: --speed '40:5:5': the step 5 goes away from STOP; use a negative step\n"
+    )

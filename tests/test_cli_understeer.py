@@ -13,8 +13,17 @@ from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv
 
 COLUMNS = [
-    "config", "model", "manoeuvre", "speed", "radius", "steer_angle", "understeer_gradient",
-    "intercept", "behaviour", "locked_axle_coefficient", "neutral_steer_speed",
+    "config",
+    "model",
+    "manoeuvre",
+    "speed",
+    "radius",
+    "steer_angle",
+    "understeer_gradient",
+    "intercept",
+    "behaviour",
+    "locked_axle_coefficient",
+    "neutral_steer_speed",
 ]
 
 
@@ -25,19 +34,30 @@ def test_constant_speed_csv_matches_the_core_exactly(cli) -> None:
     assert header == COLUMNS
     kart = load_kart("oversteer").kart
     assert [(r["model"], number(r["speed"])) for r in rows] == [
-        ("kart", 10.0), ("ordinary", 10.0), ("kart", 20.743872423973475),
-        ("ordinary", 20.743872423973475), ("kart", 30.0), ("ordinary", 30.0),
+        ("kart", 10.0),
+        ("ordinary", 10.0),
+        ("kart", 20.743872423973475),
+        ("ordinary", 20.743872423973475),
+        ("kart", 30.0),
+        ("ordinary", 30.0),
     ]
     for row in rows:
         vehicle = kart if row["model"] == "kart" else kart.ordinary()
         u = number(row["speed"])
         assert number(row["understeer_gradient"]) == core.understeer_gradient(
-            vehicle, Manoeuvre.CONSTANT_SPEED, speed=u)
+            vehicle, Manoeuvre.CONSTANT_SPEED, speed=u
+        )
         assert number(row["intercept"]) == 0.0
         assert row["radius"] == row["steer_angle"] == ""
         assert number(row["locked_axle_coefficient"]) == core.locked_axle_coefficient(vehicle)
     assert [r["behaviour"] for r in rows] == [
-        "understeer", "oversteer", "neutral", "oversteer", "oversteer", "oversteer"]
+        "understeer",
+        "oversteer",
+        "neutral",
+        "oversteer",
+        "oversteer",
+        "oversteer",
+    ]
     assert number(rows[0]["neutral_steer_speed"]) == core.neutral_steer_speed(kart)
     assert rows[1]["neutral_steer_speed"] == ""
 
@@ -55,8 +75,16 @@ def test_constant_radius_intercept_is_KR_over_R(cli) -> None:
 
 def test_constant_steer_takes_degrees_and_radians(cli) -> None:
     degrees = cli("understeer", "reference", "-m", "constant-steer", "--steer", "2deg", "-f", "csv")
-    radians = cli("understeer", "reference", "-m", "constant-steer", "--steer",
-                  repr(math.radians(2)), "-f", "csv")
+    radians = cli(
+        "understeer",
+        "reference",
+        "-m",
+        "constant-steer",
+        "--steer",
+        repr(math.radians(2)),
+        "-f",
+        "csv",
+    )
     assert degrees.stdout == radians.stdout
     _, rows = read_csv(degrees.stdout)
     kart = load_kart("reference").kart
@@ -64,7 +92,8 @@ def test_constant_steer_takes_degrees_and_radians(cli) -> None:
     assert number(rows[0]["steer_angle"]) == math.radians(2)
     assert number(rows[0]["intercept"]) == KR * math.radians(2) / (KR + kart.l)
     assert number(rows[0]["understeer_gradient"]) == core.understeer_gradient(
-        kart, Manoeuvre.CONSTANT_STEER)
+        kart, Manoeuvre.CONSTANT_STEER
+    )
 
 
 def test_speed_units_and_shared_unit(cli) -> None:
@@ -84,8 +113,12 @@ def test_json_has_the_csv_columns_and_nulls(cli) -> None:
 def test_table_shows_engineering_units(cli) -> None:
     run = cli("understeer", "reference", "--speed", "15")
     assert run.exit_code == 0
-    for head in ("speed (km/h)", "understeer_gradient (deg/g)", "intercept (deg)",
-                 "locked_axle_coefficient (mm)"):
+    for head in (
+        "speed (km/h)",
+        "understeer_gradient (deg/g)",
+        "intercept (deg)",
+        "locked_axle_coefficient (mm)",
+    ):
         assert head in run.stdout
     K = core.understeer_gradient(load_kart("reference").kart, Manoeuvre.CONSTANT_SPEED, speed=15)
     assert f"{K * 180 / math.pi * 9.80665:.4g}" in run.stdout
@@ -107,7 +140,10 @@ def test_set_overrides_one_key(cli) -> None:
         (["-m", "constant-radius"], "--manoeuvre constant-radius needs --radius"),
         (["--radius", "10"], "--radius does not apply to --manoeuvre constant-speed"),
         (["--speed", "15kg"], "--speed: 'kg' is a unit of mass, not of speed"),
-        (["--speed", "fast"], "--speed: expected a speed (m/s, km/h, kph, mph; a bare number is m/s), got 'fast'"),
+        (
+            ["--speed", "fast"],
+            "--speed: expected a speed (m/s, km/h, kph, mph; a bare number is m/s), got 'fast'",
+        ),
         (["-m", "sideways", "--speed", "1"], "Invalid value for '--manoeuvre' / '-m'"),
     ],
 )

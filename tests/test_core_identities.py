@@ -56,7 +56,9 @@ def test_determinant_changes_sign_at_the_critical_speed_only(kart: Kart) -> None
         assert changes.size == 0 and np.all(det > 0)
     elif u_cr < 499:
         assert changes.size == 1
-        assert grid[np.searchsorted(grid, u_cr) - 1] < changes[0] <= grid[np.searchsorted(grid, u_cr)]
+        assert (
+            grid[np.searchsorted(grid, u_cr) - 1] < changes[0] <= grid[np.searchsorted(grid, u_cr)]
+        )
         assert_allclose(core.determinant(kart, u_cr), 0, atol=1e-9 * core.determinant(kart, 1.0))
 
 
@@ -68,8 +70,9 @@ def test_trace_is_negative(kart: Kart, u: float) -> None:
 @given(karts())
 def test_constant_speed_gradient_tends_to_K0_and_exceeds_it(kart: Kart) -> None:
     K0 = core.understeer_gradient_ordinary(kart)
-    slow, fast = (core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
-                  for u in (5.0, 1e7))
+    slow, fast = (
+        core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u) for u in (5.0, 1e7)
+    )
     assert slow > K0
     assert_allclose(fast, K0, rtol=1e-8, atol=1e-15)
     assert core.understeer_gradient(kart, Manoeuvre.CONSTANT_RADIUS) == K0
@@ -100,8 +103,9 @@ def test_steady_turn_lies_on_every_handling_line(kart: Kart, u: float, delta: fl
     KR = core.locked_axle_coefficient(kart)
     scale = abs(delta) + abs(K0 * turn.lateral_acceleration)
     # any steady turn: α1 − α2 = K0 a_y + KR / R, and α1 − α2 = δ − l / R
-    assert_allclose(difference, K0 * turn.lateral_acceleration + KR / turn.radius,
-                    atol=1e-9 * scale)
+    assert_allclose(
+        difference, K0 * turn.lateral_acceleration + KR / turn.radius, atol=1e-9 * scale
+    )
     assert_allclose(difference, delta - kart.l / turn.radius, atol=1e-9 * scale)
     K_u = core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
     assert_allclose(difference, K_u * turn.lateral_acceleration, atol=1e-9 * scale)
@@ -111,12 +115,18 @@ def test_steady_turn_lies_on_every_handling_line(kart: Kart, u: float, delta: fl
 
 
 @given(karts(), speeds, st.floats(0.001, 0.05))
-def test_traction_power_balances_tyre_slip_and_axle_scrub(kart: Kart, u: float, delta: float) -> None:
+def test_traction_power_balances_tyre_slip_and_axle_scrub(
+    kart: Kart, u: float, delta: float
+) -> None:
     assume(core.determinant(kart, u) > 1e-6)
     t = core.steady_turn(kart, u, delta)
     slip_power = u * (kart.C1 * t.front_slip_angle**2 + kart.C2 * t.rear_slip_angle**2)
-    assert_allclose(t.tractive_force * u, slip_power + t.scrub_power,
-                    rtol=1e-8, atol=1e-9 * (slip_power + t.scrub_power))
+    assert_allclose(
+        t.tractive_force * u,
+        slip_power + t.scrub_power,
+        rtol=1e-8,
+        atol=1e-9 * (slip_power + t.scrub_power),
+    )
     assert_allclose(t.scrub_power, kart.Cx2 * kart.t2**2 * t.yaw_rate**2 / (4 * u), rtol=1e-12)
 
 
@@ -129,16 +139,22 @@ def test_without_the_locked_axle_the_kart_is_the_ordinary_vehicle(
     locked = replace(kart, Cx2=25000.0, t2=kart.t2 or 1.2)
     unlocked = replace(locked, **{zeroed: 0.0})
     ordinary = locked.ordinary()
-    for f in (core.locked_axle_coefficient, core.neutral_steer_speed, core.critical_speed,
-              core.characteristic_speed):
+    for f in (
+        core.locked_axle_coefficient,
+        core.neutral_steer_speed,
+        core.critical_speed,
+        core.characteristic_speed,
+    ):
         assert_allclose(f(unlocked), f(ordinary), rtol=1e-12, equal_nan=True)
     for m in Manoeuvre:
         assert core.understeer_gradient(unlocked, m, speed=u) == core.understeer_gradient(
-            ordinary, m, speed=u)
+            ordinary, m, speed=u
+        )
     a, b = core.modes(unlocked, u), core.modes(ordinary, u)
     assert_allclose([a.trace, a.determinant], [b.trace, b.determinant], rtol=1e-12)
-    assert_allclose(core.yaw_rate_gain(unlocked, u), core.yaw_rate_gain(ordinary, u),
-                    rtol=1e-12, equal_nan=True)
+    assert_allclose(
+        core.yaw_rate_gain(unlocked, u), core.yaw_rate_gain(ordinary, u), rtol=1e-12, equal_nan=True
+    )
 
 
 @settings(max_examples=50)
@@ -179,14 +195,18 @@ class TestHandCheckedNumbers:
         #    = 157.8947 × (1.6e-5 − 1.535714e-5) = 157.8947 × 6.428571e-7 = 1.015038e-4
         assert_allclose(core.understeer_gradient_ordinary(kart), 1.015038e-4, rtol=1e-6)
         # in deg/g: 1.015038e-4 × 57.29578 × 9.80665 = 0.0570325
-        assert_allclose(core.understeer_gradient_ordinary(kart) * 180 / math.pi * 9.80665,
-                        0.0570325, rtol=1e-5)
+        assert_allclose(
+            core.understeer_gradient_ordinary(kart) * 180 / math.pi * 9.80665, 0.0570325, rtol=1e-5
+        )
         # KR = Cx2 t2² (1/C1 + 1/C2) / (4 l) = 24000 × 1.44 × (4e-5 + 2.380952e-5) / 4.18
         #    = 34560 × 6.380952e-5 / 4.18 = 0.527573
         assert_allclose(core.locked_axle_coefficient(kart), 0.527573, rtol=1e-6)
         # K at 15 m/s = K0 + KR / 225 = 1.015038e-4 + 2.344772e-3 = 2.446276e-3
-        assert_allclose(core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=15.0),
-                        2.446276e-3, rtol=1e-6)
+        assert_allclose(
+            core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=15.0),
+            2.446276e-3,
+            rtol=1e-6,
+        )
         # a C1 = 16125 < b C2 = 16800: stable at every speed
         assert math.isnan(core.critical_speed(kart))
         # u_ch = √((l + KR)/K0) = √(1.572573 / 1.015038e-4) = √15492.7 = 124.470

@@ -30,7 +30,9 @@ def forces_rhs(kart: Kart, u: float, delta: float):
         alpha_2 = -(v - kart.b * r) / u
         Fy1, Fy2 = kart.C1 * alpha_1, kart.C2 * alpha_2
         Mz2 = -kart.Cx2 * kart.t2**2 * r / (4 * u)
-        return np.array([(Fy1 + Fy2) / kart.m - u * r, (kart.a * Fy1 - kart.b * Fy2 + Mz2) / kart.J])
+        return np.array(
+            [(Fy1 + Fy2) / kart.m - u * r, (kart.a * Fy1 - kart.b * Fy2 + Mz2) / kart.J]
+        )
 
     return rhs
 
@@ -57,8 +59,12 @@ def test_trace_determinant_and_eigenvalues_match_numpy(kart: Kart) -> None:
         assert_allclose(core.determinant(kart, u), np.linalg.det(A), rtol=1e-9)
         modes = core.modes(kart, u)
         expected = sorted(np.linalg.eigvals(A), key=lambda z: (-z.real, -z.imag))
-        assert_allclose([complex(modes.eigenvalue_1), complex(modes.eigenvalue_2)], expected,
-                        rtol=1e-9, atol=1e-9)
+        assert_allclose(
+            [complex(modes.eigenvalue_1), complex(modes.eigenvalue_2)],
+            expected,
+            rtol=1e-9,
+            atol=1e-9,
+        )
         det = np.linalg.det(A)
         if det > 0:
             assert_allclose(modes.natural_frequency, np.sqrt(det), rtol=1e-9)
@@ -117,16 +123,26 @@ def test_handling_lines_from_the_state_matrix(kart: Kart) -> None:
             r_per_delta = -np.linalg.solve(A, B)[1]
             points.append(_linear_steady(kart, u, u / (R * r_per_delta)))
         slope, intercept = _line(points)
-        assert_allclose(slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_RADIUS),
-                        rtol=1e-6, atol=1e-10)
-        assert_allclose(intercept, core.handling_line_intercept(
-            kart, Manoeuvre.CONSTANT_RADIUS, radius=R), rtol=1e-7, atol=1e-12)
+        assert_allclose(
+            slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_RADIUS), rtol=1e-6, atol=1e-10
+        )
+        assert_allclose(
+            intercept,
+            core.handling_line_intercept(kart, Manoeuvre.CONSTANT_RADIUS, radius=R),
+            rtol=1e-7,
+            atol=1e-12,
+        )
     for delta in (0.01, 0.03):  # constant steer: vary u
         slope, intercept = _line([_linear_steady(kart, u, delta) for u in (4.0, 6.0, 9.0, 12.0)])
-        assert_allclose(slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_STEER),
-                        rtol=1e-6, atol=1e-10)
-        assert_allclose(intercept, core.handling_line_intercept(
-            kart, Manoeuvre.CONSTANT_STEER, steer_angle=delta), rtol=1e-7, atol=1e-12)
+        assert_allclose(
+            slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_STEER), rtol=1e-6, atol=1e-10
+        )
+        assert_allclose(
+            intercept,
+            core.handling_line_intercept(kart, Manoeuvre.CONSTANT_STEER, steer_angle=delta),
+            rtol=1e-7,
+            atol=1e-12,
+        )
 
 
 def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None:
@@ -136,12 +152,17 @@ def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None
             continue
         slowest = -float(core.modes(kart, u).eigenvalue_1.real)
         t_end = 30 / slowest
-        sol = solve_ivp(forces_rhs(kart, u, delta), (0, t_end), [0.0, 0.0], method="LSODA",
-                        rtol=1e-11, atol=1e-13)
+        sol = solve_ivp(
+            forces_rhs(kart, u, delta),
+            (0, t_end),
+            [0.0, 0.0],
+            method="LSODA",
+            rtol=1e-11,
+            atol=1e-13,
+        )
         assert sol.success
         turn = core.steady_turn(kart, u, delta)
-        assert_allclose(sol.y[:, -1], [turn.lateral_velocity, turn.yaw_rate], rtol=1e-6,
-                        atol=1e-10)
+        assert_allclose(sol.y[:, -1], [turn.lateral_velocity, turn.yaw_rate], rtol=1e-6, atol=1e-10)
 
 
 def test_integration_diverges_above_the_critical_speed_and_not_below() -> None:
@@ -150,8 +171,9 @@ def test_integration_diverges_above_the_critical_speed_and_not_below() -> None:
         u_cr = float(core.critical_speed(kart))
         for u, grows in ((0.9 * u_cr, False), (1.1 * u_cr, True)):
             growth = float(core.modes(kart, u).eigenvalue_1.real)
-            sol = solve_ivp(forces_rhs(kart, u, 0.0), (0, 8 / abs(growth)), [0.1, 0.0],
-                            rtol=1e-10, atol=1e-12)
+            sol = solve_ivp(
+                forces_rhs(kart, u, 0.0), (0, 8 / abs(growth)), [0.1, 0.0], rtol=1e-10, atol=1e-12
+            )
             final = np.abs(sol.y[:, -1]).max()
             assert bool(final > 100 * 0.1) == grows, (name, u, final)
             if grows:  # the growth rate is the positive eigenvalue

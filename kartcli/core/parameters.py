@@ -144,7 +144,7 @@ def kart_from_keys(
         raise ParameterError(
             "cg_to_front_axle", f"G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}"
         )
-    (key, value), = given.items()
+    ((key, value),) = given.items()
     l = np.asarray(wheelbase, dtype=float)  # noqa: E741
     if not np.all(np.isfinite(l)) or not np.all(l > 0):
         raise ParameterError("wheelbase", "must be a finite number greater than zero")

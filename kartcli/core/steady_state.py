@@ -110,8 +110,10 @@ def characteristic_speed(kart: Kart) -> ArrayLike:
 
 def _steady_denominator(kart: Kart, speed: ArrayLike) -> ArrayLike:
     """``l + KR + K0 u²``, m: zero at the critical speed, where the gains diverge."""
-    return kart.l + locked_axle_coefficient(kart) + understeer_gradient_ordinary(kart) * np.square(
-        speed
+    return (
+        kart.l
+        + locked_axle_coefficient(kart)
+        + understeer_gradient_ordinary(kart) * np.square(speed)
     )
 
 

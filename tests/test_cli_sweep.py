@@ -1,0 +1,210 @@
+"""`kartcli sweep`: grids, figures, models, formats, streaming."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import polars as pl
+import pytest
+
+from kartcli import core, sweep
+from kartcli.config import load_kart
+from kartcli.manoeuvre import Manoeuvre
+from tests.conftest import number, read_csv
+
+
+def test_grid_is_the_cartesian_product_in_vary_order(cli) -> None:
+    run = cli(
+        "sweep",
+        "reference",
+        "oversteer",
+        "--vary",
+        "speed=10:30:10",
+        "--vary",
+        "rear_track=1.1,1.2",
+        "--figures",
+        "understeer_gradient,stable",
+        "-f",
+        "csv",
+    )
+    assert run.exit_code == 0 and run.stderr == ""
+    header, rows = read_csv(run.stdout)
+    assert header == ["config", "speed", "rear_track", "model", "understeer_gradient", "stable"]
+    assert len(rows) == 2 * 3 * 2 * 2
+    keys = [(r["config"], number(r["speed"]), number(r["rear_track"]), r["model"]) for r in rows]
+    expected = [
+        (c, s, t, m)
+        for c in ("reference", "oversteer")
+        for s in (10.0, 20.0, 30.0)
+        for t in (1.1, 1.2)
+        for m in ("kart", "ordinary")
+    ]
+    assert keys == expected
+    for row in rows:
+        base = load_kart(row["config"], {"rear_track": row["rear_track"]}).kart
+        kart = base if row["model"] == "kart" else base.ordinary()
+        u = number(row["speed"])
+        assert number(row["understeer_gradient"]) == core.understeer_gradient(
+            kart, Manoeuvre.CONSTANT_SPEED, speed=u
+        )
+        assert row["stable"] == str(bool(core.modes(kart, u).stable)).lower()
+
+
+def test_every_figure_against_the_core(cli) -> None:
+    run = cli("sweep", "oversteer", "--vary", "speed=5,25,45", "--model", "kart", "-f", "csv")
+    header, rows = read_csv(run.stdout)
+    assert header[:3] == ["config", "speed", "model"]
+    assert header[3:] == list(sweep.FIGURES)
+    kart = load_kart("oversteer").kart
+    for row in rows:
+        u = number(row["speed"])
+        modes = core.modes(kart, u)
+        expected = {
+            "understeer_gradient": core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, u),
+            "intercept": 0.0,
+            "locked_axle_coefficient": core.locked_axle_coefficient(kart),
+            "critical_speed": core.critical_speed(kart),
+            "neutral_steer_speed": core.neutral_steer_speed(kart),
+            "characteristic_speed": None,
+            "trace": modes.trace,
+            "determinant": modes.determinant,
+            "natural_frequency": modes.natural_frequency,
+            "damping_ratio": modes.damping_ratio,
+            "yaw_rate_gain": core.yaw_rate_gain(kart, u),
+            "lateral_acceleration_gain": core.lateral_acceleration_gain(kart, u),
+        }
+        for name, value in expected.items():
+            got = number(row[name])
+            if value is None or np.isnan(value):
+                assert got is None, name
+            else:
+                assert got == value, name
+        assert row["stable"] == ("true" if u < 36.4 else "false")
+
+
+def test_constant_radius_and_steer_figures_need_their_variable(cli) -> None:
+    run = cli(
+        "sweep",
+        "reference",
+        "-m",
+        "constant-radius",
+        "--vary",
+        "radius=10,20",
+        "--figures",
+        "understeer_gradient,intercept",
+        "-f",
+        "csv",
+    )
+    _, rows = read_csv(run.stdout)
+    KR = core.locked_axle_coefficient(load_kart("reference").kart)
+    assert [number(r["intercept"]) for r in rows] == [KR / 10, 0.0, KR / 20, 0.0]
+    missing = cli("sweep", "reference", "-m", "constant-steer", "--figures", "intercept")
+    assert missing.exit_code == 1
+    assert missing.stderr == (
+        "kartcli: error: --figures intercept: needs steer_angle for "
+        "--manoeuvre constant-steer; add --vary steer_angle=...\n"
+    )
+
+
+def test_varying_a_placement_replaces_the_files(cli) -> None:
+    run = cli(
+        "sweep",
+        "reference",
+        "--vary",
+        "rear_weight_fraction=55:65:5 %",
+        "--figures",
+        "critical_speed",
+        "--model",
+        "ordinary",
+        "-f",
+        "csv",
+    )
+    _, rows = read_csv(run.stdout)
+    assert [number(r["rear_weight_fraction"]) for r in rows] == [0.55, 0.60, 0.65]
+    speeds = []
+    for row in rows:
+        kart = load_kart("reference", {"rear_weight_fraction": row["rear_weight_fraction"]}).kart
+        assert kart.rear_weight_fraction == number(row["rear_weight_fraction"])
+        speeds.append(number(row["critical_speed"]))
+        expected = core.critical_speed(kart.ordinary())
+        assert speeds[-1] == (None if np.isnan(expected) else expected)
+    assert speeds[0] is None and speeds[2] is not None  # moving G back makes it oversteer
+
+
+def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
+    args = ("sweep", "oversteer", "--vary", "speed=10:40:10", "--vary", "mass=150,170")
+    _, rows = read_csv(cli(*args, "-f", "csv").stdout)
+    objects = json.loads(cli(*args, "-f", "json").stdout)
+    assert len(objects) == len(rows) == 16
+    target = tmp_path / "grid.parquet"
+    assert cli(*args, "-f", "parquet", "-o", str(target)).exit_code == 0
+    frame = pl.read_parquet(target)
+    assert frame.columns == list(rows[0]) == list(objects[0])
+    for csv_row, json_row, parquet_row in zip(
+        rows, objects, frame.iter_rows(named=True), strict=True
+    ):
+        for name, cell in csv_row.items():
+            if name in ("config", "model"):
+                assert cell == json_row[name] == parquet_row[name]
+            elif name == "stable":
+                assert (cell == "true") is json_row[name] is parquet_row[name]
+            else:
+                assert number(cell) == json_row[name] == parquet_row[name]
+
+
+def test_streams_in_chunks(cli, monkeypatch) -> None:
+    whole = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout
+    monkeypatch.setattr(sweep, "CHUNK_POINTS", 7)
+    assert cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout == whole
+    chunked_json = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "json").stdout
+    assert len(json.loads(chunked_json)) == 200
+
+
+def test_point_limit_and_table_limit(cli) -> None:
+    big = cli(
+        "sweep",
+        "reference",
+        "--vary",
+        "speed=1:1000:1",
+        "--vary",
+        "mass=100:199:1",
+        "--max-points",
+        "50000",
+    )
+    assert big.exit_code == 2
+    assert big.stderr == (
+        "kartcli: error: --vary: the grid has 100,000 points; at most 50,000 "
+        "allowed (raise --max-points)\n"
+    )
+    table = cli("sweep", "reference", "--vary", "speed=1:10000:1")
+    assert table.exit_code == 2 and "use --format csv or parquet" in table.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--vary", "sped=1,2"],
+            "--vary sped: not a variable; expected a numeric kart-file key "
+            "or speed, radius, steer_angle (did you mean 'speed'?)",
+        ),
+        (["--vary", "speed=0:10:1"], "--vary speed: every speed must be greater than zero"),
+        (["--vary", "speed=1:10:0"], "--vary speed '1:10:0': the step must not be zero"),
+        (["--vary", "mass=-10:10:10"], "--vary mass: must be greater than zero"),
+        (["--vary", "speed"], "--vary 'speed': expected NAME=SPEC, e.g. --vary speed=5:40:5"),
+        (["--vary", "speed=1,2", "--vary", "speed=3"], "--vary speed: given twice"),
+        (
+            ["--vary", "cg_to_front_axle=0.5,2"],
+            "--vary cg_to_front_axle: puts G outside the wheelbase",
+        ),
+        (["--vary", "speed=1", "--figures", "grip"], "--figures grip: unknown figure"),
+        (["--vary", "speed=1", "-f", "parquet"], "--format parquet needs -o FILE"),
+        (["--vary", "rear_track=1,2m,3kg"], "--vary rear_track: 'kg' is a unit of mass"),
+    ],
+)
+def test_bad_sweeps(cli, args: list[str], message: str) -> None:
+    run = cli("sweep", "reference", *args)
+    assert run.exit_code == 2, run.stderr
+    assert run.stdout == ""
+    assert message in run.stderr and len(run.stderr.splitlines()) == 1

@@ -1,0 +1,113 @@
+"""The README is part of the contract: its examples run, its tables match the code.
+
+``python -m tests.test_readme`` rewrites the generated parts after a deliberate
+change; the tests fail while the README is stale.
+"""
+
+from __future__ import annotations
+
+import re
+import shlex
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from kartcli.cli import app
+from kartcli.config import KEYS
+from kartcli.errors import ExitStatus
+from kartcli.render import COLUMNS
+from kartcli.units import DIMENSIONS
+
+README = Path(__file__).parent.parent / "README.md"
+CONSOLE = re.compile(r"```console\n(.*?)```", re.S)
+
+
+def run_example(command: str) -> str:
+    args = shlex.split(command)
+    assert args[0] == "kartcli"
+    result = CliRunner().invoke(app, args[1:], catch_exceptions=False)
+    assert result.exit_code == 0, (command, result.stderr)
+    return result.stdout
+
+
+def _examples(block: str) -> str:
+    commands = [line[2:] for line in block.splitlines() if line.startswith("$ ")]
+    return "".join(f"$ {c}\n{run_example(c)}" for c in commands)
+
+
+def keys_table() -> str:
+    lines = [
+        "| key | meaning | units accepted (bare number: first) | required |",
+        "|---|---|---|---|",
+    ]
+    for key, spec in KEYS.items():
+        if spec.dimension is None:
+            units = "text"
+        elif spec.dimension == "fraction":
+            units = "0–1, %"
+        else:
+            units = ", ".join(DIMENSIONS[spec.dimension].units)
+        required = (
+            "yes"
+            if spec.required
+            else ("one of three" if key.startswith(("cg_to", "rear_weight")) else "no")
+        )
+        if not spec.used:
+            required += ", unused by the model"
+        lines.append(f"| `{key}` | {spec.meaning} | {units} | {required} |")
+    return "\n".join(lines)
+
+
+def columns_table() -> str:
+    lines = ["| column | CSV/JSON unit | table unit | meaning |", "|---|---|---|---|"]
+    for name, column in COLUMNS.items():
+        if name in KEYS:
+            continue
+        lines.append(f"| `{name}` | {column.si_unit} | {column.table_unit} | {column.meaning} |")
+    return "\n".join(lines)
+
+
+def generated(text: str) -> str:
+    """The README with every generated part brought up to date."""
+    text = CONSOLE.sub(lambda m: f"```console\n{_examples(m[1])}```", text)
+    for marker, table in (("keys", keys_table()), ("columns", columns_table())):
+        text = re.sub(
+            rf"<!-- {marker} -->\n.*?<!-- /{marker} -->",
+            f"<!-- {marker} -->\n{table}\n<!-- /{marker} -->",
+            text,
+            flags=re.S,
+        )
+    return text
+
+
+def test_readme_examples_and_tables_are_current() -> None:
+    text = README.read_text()
+    assert CONSOLE.findall(text), "the README has no checked examples"
+    assert generated(text) == text, "README is stale: run python -m tests.test_readme"
+
+
+def test_every_command_is_documented() -> None:
+    text = README.read_text()
+    for command in app.registered_commands:
+        name = command.name or command.callback.__name__  # type: ignore[union-attr]
+        assert f"### `{name}`" in text or f"`kartcli {name}" in text, name
+
+
+def test_every_exit_status_is_documented() -> None:
+    section = README.read_text().split("<!-- exit-codes -->")[1].split("<!-- /exit-codes -->")[0]
+    documented = {int(n) for n in re.findall(r"^\| (\d+) \|", section, re.M)}
+    assert documented == {int(s) for s in ExitStatus}
+
+
+def test_ci_runs_the_quick_start_commands_as_written() -> None:
+    ci = (Path(__file__).parent.parent / ".ci" / "run").read_text()
+    quick_start = README.read_text().split("## Quick start")[1].split("\n## ")[0]
+    commands = re.findall(r"```sh\n(.*?)\n```", quick_start, re.S)
+    assert len(commands) == 2
+    install = commands[0].split(" && ", 1)[1]  # CI is already in a fresh venv
+    assert install in ci
+    assert commands[1] in ci
+
+
+if __name__ == "__main__":
+    README.write_text(generated(README.read_text()))

@@ -1,0 +1,57 @@
+"""Start-up cost: what each path imports, checked in fresh interpreters."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+HEAVY = ("numpy", "yaml", "rich", "polars", "scipy", "pydantic")
+
+
+def loaded_after(code: str) -> set[str]:
+    """Heavy top-level modules in sys.modules after running ``code`` in a new interpreter."""
+    probe = (
+        "import sys, json, atexit\n"
+        f"atexit.register(lambda: print(json.dumps(sorted({{m.split('.')[0] for m in "
+        f"sys.modules}} & set({HEAVY!r}))), file=sys.__stderr__))\n" + code
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, timeout=60
+    )
+    return set(json.loads(result.stderr.strip().splitlines()[-1]))
+
+
+def run_cli(*args: str) -> str:
+    return (
+        f"import sys; sys.argv = ['kartcli', {', '.join(map(repr, args))}]\n"
+        "from kartcli.cli import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
+    )
+
+
+def test_importing_the_cli_loads_nothing_heavy() -> None:
+    assert loaded_after("import kartcli.cli") == set()
+
+
+def test_version_loads_nothing_heavy() -> None:
+    assert loaded_after(run_cli("--version")) == set()
+
+
+def test_help_may_use_rich_but_not_numpy_or_yaml() -> None:
+    assert loaded_after(run_cli("--help")) <= {"rich"}
+    assert loaded_after(run_cli("sweep", "--help")) <= {"rich"}
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+def test_machine_output_does_not_load_rich_or_polars(fmt: str) -> None:
+    assert loaded_after(run_cli("critical-speed", "reference", "-f", fmt)) == {"numpy", "yaml"}
+
+
+def test_a_table_loads_rich() -> None:
+    assert "rich" in loaded_after(run_cli("critical-speed", "reference"))
+
+
+def test_typer_is_a_release_without_pydantic() -> None:
+    assert "pydantic" not in loaded_after("import typer, typer.main")
