@@ -165,6 +165,12 @@ def _emit(result: Result, fmt: str, output: Path | None) -> None:
         check_output_path(output)
     colour = output is None and fmt == "table" and sys.stdout.isatty()
     write_text(render(result, fmt, colour=colour), output)
+    _warn(result.warnings)
+
+
+def _warn(warnings: list[str]) -> None:
+    for warning in warnings:
+        sys.stderr.write(f"kartcli: warning: {warning}\n")
 
 
 def _values(
@@ -314,7 +320,7 @@ def sweep(
     if fmt is SweepFormat.table:
         _emit(sweeping.table(plan, karts), "table", output)
     else:
-        sweeping.run(plan, karts, fmt.value, output)
+        _warn(sweeping.run(plan, karts, fmt.value, output))
 
 
 def main() -> None:

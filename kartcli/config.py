@@ -15,7 +15,7 @@ from typing import Any
 from kartcli.core import CG_PLACEMENTS, Kart, ParameterError, kart_from_keys
 
 __all__ = ["CG_PLACEMENTS", "KEYS", "NUMERIC_KEYS", "KartConfig", "load_kart"]
-from kartcli.errors import InputError
+from kartcli.errors import InputError, printable
 from kartcli.units import UnitError, describe, parse_quantity, split_quantity
 
 #: Larger than any kart file needs to be; keeps a wrong file from being parsed at all.
@@ -254,9 +254,8 @@ def load_kart(spec: str, overrides: dict[str, str] | None = None) -> KartConfig:
     origins: dict[str, tuple[str, object]] = {}
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
-            shown = key if isinstance(key, str) else repr(key)[:40]
             hint = suggest(str(key), list(KEYS))
-            raise InputError(f"{spec}: unknown key '{shown}'{hint}")
+            raise InputError(f"{spec}: unknown key '{printable(key)}'{hint}")
         _store(key, value, spec, values, text, origins)
     for key, value in (overrides or {}).items():
         if key in CG_PLACEMENTS:
@@ -325,7 +324,7 @@ def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
     if not sep or not key:
         raise InputError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} mass=170kg")
     if key not in KEYS:
-        raise InputError(f"{option} {key}: unknown key{suggest(key, list(KEYS))}")
+        raise InputError(f"{option} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
     if KEYS[key].dimension is not None and split_quantity(value) is None:
         raise InputError(f"{option} {key}: expected {describe(_dim(key))}, got {value!r}")
     return key, value.strip()

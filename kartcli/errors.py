@@ -53,3 +53,11 @@ class CheckFailed(KartcliError):
     """A ``--check`` gate failed; the data was still written."""
 
     status = ExitStatus.CHECK_FAILED
+
+
+def printable(text: object, limit: int = 40) -> str:
+    """User text fit for a one-line message: escaped control characters, at most ``limit``."""
+    shown = str(text)
+    if not shown.isprintable():
+        shown = repr(shown)[1:-1]
+    return shown if len(shown) <= limit else shown[: limit - 1] + "…"

@@ -54,6 +54,11 @@ def parse_values(
             f"use a {'negative' if stop < start else 'positive'} step"
         )
     span = (stop - start) / step
+    if not span < max_points:  # also catches an infinite span from a tiny step
+        raise InputError(
+            f"{option} {text!r}: more than {max_points:,} points; at most {max_points:,} allowed "
+            "(use a coarser step or raise --max-points)"
+        )
     count = math.floor(span + 1e-9) + 1
     if count > max_points:
         raise InputError(

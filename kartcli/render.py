@@ -95,6 +95,8 @@ class Result:
     columns: Sequence[str]
     rows: list[dict[str, Value]]
     notes: list[str] = field(default_factory=list)
+    #: Said on stderr: results outside the range the linear model is valid for.
+    warnings: list[str] = field(default_factory=list)
 
 
 def clean(value: object) -> Value:

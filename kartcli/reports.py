@@ -14,6 +14,7 @@ import numpy.typing as npt
 
 from kartcli import core
 from kartcli.config import KEYS, KartConfig
+from kartcli.core.validity import small_angle_warnings
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import Result, Value, clean
 
@@ -109,7 +110,19 @@ def understeer(
                         "neutral_steer_speed": clean(core.neutral_steer_speed(kart)),
                     }
                 )
-    return Result(f"Understeer gradient, {manoeuvre.value}", UNDERSTEER_COLUMNS, rows)
+    return Result(
+        f"Understeer gradient, {manoeuvre.value}",
+        UNDERSTEER_COLUMNS,
+        rows,
+        warnings=small_angle_warnings(
+            largest_magnitude(rows, "steer_angle"), largest_magnitude(rows, "intercept")
+        ),
+    )
+
+
+def largest_magnitude(rows: list[dict[str, Value]], column: str) -> float:
+    """The largest |value| of a float column, 0 when it has none."""
+    return max((abs(v) for r in rows if isinstance(v := r.get(column), float)), default=0.0)
 
 
 def critical_speed(configs: list[KartConfig]) -> Result:

@@ -21,7 +21,8 @@ import numpy.typing as npt
 
 from kartcli import core
 from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, suggest
-from kartcli.errors import InputError, NotComputableError
+from kartcli.core.validity import small_angle_warnings
+from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.ranges import parse_values
 from kartcli.render import Result, Value, clean
@@ -138,7 +139,7 @@ def plan(
         name = name.strip()
         if name not in VARIABLES:
             raise InputError(
-                f"--vary {name}: not a variable; expected a numeric kart-file key or "
+                f"--vary {printable(name)}: not a variable; expected a numeric kart-file key or "
                 f"speed, radius, steer_angle{suggest(name, list(VARIABLES))}"
             )
         if any(a.name == name for a in axes):
@@ -183,7 +184,7 @@ def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[
     for name in names:
         if name not in FIGURES:
             raise InputError(
-                f"--figures {name}: unknown figure{suggest(name, list(FIGURES))}; "
+                f"--figures {printable(name)}: unknown figure{suggest(name, list(FIGURES))}; "
                 f"expected some of {', '.join(FIGURES)}"
             )
         missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
@@ -252,29 +253,43 @@ def validate(plan: Plan, config: KartConfig) -> None:
         _karts(plan, config, grid)
 
 
-def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) -> None:
-    """Evaluate the plan on every config and stream the rows as csv, json or parquet."""
+def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) -> list[str]:
+    """Evaluate the plan on every config and stream the rows as csv, json or parquet.
+
+    Returns warnings for results beyond the small-angle range of the model.
+    """
     for config in configs:
         validate(plan, config)
     import polars as pl
 
     from kartcli.output import open_output
 
+    largest: dict[str, float] = {}
     with open_output(output) as stream, _progress(plan.points * len(configs)) as advance:
-        frames = _frames(plan, configs, advance)
+        frames = _frames(plan, configs, advance, largest)
         if fmt == "parquet":
             _parquet(plan, frames, stream)
-            return
-        writer = _write_csv if fmt == "csv" else _write_json
-        writer(frames, stream, pl)
+        else:
+            (_write_csv if fmt == "csv" else _write_json)(frames, stream, pl)
+    return small_angle_warnings(largest.get("steer_angle", 0.0), largest.get("intercept", 0.0))
 
 
-def _frames(plan: Plan, configs: list[KartConfig], advance: Callable[[int], None]) -> Iterator[Any]:
+def _frames(
+    plan: Plan,
+    configs: list[KartConfig],
+    advance: Callable[[int], None],
+    largest: dict[str, float],
+) -> Iterator[Any]:
+    """Polars frames of the chunks; ``largest`` collects max |steer_angle| and |intercept|."""
     import polars as pl
 
     n_models = len(plan.models)
     for config in configs:
         for columns in chunks(plan, config):
+            for name in ("steer_angle", "intercept"):
+                if name in columns and len(columns[name]):
+                    peak = float(np.nanmax(np.abs(columns[name]), initial=0.0))
+                    largest[name] = max(largest.get(name, 0.0), peak)
             rows = len(columns["model"])
             data: dict[str, Any] = {"config": pl.repeat(config.label, rows, eager=True)}
             data.update({name: columns[name] for name in plan.columns[1:]})
@@ -341,7 +356,12 @@ def table(plan: Plan, configs: list[KartConfig]) -> Result:
                 row: dict[str, Value] = {"config": config.label}
                 row.update({n: _cell(columns[n][i]) for n in plan.columns[1:]})
                 rows.append(row)
-    return Result("Sweep", plan.columns, rows)
+    from kartcli.reports import largest_magnitude
+
+    warnings = small_angle_warnings(
+        largest_magnitude(rows, "steer_angle"), largest_magnitude(rows, "intercept")
+    )
+    return Result("Sweep", plan.columns, rows, warnings=warnings)
 
 
 def _cell(value: Any) -> Value:

@@ -11,6 +11,8 @@ import math
 import re
 from dataclasses import dataclass
 
+from kartcli.errors import printable
+
 _DEG = math.pi / 180
 STANDARD_GRAVITY = 9.80665  # m/s², ISO 80000-3
 
@@ -103,7 +105,7 @@ def parse_quantity(value: object, dimension: str) -> float:
     if isinstance(value, str):
         parsed = split_quantity(value)
         if parsed is None:
-            raise UnitError(f"expected {expected}, got {_shorten(value)!r}")
+            raise UnitError(f"expected {expected}, got {printable(value)!r}")
         number, unit = parsed
         factor = _LOOKUP[dimension].get(_normal(unit)) if unit else 1.0
         if factor is None:
@@ -112,7 +114,7 @@ def parse_quantity(value: object, dimension: str) -> float:
     else:
         si = float(value)
     if not math.isfinite(si):
-        raise UnitError(f"expected {expected}, got a non-finite value {_shorten(str(value))!r}")
+        raise UnitError(f"expected {expected}, got a non-finite value {printable(str(value))!r}")
     return si
 
 
@@ -130,7 +132,7 @@ def _unit_problem(unit: str, dimension: str) -> str:
     owners = [d.name for name, d in DIMENSIONS.items() if _normal(unit) in _LOOKUP[name]]
     if owners:
         return f"'{unit}' is a unit of {' or '.join(owners)}, not of {dimension}"
-    return f"unknown unit '{_shorten(unit)}'"
+    return f"unknown unit '{printable(unit)}'"
 
 
 def _kind(value: object) -> str:
@@ -140,7 +142,3 @@ def _kind(value: object) -> str:
         return "nothing (null)"
     names: dict[type, str] = {dict: "a mapping", list: "a list", str: "text"}
     return names.get(type(value), f"a {type(value).__name__}")
-
-
-def _shorten(text: str, limit: int = 40) -> str:
-    return text if len(text) <= limit else text[: limit - 1] + "…"

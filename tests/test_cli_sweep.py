@@ -208,3 +208,42 @@ def test_bad_sweeps(cli, args: list[str], message: str) -> None:
     assert run.exit_code == 2, run.stderr
     assert run.stdout == ""
     assert message in run.stderr and len(run.stderr.splitlines()) == 1
+
+
+def test_sweep_warns_beyond_the_small_angle_range(cli) -> None:
+    run = cli(
+        "sweep",
+        "reference",
+        "-m",
+        "constant-steer",
+        "--vary",
+        "steer_angle=1:15:1deg",
+        "--figures",
+        "intercept",
+        "-f",
+        "csv",
+    )
+    assert run.exit_code == 0
+    assert run.stderr.splitlines() == [
+        "kartcli: warning: a steer angle of 15 deg is beyond the small-angle range of the "
+        "linear model (|δ| ≤ 10 deg)",
+        "kartcli: warning: α1 − α2 reaches 5.03 deg, beyond the small-slip range of the "
+        "linear model (|α| ≤ 5 deg)",
+    ]
+
+
+def test_progress_bar_on_a_terminal_stderr(cli, monkeypatch) -> None:
+    import sys
+
+    monkeypatch.setattr(sweep, "PROGRESS_POINTS", 10)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    run = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv")
+    plain = cli("sweep", "reference", "--vary", "speed=1:99:1", "-f", "csv")
+    assert run.stdout.startswith(plain.stdout)  # the bar never touches stdout
+    assert len(read_csv(run.stdout)[1]) == 200
+
+
+def test_no_progress_bar_when_stderr_is_not_a_terminal(cli, monkeypatch) -> None:
+    monkeypatch.setattr(sweep, "PROGRESS_POINTS", 10)
+    run = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv")
+    assert run.stderr == ""

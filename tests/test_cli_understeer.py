@@ -153,3 +153,17 @@ def test_bad_arguments(cli, args: list[str], message: str) -> None:
     assert run.stdout == ""
     assert message in run.stderr
     assert len(run.stderr.splitlines()) == 1
+
+
+def test_beyond_the_small_angle_range_warns_on_stderr(cli) -> None:
+    small = cli("understeer", "reference", "-m", "constant-radius", "--radius", "20", "-f", "csv")
+    assert small.exit_code == 0 and small.stderr == ""
+    tight = cli("understeer", "reference", "-m", "constant-radius", "--radius", "3,20", "-f", "csv")
+    assert tight.exit_code == 0
+    assert tight.stderr == (
+        "kartcli: warning: α1 − α2 reaches 10.1 deg, beyond the small-slip range of the "
+        "linear model (|α| ≤ 5 deg)\n"
+    )
+    assert len(read_csv(tight.stdout)[1]) == 4  # the data is still all there
+    steer = cli("understeer", "reference", "-m", "constant-steer", "--steer", "12deg")
+    assert steer.stderr.startswith("kartcli: warning: a steer angle of 12 deg is beyond")

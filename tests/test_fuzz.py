@@ -1,0 +1,170 @@
+"""Generated kart files and arguments never produce a traceback or a non-finite number."""
+
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
+
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from typer.testing import CliRunner
+
+from kartcli.cli import app
+from kartcli.config import KEYS
+from tests.conftest import read_csv
+from tests.test_bad_input import BASE
+
+UNITS = [
+    "",
+    " kg",
+    " mm",
+    " m",
+    " N/rad",
+    " N/deg",
+    " %",
+    " km/h",
+    " deg",
+    " kg m^2",
+    " N",
+    " furlong",
+    "kg",
+    " g",
+]
+
+scalars = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**30), 10**30),
+    st.booleans(),
+    st.none(),
+    st.text(max_size=20),
+    st.builds(lambda x, u: f"{x}{u}", st.floats(-1e6, 1e6), st.sampled_from(UNITS)),
+    st.dates(),
+)
+values = st.one_of(
+    scalars,
+    st.lists(scalars, max_size=3),
+    st.dictionaries(st.text(max_size=5), scalars, max_size=2),
+)
+keys = st.one_of(st.sampled_from(list(KEYS)), st.text(max_size=12))
+
+
+def _check(args: list[str]) -> None:
+    result = CliRunner().invoke(app, args)
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        args,
+        result.exception,
+    )
+    assert "Traceback" not in result.stderr
+    if result.exit_code == 0:
+        if "json" in args:
+            json.loads(result.stdout, parse_constant=_refuse)
+        else:
+            _, rows = read_csv(result.stdout)
+            for row in rows:
+                for cell in row.values():
+                    assert cell.strip().lower().lstrip("+-") not in ("nan", "inf", "infinity")
+    else:
+        assert result.exit_code in (1, 2, 4), (args, result.exit_code, result.stderr)
+        assert len(result.stderr.splitlines()) in (1, 2), result.stderr
+        if result.exit_code != 4:
+            assert result.stdout == ""
+
+
+def _refuse(constant: str) -> float:
+    raise AssertionError(f"non-finite number {constant} in the output")
+
+
+def _yaml(document: object) -> str:
+    return yaml.safe_dump(document, allow_unicode=True)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    changes=st.dictionaries(keys, values, max_size=4),
+    dropped=st.sets(st.sampled_from(list(BASE)), max_size=2),
+)
+def test_generated_kart_files(changes: dict[str, object], dropped: set[str]) -> None:
+    document: dict[str, object] = {k: v for k, v in BASE.items() if k not in dropped}
+    document.update(changes)
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "kart.yaml"
+        path.write_text(_yaml(document))
+        _check(["critical-speed", str(path), "-f", "json"])
+        _check(["understeer", str(path), "--speed", "12", "-f", "json"])
+        _check(["stability", str(path), "--speed", "30", "-f", "csv"])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(max_size=20).filter(lambda s: not s.startswith("-")))
+def test_generated_speed_specs(spec: str) -> None:
+    _check(["stability", "oversteer", "--speed", spec, "-f", "json"])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.sampled_from([*KEYS, "speed", "bogus"]), st.text(max_size=16))
+def test_generated_set_values(key: str, value: str) -> None:
+    _check(["critical-speed", "oversteer", "--set", f"{key}={value}", "-f", "json"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.sampled_from(
+        [
+            "speed",
+            "radius",
+            "steer_angle",
+            "mass",
+            "rear_weight_fraction",
+            "wheelbase",
+            "cg_to_rear_axle",
+            "rear_track",
+        ]
+    ),
+    st.one_of(
+        st.text(max_size=16),
+        st.builds(
+            lambda a, b, c: f"{a}:{b}:{c}", st.floats(-50, 50), st.floats(-50, 50), st.floats(-5, 5)
+        ),
+    ),
+    st.sampled_from(["csv", "json"]),
+)
+def test_generated_vary_specs(name: str, spec: str, fmt: str) -> None:
+    _check(
+        [
+            "sweep",
+            "oversteer",
+            "--vary",
+            f"{name}={spec}",
+            "--vary",
+            "speed=10,40",
+            "--max-points",
+            "100000",
+            "-f",
+            fmt,
+        ]
+    )
+
+
+def test_non_finite_check_catches_nan() -> None:
+    """The oracle itself: a NaN in JSON output would fail the fuzz checks above."""
+    try:
+        json.loads("[NaN]", parse_constant=_refuse)
+    except AssertionError:
+        return
+    raise AssertionError("NaN was accepted")
+
+
+def test_output_never_contains_nan_for_a_vehicle_at_its_critical_speed() -> None:
+    from kartcli import core
+    from kartcli.config import load_kart
+
+    u_cr = core.critical_speed(load_kart("oversteer").kart)
+    result = CliRunner().invoke(
+        app, ["sweep", "oversteer", "--vary", f"speed={u_cr!r}", "--model", "kart", "-f", "json"]
+    )
+    row = json.loads(result.stdout, parse_constant=_refuse)[0]
+    assert math.isclose(row["determinant"], 0.0, abs_tol=1e-9)
+    assert row["stable"] is False
