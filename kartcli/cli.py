@@ -10,6 +10,7 @@ and exit statuses.
 from __future__ import annotations
 
 import sys
+import warnings
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn
@@ -48,6 +49,10 @@ class KartcliGroup(TyperGroup):
         standalone_mode: bool = True,
         **extra: Any,
     ) -> Any:
+        # Floating-point overflow for extreme but valid karts yields inf or NaN,
+        # which every output shows as a missing value; numpy's warning would
+        # only be noise on stderr.
+        warnings.filterwarnings("ignore", category=RuntimeWarning, module="kartcli")
         try:
             status = super().main(
                 args, prog_name or "kartcli", complete_var, standalone_mode=False, **extra
@@ -69,19 +74,20 @@ class KartcliGroup(TyperGroup):
         sys.exit(status if isinstance(status, int) else ExitStatus.OK)
 
 
-app = typer.Typer(
-    cls=KartcliGroup,
-    name="kartcli",
-    help=(
+_APP_SETTINGS: dict[str, Any] = {
+    "cls": KartcliGroup,
+    "name": "kartcli",
+    "help": (
         "Steady-state handling and stability of karts and other vehicles with a locked rear "
         "axle (SAE 2002-01-2179). Every command reports the kart and its ordinary "
         "counterpart (the same kart with a differential)."
     ),
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    context_settings={"help_option_names": ["-h", "--help"]},
-)
+    "no_args_is_help": True,
+    "add_completion": False,
+    "pretty_exceptions_enable": False,
+    "context_settings": {"help_option_names": ["-h", "--help"]},
+}
+app = typer.Typer(**_APP_SETTINGS)
 
 
 class Format(StrEnum):
@@ -325,4 +331,25 @@ def sweep(
 
 def main() -> None:
     """Console-script entry point."""
-    app()
+    _app_for(sys.argv[1:])()
+
+
+def _app_for(args: list[str]) -> typer.Typer:
+    """The app with only the command asked for, when one is named.
+
+    Typer converts every command's signature on each call (about 4 ms for
+    all of kartcli's); a shell loop calling one command pays for that one.
+    Anything else (no command, ``--help``, a misspelt name) gets the whole app.
+    """
+    name = next((a for a in args if not a.startswith("-")), None)
+    chosen = [c for c in app.registered_commands if _command_name(c) == name]
+    if not chosen and not (name is None and "--version" in args and "--help" not in args):
+        return app
+    single = typer.Typer(**_APP_SETTINGS)
+    single.registered_callback = app.registered_callback
+    single.registered_commands = chosen
+    return single
+
+
+def _command_name(command: Any) -> str:
+    return str(command.name or command.callback.__name__.replace("_", "-"))

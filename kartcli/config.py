@@ -7,10 +7,9 @@ whose message names the file (or ``--set``), the key and what was expected.
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from kartcli.core import CG_PLACEMENTS, Kart, ParameterError, kart_from_keys
 
@@ -25,8 +24,7 @@ MAX_FILE_BYTES = 1_000_000
 SHIPPED_DIR = Path(__file__).parent / "configs"
 
 
-@dataclass(frozen=True)
-class KeySpec:
+class KeySpec(NamedTuple):
     """One kart-file key: its dimension (None for text), meaning, and whether required."""
 
     dimension: str | None
@@ -217,6 +215,8 @@ def _mapping_constructor(construct_mapping: Any) -> Any:
 
 def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
     """`` (did you mean 'mass'?)`` for a near miss, else the empty string."""
+    import difflib  # only a misspelt name needs it
+
     close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
@@ -43,6 +42,8 @@ def open_output(path: Path | None) -> Iterator[BinaryIO]:
         with _stdout() as stream:
             yield stream
         return
+    import tempfile  # 10 ms to import: only when writing a file
+
     check_output_path(path)
     try:
         fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -20,10 +21,51 @@ from kartcli.units import UnitError, parse_quantity, split_quantity
 MAX_POINTS = 50_000_000
 
 
+@dataclass(frozen=True)
+class LinearRange:
+    """``START:STOP:STEP`` without its values in memory: the i-th value on demand.
+
+    The values are ``start + step·i`` in the numbers as written, rounded to the
+    decimals written (so ``55:65:5 %`` is exactly 0.55, 0.6, 0.65), times
+    ``factor`` to SI; the last is ``stop`` exactly when STOP lies on the grid.
+    """
+
+    start: float
+    step: float
+    count: int
+    factor: float
+    decimals: int | None
+    stop: float | None
+
+    def __len__(self) -> int:
+        return self.count
+
+    def take(self, index: npt.NDArray[np.intp]) -> npt.NDArray[np.float64]:
+        """The SI values at the given positions."""
+        values = self.start + self.step * index.astype(float)
+        if self.decimals is not None:
+            values = np.round(values, self.decimals)
+        if self.stop is not None:
+            values[index == self.count - 1] = self.stop
+        return values * self.factor
+
+    def __array__(self, dtype: object = None, copy: object = None) -> npt.NDArray[np.float64]:
+        return self.take(np.arange(self.count))
+
+
+#: What a value spec stands for: a list of SI values, or a lazy range.
+Values = npt.NDArray[np.float64] | LinearRange
+
+
 def parse_values(
     text: str, dimension: str, option: str, *, max_points: int = MAX_POINTS
 ) -> npt.NDArray[np.float64]:
-    """Parse a value, a list or a ``START:STOP:STEP`` range into SI values.
+    """Parse a value, a list or a ``START:STOP:STEP`` range into an array of SI values."""
+    return np.asarray(parse_spec(text, dimension, option, max_points=max_points))
+
+
+def parse_spec(text: str, dimension: str, option: str, *, max_points: int = MAX_POINTS) -> Values:
+    """Parse a value, a list or a ``START:STOP:STEP`` range, keeping a range lazy.
 
     The stop value is included when it lies on the grid (to 1e-9 of a step).
 
@@ -65,33 +107,26 @@ def parse_values(
             f"{option} {text!r}: {count:,} points; at most {max_points:,} allowed "
             "(use a coarser step or raise --max-points)"
         )
-    return _grid(parts, shared, dimension, count, on_grid=abs(span - round(span)) <= 1e-9)
+    on_grid = count > 1 and abs(span - (count - 1)) <= 1e-9
+    return _grid(parts, shared, dimension, count, on_grid=on_grid)
 
 
 def _grid(
     parts: list[str], shared: str | None, dimension: str, count: int, *, on_grid: bool
-) -> npt.NDArray[np.float64]:
-    """``start + step·i`` in the numbers as written, rounded to their decimals, then to SI.
-
-    Working in the written numbers keeps ``55:65:5 %`` at exactly 0.55, 0.6,
-    0.65 and ``0.1:0.5:0.1`` at exactly 0.1 … 0.5, as a reader expects.
-    """
+) -> LinearRange:
+    """The range in the numbers as written, with the factor to SI (see LinearRange)."""
     written = [q for p in parts if (q := split_quantity(p)) is not None]
     units = {shared or unit for _, unit in written}
+    decimals = [_decimals(p) for p in parts]
     if len(units) == 1:
         (unit,) = units
         factor = parse_quantity(f"1 {unit}", dimension) if unit else 1.0
         start, stop, step = (number for number, _ in written)
+        rounding = None if None in decimals else max(d for d in decimals if d is not None)
     else:  # each value with its own unit: count in SI
-        factor = 1.0
+        factor, rounding = 1.0, None
         start, stop, step = (parse_quantity(p, dimension) for p in parts)
-    grid = start + step * np.arange(count, dtype=float)
-    decimals = [_decimals(p) for p in parts]
-    if len(units) == 1 and all(d is not None for d in decimals):
-        grid = np.round(grid, max(d for d in decimals if d is not None))
-    if on_grid:
-        grid[-1] = stop
-    return grid * factor
+    return LinearRange(start, step, count, factor, rounding, stop if on_grid else None)
 
 
 _WRITTEN_NUMBER = re.compile(r"\s*[-+]?(\d*)(?:\.(\d*))?([eE])?")

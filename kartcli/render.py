@@ -8,10 +8,10 @@ quantities are ``null`` in JSON, empty in CSV and ``—`` in tables.
 from __future__ import annotations
 
 import io
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from kartcli.units import STANDARD_GRAVITY
 
@@ -19,8 +19,7 @@ _DEG = 180 / math.pi
 _KMH = 3.6
 
 
-@dataclass(frozen=True)
-class Column:
+class Column(NamedTuple):
     """An output column: SI unit in machine formats, ``table_unit`` = SI × ``scale``."""
 
     si_unit: str
@@ -129,6 +128,8 @@ def to_csv(result: Result) -> str:
 
 
 def to_json(result: Result) -> str:
+    import json
+
     rows = [
         json.dumps({c: row[c] for c in result.columns}, allow_nan=False, ensure_ascii=False)
         for row in result.rows

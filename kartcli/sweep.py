@@ -8,6 +8,7 @@ written by polars (CSV, JSON, Parquet), imported only here.
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 import sys
@@ -24,13 +25,13 @@ from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, sugges
 from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.ranges import parse_values
+from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
 
 Array = npt.NDArray[Any]
 
-#: Grid points evaluated at once; about 30 MB of float64 columns per chunk.
-CHUNK_POINTS = 1 << 17
+#: Grid points evaluated at once: small enough to keep a 10^7-point sweep under 200 MB.
+CHUNK_POINTS = 1 << 15
 #: Rows a table may hold; bigger sweeps belong in CSV or Parquet.
 MAX_TABLE_ROWS = 10_000
 #: Points from which a progress bar is shown (when stderr is a terminal).
@@ -39,53 +40,61 @@ PROGRESS_POINTS = 1_000_000
 OPERATING = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
 
 
+class Evaluation:
+    """One kart over one chunk of grid points; the state-matrix modes are computed once."""
+
+    def __init__(self, kart: core.Kart, grid: dict[str, Array], manoeuvre: Manoeuvre) -> None:
+        self.kart = kart
+        self.grid = grid
+        self.manoeuvre = manoeuvre
+
+    @functools.cached_property
+    def modes(self) -> core.Modes:
+        return core.modes(self.kart, self.grid["speed"])
+
+
 @dataclass(frozen=True)
 class Figure:
-    """A sweep figure: the operating variables it needs and how to compute it (SI)."""
+    """A sweep figure: how to compute it (SI) and the operating variables it needs."""
 
-    compute: Callable[[core.Kart, dict[str, Array], Manoeuvre], Any]
-    needs: Callable[[Manoeuvre], tuple[str, ...]]
-
-
-def _always(*names: str) -> Callable[[Manoeuvre], tuple[str, ...]]:
-    return lambda _manoeuvre: names
+    compute: Callable[[Evaluation], Any]
+    needs: Callable[[Manoeuvre], tuple[str, ...]] = lambda _manoeuvre: ()
 
 
-def _speed_modes(attribute: str) -> Figure:
-    return Figure(
-        lambda kart, grid, _m: getattr(core.modes(kart, grid["speed"]), attribute),
-        _always("speed"),
-    )
+def _needs_speed(_manoeuvre: Manoeuvre) -> tuple[str, ...]:
+    return ("speed",)
+
+
+def _of_modes(attribute: str) -> Figure:
+    return Figure(lambda e: getattr(e.modes, attribute), _needs_speed)
 
 
 FIGURES: dict[str, Figure] = {
     "understeer_gradient": Figure(
-        lambda kart, grid, m: core.understeer_gradient(kart, m, speed=grid.get("speed")),
+        lambda e: core.understeer_gradient(e.kart, e.manoeuvre, speed=e.grid.get("speed")),
         lambda m: ("speed",) if m is Manoeuvre.CONSTANT_SPEED else (),
     ),
     "intercept": Figure(
-        lambda kart, grid, m: core.handling_line_intercept(
-            kart, m, radius=grid.get("radius"), steer_angle=grid.get("steer_angle")
+        lambda e: core.handling_line_intercept(
+            e.kart,
+            e.manoeuvre,
+            radius=e.grid.get("radius"),
+            steer_angle=e.grid.get("steer_angle"),
         ),
         lambda m: () if m is Manoeuvre.CONSTANT_SPEED else (m.held,),
     ),
-    "locked_axle_coefficient": Figure(
-        lambda kart, _g, _m: core.locked_axle_coefficient(kart), _always()
-    ),
-    "critical_speed": Figure(lambda kart, _g, _m: core.critical_speed(kart), _always()),
-    "neutral_steer_speed": Figure(lambda kart, _g, _m: core.neutral_steer_speed(kart), _always()),
-    "characteristic_speed": Figure(lambda kart, _g, _m: core.characteristic_speed(kart), _always()),
-    "trace": _speed_modes("trace"),
-    "determinant": _speed_modes("determinant"),
-    "natural_frequency": _speed_modes("natural_frequency"),
-    "damping_ratio": _speed_modes("damping_ratio"),
-    "stable": _speed_modes("stable"),
-    "yaw_rate_gain": Figure(
-        lambda kart, grid, _m: core.yaw_rate_gain(kart, grid["speed"]), _always("speed")
-    ),
+    "locked_axle_coefficient": Figure(lambda e: core.locked_axle_coefficient(e.kart)),
+    "critical_speed": Figure(lambda e: core.critical_speed(e.kart)),
+    "neutral_steer_speed": Figure(lambda e: core.neutral_steer_speed(e.kart)),
+    "characteristic_speed": Figure(lambda e: core.characteristic_speed(e.kart)),
+    "trace": _of_modes("trace"),
+    "determinant": _of_modes("determinant"),
+    "natural_frequency": _of_modes("natural_frequency"),
+    "damping_ratio": _of_modes("damping_ratio"),
+    "stable": _of_modes("stable"),
+    "yaw_rate_gain": Figure(lambda e: core.yaw_rate_gain(e.kart, e.grid["speed"]), _needs_speed),
     "lateral_acceleration_gain": Figure(
-        lambda kart, grid, _m: core.lateral_acceleration_gain(kart, grid["speed"]),
-        _always("speed"),
+        lambda e: core.lateral_acceleration_gain(e.kart, e.grid["speed"]), _needs_speed
     ),
 }
 
@@ -94,10 +103,10 @@ VARIABLES = (*NUMERIC_KEYS, *OPERATING)
 
 @dataclass(frozen=True)
 class Axis:
-    """One ``--vary`` axis: a name and its SI values."""
+    """One ``--vary`` axis: a name and its SI values (a lazy range or a list)."""
 
     name: str
-    values: npt.NDArray[np.float64]
+    values: Values
 
 
 @dataclass(frozen=True)
@@ -148,13 +157,19 @@ def plan(
             raise InputError(f"--vary {item!r}: expected NAME=SPEC, e.g. --vary speed=5:40:5")
         option = f"--vary {name}"
         if name in OPERATING:
-            values = parse_values(spec, OPERATING[name], option, max_points=max_points)
-            if name != "steer_angle" and not (values > 0).all():
+            values = parse_spec(spec, OPERATING[name], option, max_points=max_points)
+            # a range is monotonic: its ends bound it
+            bounds = (
+                values
+                if isinstance(values, np.ndarray)
+                else values.take(np.array([0, len(values) - 1]))
+            )
+            if name != "steer_angle" and not (bounds > 0).all():
                 raise InputError(f"{option}: every {name} must be greater than zero")
         else:
             dimension = KEYS[name].dimension
             assert dimension is not None
-            values = parse_values(spec, dimension, option, max_points=max_points)
+            values = parse_spec(spec, dimension, option, max_points=max_points)
         axes.append(Axis(name, values))
     placements = [a.name for a in axes if a.name in CG_PLACEMENTS]
     if len(placements) > 1:
@@ -220,37 +235,41 @@ def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[st
 
 
 def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
-    """Columns of the output rows, chunk by chunk: varied values, then figures (SI)."""
-    total = plan.points
+    """Columns of the output rows, chunk by chunk: varied values, then figures (SI).
+
+    Rows run point by point with the models interleaved; the ``model`` column
+    holds each row's index into ``plan.models``.
+    """
     n_models = len(plan.models)
-    for start in range(0, total, CHUNK_POINTS):
-        flat = np.arange(start, min(start + CHUNK_POINTS, total))
-        index = np.unravel_index(flat, plan.shape) if plan.axes else ()
-        grid = {a.name: a.values[i] for a, i in zip(plan.axes, index, strict=True)}
+    for flat, grid in _grid_chunks(plan):
         karts = _karts(plan, config, grid)
         columns: dict[str, Array] = {
             name: np.repeat(values, n_models) for name, values in grid.items()
         }
-        columns["model"] = np.tile(np.array(plan.models), len(flat))
+        columns["model"] = np.tile(np.arange(n_models, dtype=np.uint8), len(flat))
+        evaluations = [Evaluation(kart, grid, plan.manoeuvre) for kart in karts.values()]
         for name in plan.figures:
-            per_model = [
-                np.broadcast_to(FIGURES[name].compute(kart, grid, plan.manoeuvre), flat.shape)
-                for kart in karts.values()
-            ]
-            columns[name] = np.stack(per_model, axis=1).reshape(-1)
+            per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
+            columns[name] = (
+                per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
+            )
         yield columns
+
+
+def _grid_chunks(plan: Plan) -> Iterator[tuple[Array, dict[str, Array]]]:
+    """Flat indices and the varied values at them, CHUNK_POINTS at a time."""
+    total = plan.points
+    for start in range(0, total, CHUNK_POINTS):
+        flat = np.arange(start, min(start + CHUNK_POINTS, total))
+        index = np.unravel_index(flat, plan.shape) if plan.axes else ()
+        yield flat, {a.name: a.values.take(i) for a, i in zip(plan.axes, index, strict=True)}
 
 
 def validate(plan: Plan, config: KartConfig) -> None:
     """Build every chunk's karts once, so bad combinations fail before output starts."""
-    if not any(a.name in KEYS for a in plan.axes):
-        return
-    total = plan.points
-    for start in range(0, total, CHUNK_POINTS):
-        flat = np.arange(start, min(start + CHUNK_POINTS, total))
-        index = np.unravel_index(flat, plan.shape)
-        grid = {a.name: a.values[i] for a, i in zip(plan.axes, index, strict=True)}
-        _karts(plan, config, grid)
+    if any(a.name in KEYS for a in plan.axes):
+        for _flat, grid in _grid_chunks(plan):
+            _karts(plan, config, grid)
 
 
 def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) -> list[str]:
@@ -284,6 +303,7 @@ def _frames(
     import polars as pl
 
     n_models = len(plan.models)
+    model_names = pl.Series("model", plan.models, dtype=pl.String)
     for config in configs:
         for columns in chunks(plan, config):
             for name in ("steer_angle", "intercept"):
@@ -292,10 +312,9 @@ def _frames(
                     largest[name] = max(largest.get(name, 0.0), peak)
             rows = len(columns["model"])
             data: dict[str, Any] = {"config": pl.repeat(config.label, rows, eager=True)}
-            data.update({name: columns[name] for name in plan.columns[1:]})
-            frame = pl.DataFrame(data)
-            floats = [n for n, t in frame.schema.items() if t == pl.Float64]
-            yield frame.with_columns(pl.col(floats).fill_nan(None))
+            for name in plan.columns[1:]:
+                data[name] = model_names.gather(columns[name]) if name == "model" else columns[name]
+            yield pl.DataFrame(data, nan_to_null=True)
             advance(rows // n_models)
 
 
@@ -354,7 +373,8 @@ def table(plan: Plan, configs: list[KartConfig]) -> Result:
         for columns in chunks(plan, config):
             for i in range(len(columns["model"])):
                 row: dict[str, Value] = {"config": config.label}
-                row.update({n: _cell(columns[n][i]) for n in plan.columns[1:]})
+                row.update({n: clean(columns[n][i]) for n in plan.columns[1:]})
+                row["model"] = plan.models[int(columns["model"][i])]
                 rows.append(row)
     from kartcli.reports import largest_magnitude
 
@@ -362,10 +382,6 @@ def table(plan: Plan, configs: list[KartConfig]) -> Result:
         largest_magnitude(rows, "steer_angle"), largest_magnitude(rows, "intercept")
     )
     return Result("Sweep", plan.columns, rows, warnings=warnings)
-
-
-def _cell(value: Any) -> Value:
-    return str(value) if isinstance(value, np.str_) else clean(value)
 
 
 class _NoProgress:

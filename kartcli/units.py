@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from kartcli.errors import printable
 
@@ -17,8 +17,7 @@ _DEG = math.pi / 180
 STANDARD_GRAVITY = 9.80665  # m/s², ISO 80000-3
 
 
-@dataclass(frozen=True)
-class Dimension:
+class Dimension(NamedTuple):
     """A physical dimension: its name, SI unit and accepted units with factors to SI."""
 
     name: str

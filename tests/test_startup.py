@@ -55,3 +55,35 @@ def test_a_table_loads_rich() -> None:
 
 def test_typer_is_a_release_without_pydantic() -> None:
     assert "pydantic" not in loaded_after("import typer, typer.main")
+
+
+def test_the_entry_point_builds_only_the_command_asked_for() -> None:
+    from kartcli.cli import _app_for, app
+
+    names = {c.callback.__name__ for c in _app_for(["stability", "reference"]).registered_commands}
+    assert names == {"stability"}
+    assert _app_for(["critical-speed"]).registered_commands[0].name == "critical-speed"
+    assert _app_for(["--version"]).registered_commands == []
+    for args in ([], ["--help"], ["--version", "--help"], ["critical"]):
+        assert _app_for(args) is app
+
+
+def test_entry_point_runs_a_command_end_to_end() -> None:
+    result = subprocess.run(
+        [sys.executable, "-m", "kartcli", "critical-speed", "oversteer", "-f", "csv"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert result.returncode == 0 and result.stderr == ""
+    assert result.stdout.splitlines()[0] == (
+        "config,model,critical_speed,neutral_steer_speed,characteristic_speed"
+    )
+    bad = subprocess.run(
+        [sys.executable, "-m", "kartcli", "critical-speed", "nope"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert bad.returncode == 2 and bad.stdout == ""
+    assert bad.stderr.startswith("kartcli: error: nope: no such file")

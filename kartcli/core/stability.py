@@ -6,7 +6,7 @@ locked axle only adds the yaw damping ``Cx2 t2² / (4 J u)`` to ``A22``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -70,8 +70,7 @@ def critical_speed(kart: Kart) -> ArrayLike:
         )
 
 
-@dataclass(frozen=True)
-class Modes:
+class Modes(NamedTuple):
     """Eigenvalues of ``A`` and what they say (SI); ``λ1`` has the larger real part."""
 
     trace: ArrayLike  #: tr A, 1/s
@@ -95,15 +94,19 @@ def modes(kart: Kart, speed: ArrayLike) -> Modes:
     det = np.asarray(determinant(kart, speed), dtype=float)
     tr, det = np.broadcast_arrays(tr, det)
     half = tr / 2
-    discriminant = half**2 - det
-    root = np.sqrt(np.abs(discriminant))
-    real_roots = discriminant >= 0
+    # tr²/4 − det scaled by s² so that neither square overflows for extreme karts.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.maximum(np.abs(half), np.sqrt(np.abs(det)))
+        s = np.where(s > 0, s, 1.0)
+        scaled = (half / s) ** 2 - (det / s) / s
+    root = s * np.sqrt(np.abs(scaled))
+    real_roots = scaled >= 0
     # tr < 0, so half - root is the larger-magnitude real root.
     big = half - root
     with np.errstate(divide="ignore", invalid="ignore"):
         small = np.where(big != 0, det / big, 0.0)
-    lambda_1 = np.where(real_roots, small + 0j, half + 1j * root)
-    lambda_2 = np.where(real_roots, big + 0j, half - 1j * root)
+    lambda_1 = np.where(real_roots, small + 0j, half + root * 1j)
+    lambda_2 = np.where(real_roots, big + 0j, half - root * 1j)
     positive = det > 0
     with np.errstate(invalid="ignore", divide="ignore"):
         omega_n = np.where(positive, np.sqrt(np.where(positive, det, 1.0)), np.nan)

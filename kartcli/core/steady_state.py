@@ -11,7 +11,7 @@ understeering vehicle, say) is returned as NaN.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -132,8 +132,7 @@ def lateral_acceleration_gain(kart: Kart, speed: ArrayLike) -> ArrayLike:
         return finite_or_nan(np.square(speed) / _steady_denominator(kart, speed))
 
 
-@dataclass(frozen=True)
-class SteadyTurn:
+class SteadyTurn(NamedTuple):
     """A steady turn at constant speed and steer angle (SI; see MODEL.md)."""
 
     speed: ArrayLike  #: u, m/s

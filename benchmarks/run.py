@@ -1,0 +1,170 @@
+"""kartcli's performance targets, each as a median ratio against a baseline run here.
+
+Runs every command and its baseline alternately (so that a slow moment of the
+machine hits both), takes medians of wall time, and reads each process's peak
+resident memory from ``os.wait4``. Only the standard library is needed:
+
+    python benchmarks/run.py            # all targets, 15 runs each (sweeps: 7)
+    python benchmarks/run.py --quick    # fewer runs, for a look
+
+The interpreter running this script must be the one kartcli is installed in.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).parent
+PY = sys.executable
+#: The console script a user runs, from the same environment as this interpreter.
+KARTCLI = [str(Path(PY).with_name("kartcli"))]
+FIGURES = "understeer_gradient,determinant,damping_ratio,natural_frequency,yaw_rate_gain"
+
+
+#: As a user runs it: bytecode caches written and used (some shells here turn them off).
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
+def measure(command: list[str]) -> tuple[float, int]:
+    """Wall time (s) and peak RSS (bytes) of one run, output discarded."""
+    start = time.perf_counter()
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
+    _, status, usage = os.wait4(process.pid, 0)
+    elapsed = time.perf_counter() - start
+    process.returncode = os.waitstatus_to_exitcode(status)
+    if process.returncode != 0:
+        assert process.stderr is not None
+        raise SystemExit(f"{' '.join(command)} failed: {process.stderr.read().decode()}")
+    assert process.stderr is not None
+    process.stderr.close()
+    return elapsed, usage.ru_maxrss * 1024
+
+
+def compare(
+    name: str,
+    command: list[str],
+    baseline: list[str],
+    runs: int,
+    limit: float,
+    at_least: bool = False,
+) -> bool:
+    """Print median times and their ratio; True when the target holds."""
+    ours: list[float] = []
+    theirs: list[float] = []
+    measure(command), measure(baseline)  # warm the file cache
+    for _ in range(runs):
+        ours.append(measure(command)[0])
+        theirs.append(measure(baseline)[0])
+    a, b = statistics.median(ours), statistics.median(theirs)
+    ratio = a / b
+    held = ratio >= limit if at_least else ratio <= limit
+    sign = "≥" if at_least else "≤"
+    print(
+        f"{name}\n  kartcli  median {a * 1e3:8.1f} ms   (min {min(ours) * 1e3:.1f})\n"
+        f"  baseline median {b * 1e3:8.1f} ms   (min {min(theirs) * 1e3:.1f})\n"
+        f"  ratio {ratio:.2f}  target {sign} {limit}  {'ok' if held else 'MISSED'}\n"
+    )
+    return held
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="5 runs (sweeps 3) instead of 15 (7)")
+    args = parser.parse_args()
+    runs, sweep_runs = (5, 3) if args.quick else (15, 7)
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, "
+        f"Python {platform.python_version()}\n"
+    )
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+        results.append(
+            compare(
+                "1. kartcli --version  vs  python -c 'import typer'",
+                [*KARTCLI, "--version"],
+                [PY, "-c", "import typer"],
+                runs,
+                1.2,
+            )
+        )
+        for fmt in ("json", "csv"):
+            results.append(
+                compare(
+                    f"2. kartcli critical-speed reference --format {fmt}  vs  "
+                    "python -c 'import typer, numpy, yaml'",
+                    [*KARTCLI, "critical-speed", "reference", "--format", fmt],
+                    [PY, "-c", "import typer, numpy, yaml"],
+                    runs,
+                    1.1,
+                )
+            )
+        sweep = [
+            *KARTCLI,
+            "sweep",
+            "reference",
+            "--vary",
+            "speed=0.0001:100:0.0001",
+            "--model",
+            "kart",
+            "--figures",
+            FIGURES,
+            "--format",
+            "csv",
+            "-o",
+            str(out / "sweep.csv"),
+        ]
+        baseline = [PY, str(HERE / "baseline_sweep.py")]
+        results.append(
+            compare(
+                "3a. sweep, 10^6 points x 5 figures to CSV  vs  numpy + polars write_csv",
+                sweep,
+                [*baseline, "polars", "1000000", str(out / "polars.csv")],
+                sweep_runs,
+                1.5,
+            )
+        )
+        results.append(
+            compare(
+                "3b. the csv module writing the same rows  vs  kartcli sweep (speed-up)",
+                [*baseline, "csv", "1000000", str(out / "csv.csv")],
+                sweep,
+                3,
+                10.0,
+                at_least=True,
+            )
+        )
+        big = [
+            *KARTCLI,
+            "sweep",
+            "reference",
+            "--vary",
+            "speed=0.00001:100:0.00001",
+            "--figures",
+            FIGURES,
+        ]
+        for fmt in ("csv", "parquet"):
+            elapsed, peak = measure([*big, "--format", fmt, "-o", str(out / f"big.{fmt}")])
+            size = (out / f"big.{fmt}").stat().st_size
+            held = peak < 300e6
+            results.append(held)
+            print(
+                f"4. sweep, 10^7 points x 2 models x 5 figures to {fmt}: "
+                f"peak RSS {peak / 1e6:.0f} MB (target < 300 MB) "
+                f"{'ok' if held else 'MISSED'}; {elapsed:.1f} s, file {size / 1e6:.0f} MB\n"
+            )
+            (out / f"big.{fmt}").unlink()
+    print(f"{sum(results)} of {len(results)} targets met")
+    sys.exit(0 if all(results) else 1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,143 @@
+"""Numeric corners through the whole tool: neutral karts, no locked axle, extreme
+magnitudes, speeds either side of the critical speed, lazy ranges."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from kartcli import core
+from kartcli.config import load_kart
+from kartcli.ranges import LinearRange, parse_spec, parse_values
+from tests.conftest import number, read_csv
+
+
+@pytest.mark.parametrize("zeroed", ["rear_slip_stiffness=0", "rear_track=0"])
+@pytest.mark.parametrize(
+    "command",
+    [
+        ("understeer", "oversteer", "--speed", "5:40:5"),
+        ("understeer", "oversteer", "-m", "constant-steer", "--steer", "1deg,3deg"),
+        ("understeer", "oversteer", "-m", "constant-radius", "--radius", "15,60"),
+        ("critical-speed", "oversteer"),
+        ("stability", "oversteer", "--speed", "5:60:5"),
+    ],
+)
+def test_without_the_locked_axle_kart_rows_equal_ordinary_rows(cli, command, zeroed) -> None:
+    run = cli(*command, "--set", zeroed, "-f", "csv")
+    assert run.exit_code == 0
+    _, rows = read_csv(run.stdout)
+    karts = [r for r in rows if r["model"] == "kart"]
+    ordinary = [r for r in rows if r["model"] == "ordinary"]
+    assert len(karts) == len(ordinary) > 0
+    for kart, plain in zip(karts, ordinary, strict=True):
+        assert {k: v for k, v in kart.items() if k != "model"} == {
+            k: v for k, v in plain.items() if k != "model"
+        }
+
+
+def test_exactly_neutral_kart_through_the_cli(cli, tmp_path) -> None:
+    path = tmp_path / "neutral.yaml"
+    path.write_text(
+        "mass: 160\nyaw_inertia: 24\nwheelbase: 1.04\ncg_to_front_axle: 0.64\n"
+        "rear_track: 1.2\nfront_cornering_stiffness: 30000\n"
+        "rear_cornering_stiffness: 48000\nrear_slip_stiffness: 20000\n"
+    )
+    _, rows = read_csv(
+        cli("understeer", str(path), "-m", "constant-radius", "--radius", "20", "-f", "csv").stdout
+    )
+    assert [r["behaviour"] for r in rows] == ["neutral", "neutral"]
+    assert {number(r["understeer_gradient"]) for r in rows} == {0.0}
+    speeds = json.loads(cli("critical-speed", str(path), "-f", "json").stdout)
+    assert all(v is None for r in speeds for k, v in r.items() if k.endswith("_speed"))
+
+
+def test_either_side_of_the_critical_speed(cli) -> None:
+    u_cr = float(core.critical_speed(load_kart("oversteer").kart))
+    below, above = u_cr * (1 - 1e-9), u_cr * (1 + 1e-9)
+    _, rows = read_csv(
+        cli("stability", "oversteer", "--speed", f"{below!r},{above!r}", "-f", "csv").stdout
+    )
+    kart = [r for r in rows if r["model"] == "kart"]
+    assert [r["stable"] for r in kart] == ["true", "false"]
+    assert number(kart[0]["determinant"]) > 0 > number(kart[1]["determinant"])
+    assert kart[0]["natural_frequency"] != "" and kart[1]["natural_frequency"] == ""
+    assert number(kart[1]["eigenvalue_1_re"]) > 0 > number(kart[0]["eigenvalue_1_re"])
+
+
+@pytest.mark.parametrize(
+    "override",
+    [
+        "mass=1e-200",
+        "mass=1e200",
+        "yaw_inertia=1e-250",
+        "front_cornering_stiffness=1e300",
+        "rear_cornering_stiffness=1e-300",
+        "rear_slip_stiffness=1e305",
+        "wheelbase=1e150",
+    ],
+)
+def test_extreme_magnitudes_give_finite_numbers_or_none_and_no_noise(cli, override) -> None:
+    for command in (
+        ("stability", "oversteer", "--speed", "1,30,90"),
+        ("critical-speed", "oversteer"),
+        ("understeer", "oversteer", "--speed", "1,30"),
+    ):
+        key = override.split("=")[0]
+        extra = ("--set", "cg_to_front_axle=0.6e150") if key == "wheelbase" else ()
+        run = cli(*command, "--set", override, *extra, "-f", "json")
+        assert run.exit_code == 0, run.stderr
+        assert run.stderr == ""
+        json.loads(run.stdout, parse_constant=_refuse)
+
+
+def _refuse(constant: str) -> float:
+    raise AssertionError(constant)
+
+
+def test_modes_of_an_extreme_kart_match_numpy() -> None:
+    kart = core.kart_from_keys(
+        mass=1e-200,
+        yaw_inertia=25.0,
+        wheelbase=1.0,
+        cg_to_front_axle=0.6,
+        rear_track=1.2,
+        front_cornering_stiffness=3e4,
+        rear_cornering_stiffness=3e4,
+        rear_slip_stiffness=2e4,
+    )
+    modes = core.modes(kart, 20.0)
+    A = core.state_matrix(kart, 20.0) / 1e200  # scale so numpy's solver stays finite
+    expected = sorted(np.linalg.eigvals(A) * 1e200, key=lambda z: -z.real)
+    np.testing.assert_allclose(
+        [complex(modes.eigenvalue_1), complex(modes.eigenvalue_2)], expected, rtol=1e-6
+    )
+
+
+class TestRanges:
+    def test_a_range_stays_lazy_and_equals_its_array(self) -> None:
+        spec = parse_spec("0.00001:100:0.00001", "speed", "--speed")
+        assert isinstance(spec, LinearRange) and len(spec) == 10_000_000
+        index = np.array([0, 1, 4_999_999, 9_999_999])
+        assert spec.take(index).tolist() == [0.00001, 0.00002, 50.0, 100.0]
+
+    def test_written_decimals_are_kept(self) -> None:
+        assert parse_values("0.1:0.5:0.1", "length", "x").tolist() == [0.1, 0.2, 0.3, 0.4, 0.5]
+        assert parse_values("55:65:5 %", "fraction", "x").tolist() == [0.55, 0.6, 0.65]
+        assert parse_values("10:0:-2.5", "length", "x").tolist() == [10, 7.5, 5, 2.5, 0]
+
+    def test_stop_off_the_grid_is_left_out(self) -> None:
+        assert parse_values("1:10:4", "length", "x").tolist() == [1.0, 5.0, 9.0]
+
+    def test_a_single_point_range_is_its_start(self) -> None:
+        assert parse_values("0:1e-300:1", "length", "x").tolist() == [0.0]
+        assert parse_values("3:3:1", "length", "x").tolist() == [3.0]
+
+    def test_units_per_value_and_shared(self) -> None:
+        assert parse_values("1m:3m:500mm", "length", "x").tolist() == [1, 1.5, 2, 2.5, 3]
+        kmh = parse_values("36:108:36km/h", "speed", "x")
+        np.testing.assert_allclose(kmh, [10, 20, 30], rtol=1e-15)
+        degrees = parse_values("1,2,3 deg", "angle", "x")
+        np.testing.assert_allclose(degrees, np.radians([1, 2, 3]), rtol=1e-15)
