@@ -7,6 +7,10 @@ resident memory from ``os.wait4``. Only the standard library is needed:
     python benchmarks/run.py            # all targets, 15 runs each (sweeps: 7)
     python benchmarks/run.py --quick    # fewer runs, for a look
 
+Wall times on a shared virtual machine wander by 10-20 % between runs, so the
+start-up targets are also counted in instructions with valgrind's callgrind
+when it is installed: the count is the same on every run.
+
 The interpreter running this script must be the one kartcli is installed in.
 """
 

@@ -318,7 +318,9 @@ def sweep(
     """Evaluate figures over a grid of parameters, speeds, radii or steer angles."""
     from kartcli import sweep as sweeping
 
-    plan = sweeping.plan(vary or [], figures, manoeuvre, model.value, max_points=max_points)
+    plan = sweeping.plan(
+        vary or [], figures, manoeuvre, model.value, max_points=max_points, fmt=fmt.value
+    )
     if fmt is SweepFormat.parquet and output is None:
         raise InputError("--format parquet needs -o FILE (Parquet is not written to a terminal)")
     _precheck(output)

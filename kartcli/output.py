@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -57,7 +58,7 @@ def open_output(path: Path | None) -> Iterator[BinaryIO]:
         os.replace(temporary, path)
     except OSError as error:
         _unlink(temporary)
-        raise OutputError(f"-o {path}: writing failed: {error.strerror or error}") from None
+        raise OutputError(f"-o {path}: writing failed: {_reason(error)}") from None
     except BaseException:
         _unlink(temporary)
         raise
@@ -81,6 +82,18 @@ def _silence_stdout() -> None:
     with contextlib.suppress(OSError, ValueError):
         os.dup2(devnull, sys.stdout.fileno())
     os.close(devnull)
+
+
+def _reason(error: OSError) -> str:
+    """The system's words for a failed write, also when polars raised it.
+
+    Polars' own writer raises OSError("File too large (os error 27)") without
+    an errno; the number is read back so both writers report alike.
+    """
+    if error.strerror:
+        return error.strerror
+    match = re.search(r"\(os error (\d+)\)$", str(error))
+    return os.strerror(int(match[1])) if match else str(error)
 
 
 def _unlink(name: str) -> None:

@@ -10,9 +10,12 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
-import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 from kartcli.errors import InputError
 from kartcli.units import UnitError, parse_quantity, split_quantity
@@ -54,7 +57,7 @@ class LinearRange:
 
 
 #: What a value spec stands for: a list of SI values, or a lazy range.
-Values = npt.NDArray[np.float64] | LinearRange
+Values: TypeAlias = "npt.NDArray[np.float64] | LinearRange"
 
 
 def parse_values(

@@ -8,9 +8,12 @@ reports the kart and its ordinary counterpart, in that order.
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 import numpy as np
-import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 from kartcli import core
 from kartcli.config import KEYS, KartConfig

@@ -15,10 +15,12 @@ import sys
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
-import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 from kartcli import core
 from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, suggest
@@ -28,10 +30,12 @@ from kartcli.manoeuvre import Manoeuvre
 from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
 
-Array = npt.NDArray[Any]
+Array: TypeAlias = "npt.NDArray[Any]"
 
-#: Grid points evaluated at once: small enough to keep a 10^7-point sweep under 200 MB.
-CHUNK_POINTS = 1 << 15
+#: Grid points evaluated at once, by output format: sized so that a 10^7-point
+#: sweep of every figure for both models peaks under 300 MB of memory (JSON
+#: rows are four times as wide as CSV's; the Parquet sink buffers row groups).
+CHUNK_POINTS = {"csv": 1 << 17, "parquet": 1 << 16, "json": 1 << 14, "table": 1 << 14}
 #: Rows a table may hold; bigger sweeps belong in CSV or Parquet.
 MAX_TABLE_ROWS = 10_000
 #: Points from which a progress bar is shown (when stderr is a terminal).
@@ -117,6 +121,7 @@ class Plan:
     figures: tuple[str, ...]
     manoeuvre: Manoeuvre
     models: tuple[str, ...]
+    fmt: str = "csv"  #: output format, which sets the chunk size
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -138,6 +143,7 @@ def plan(
     model: str,
     *,
     max_points: int,
+    fmt: str = "csv",
 ) -> Plan:
     """Parse and check ``--vary``, ``--figures`` and ``--model`` before anything is read."""
     if max_points < 1:
@@ -174,7 +180,7 @@ def plan(
     placements = [a.name for a in axes if a.name in CG_PLACEMENTS]
     if len(placements) > 1:
         raise InputError(f"--vary: {' and '.join(placements)} both place G; vary only one")
-    result = Plan(tuple(axes), (), manoeuvre, _models(model))
+    result = Plan(tuple(axes), (), manoeuvre, _models(model), fmt)
     if result.points > max_points:
         raise InputError(
             f"--vary: the grid has {result.points:,} points; at most {max_points:,} allowed "
@@ -182,7 +188,7 @@ def plan(
         )
     varied = {a.name for a in axes}
     chosen = _figures(figures, varied, manoeuvre)
-    return Plan(result.axes, chosen, manoeuvre, result.models)
+    return Plan(result.axes, chosen, manoeuvre, result.models, fmt)
 
 
 def _models(model: str) -> tuple[str, ...]:
@@ -257,10 +263,11 @@ def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
 
 
 def _grid_chunks(plan: Plan) -> Iterator[tuple[Array, dict[str, Array]]]:
-    """Flat indices and the varied values at them, CHUNK_POINTS at a time."""
+    """Flat indices and the varied values at them, a chunk at a time."""
     total = plan.points
-    for start in range(0, total, CHUNK_POINTS):
-        flat = np.arange(start, min(start + CHUNK_POINTS, total))
+    size = CHUNK_POINTS[plan.fmt]
+    for start in range(0, total, size):
+        flat = np.arange(start, min(start + size, total))
         index = np.unravel_index(flat, plan.shape) if plan.axes else ()
         yield flat, {a.name: a.values.take(i) for a, i in zip(plan.axes, index, strict=True)}
 
@@ -279,8 +286,6 @@ def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) ->
     """
     for config in configs:
         validate(plan, config)
-    import polars as pl
-
     from kartcli.output import open_output
 
     largest: dict[str, float] = {}
@@ -289,7 +294,7 @@ def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) ->
         if fmt == "parquet":
             _parquet(plan, frames, stream)
         else:
-            (_write_csv if fmt == "csv" else _write_json)(frames, stream, pl)
+            (_write_csv if fmt == "csv" else _write_json)(frames, stream, output is not None)
     return small_angle_warnings(largest.get("steer_angle", 0.0), largest.get("intercept", 0.0))
 
 
@@ -318,23 +323,31 @@ def _frames(
             advance(rows // n_models)
 
 
-def _write_csv(frames: Iterator[Any], stream: Any, pl: Any) -> None:
+def _write_csv(frames: Iterator[Any], stream: Any, to_file: bool) -> None:
+    """CSV rows. Polars writes a file itself; for stdout it writes into a buffer
+    that Python then writes, so that a closed pipe is a BrokenPipeError."""
     for i, frame in enumerate(frames):
-        buffer = io.BytesIO()
-        frame.write_csv(buffer, include_header=i == 0)
-        stream.write(buffer.getbuffer())
+        if to_file:
+            frame.write_csv(stream, include_header=i == 0)
+        else:
+            buffer = io.BytesIO()
+            frame.write_csv(buffer, include_header=i == 0)
+            stream.write(buffer.getbuffer())
 
 
-def _write_json(frames: Iterator[Any], stream: Any, pl: Any) -> None:
+def _write_json(frames: Iterator[Any], stream: Any, _to_file: bool) -> None:
+    """One JSON list of row objects, from polars' newline-delimited rows."""
     stream.write(b"[")
-    first = True
+    separator = b"\n"
     for frame in frames:
-        if frame.height == 0:
-            continue
-        lines = frame.write_ndjson().rstrip("\n").replace("\n", ",\n")
-        stream.write(("\n" if first else ",\n").encode() + lines.encode())
-        first = False
-    stream.write(b"\n]\n" if not first else b"]\n")
+        buffer = io.BytesIO()
+        frame.write_ndjson(buffer)
+        rows = buffer.getvalue().rstrip(b"\n")
+        if rows:
+            stream.write(separator)
+            stream.write(rows.replace(b"\n", b",\n"))
+            separator = b",\n"
+    stream.write(b"]\n" if separator == b"\n" else b"\n]\n")
 
 
 def _parquet(plan: Plan, frames: Iterator[Any], stream: Any) -> None:

@@ -155,7 +155,7 @@ def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
 
 def test_streams_in_chunks(cli, monkeypatch) -> None:
     whole = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout
-    monkeypatch.setattr(sweep, "CHUNK_POINTS", 7)
+    monkeypatch.setattr(sweep, "CHUNK_POINTS", dict.fromkeys(sweep.CHUNK_POINTS, 7))
     assert cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout == whole
     chunked_json = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "json").stdout
     assert len(json.loads(chunked_json)) == 200

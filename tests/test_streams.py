@@ -91,7 +91,7 @@ def test_full_disk_leaves_no_file(tmp_path: Path) -> None:
 
 
 def test_writer_raising_no_space_leaves_no_file(cli, tmp_path: Path, monkeypatch) -> None:
-    def failing(frames, stream, _pl) -> None:
+    def failing(frames, stream, _to_file) -> None:
         stream.write(b"config,speed\n")
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 

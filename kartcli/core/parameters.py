@@ -8,15 +8,17 @@ can stand for a whole grid of setups.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
-from typing import TypeAlias
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
-import numpy.typing as npt
+
+if TYPE_CHECKING:  # numpy.typing costs start-up time and is only for annotations
+    import numpy.typing as npt
 
 from kartcli.core.errors import ParameterError
 
 #: A scalar or an array of float64 values.
-ArrayLike: TypeAlias = float | npt.NDArray[np.float64]
+ArrayLike: TypeAlias = "float | npt.NDArray[np.float64]"
 
 
 @dataclass(frozen=True)

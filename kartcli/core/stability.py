@@ -6,10 +6,12 @@ locked axle only adds the yaw damping ``Cx2 t2² / (4 J u)`` to ``A22``.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-import numpy.typing as npt
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
 
 from kartcli.core._arrays import scalar_or_array
 from kartcli.core.parameters import ArrayLike, Kart
