@@ -331,6 +331,82 @@ def sweep(
         _warn(sweeping.run(plan, karts, fmt.value, output))
 
 
+@app.command()
+def compare(
+    base: Annotated[
+        str, typer.Argument(metavar="BASE", help="The setup the others are compared with.")
+    ],
+    others: Annotated[
+        list[str], typer.Argument(metavar="OTHER...", help="Setups to compare with BASE.")
+    ],
+    speed: Annotated[
+        str, typer.Option(help="Speed(s) for K, gains and damping, e.g. 15 or 40,60km/h.")
+    ] = "15",
+    radius: Annotated[
+        str | None, typer.Option(help="Radius/radii for the constant-radius intercept KR/R.")
+    ] = None,
+    show_all: Annotated[
+        bool, typer.Option("--all", help="Show every parameter, not only those that differ.")
+    ] = False,
+    sets: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--set",
+            metavar="KEY=VALUE",
+            help="Override a key in every OTHER (not BASE) for this run (repeatable), e.g. "
+            "kartcli compare reference reference --set rear_track=1.15.",
+        ),
+    ] = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Setups side by side: differing parameters and key figures, with deltas from BASE."""
+    from kartcli import compare as comparing
+    from kartcli.config import load_kart
+
+    speeds = [float(u) for u in _values(speed, "speed", "--speed")]
+    radii = [float(r) for r in _values(radius, "length", "--radius")] if radius else []
+    _precheck(output)
+    configs = [load_kart(base), *_load(others, sets)]
+    if sets:
+        from dataclasses import replace
+
+        changed = ", ".join(sets)
+        configs[1:] = [replace(c, label=f"{c.label} ({changed})") for c in configs[1:]]
+    comparison = comparing.compare(configs, speeds, radii, show_all=show_all)
+    if fmt is Format.table:
+        from kartcli.output import write_text
+
+        colour = output is None and sys.stdout.isatty()
+        write_text(comparing.to_table(comparison, colour=colour), output)
+    else:
+        _emit(comparison.result, fmt.value, output)
+
+
+@app.command()
+def sensitivity(
+    config: Annotated[
+        str, typer.Argument(metavar="CONFIG", help="A kart YAML file or shipped config name.")
+    ],
+    speed: Annotated[
+        str, typer.Option(help="Speed for K (constant speed) and the damping ratio.")
+    ] = "15",
+    sets: Sets = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Derivative and elasticity of K, K0, neutral-steer and critical speed and damping to
+    each parameter, ranked by magnitude."""
+    from kartcli import sensitivity as sensing
+
+    speeds = _values(speed, "speed", "--speed")
+    if len(speeds) != 1:
+        raise InputError(f"--speed {speed!r}: give one speed")
+    _precheck(output)
+    (kart,) = _load([config], sets)
+    _emit(sensing.sensitivity(kart, float(speeds[0])), fmt.value, output)
+
+
 def main() -> None:
     """Console-script entry point."""
     _app_for(sys.argv[1:])()

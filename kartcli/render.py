@@ -67,6 +67,12 @@ COLUMNS: dict[str, Column] = {
     "engineering": _text("the value in engineering units, as tables show it"),
     "unit": _text("SI unit of `value`"),
     "source": _text("where the value came from: the file, --set, or derived"),
+    "setup": _text("config file stem, made unique (#2) when a file is compared with itself"),
+    "figure": _text("parameter key or figure name; @u= and @R= give the speed (m/s) or radius (m)"),
+    "delta": Column("", "", 1.0, "value minus the base setup's, in the row's unit", digits=6),
+    "derivative": Column("", "", 1.0, "dF/dp in SI units of the figure per SI unit of p", digits=6),
+    "elasticity": Column("", "", 1.0, "(p/F) dF/dp: % change of the figure per % of p", digits=4),
+    "method": _text("analytic, or central difference (Richardson-extrapolated)"),
     # Kart-file keys, as they appear in sweep columns.
     "mass": Column("kg", "kg"),
     "yaw_inertia": Column("kg m²", "kg m²"),

@@ -8,7 +8,6 @@ written by polars (CSV, JSON, Parquet), imported only here.
 
 from __future__ import annotations
 
-import functools
 import io
 import math
 import sys
@@ -26,6 +25,7 @@ from kartcli import core
 from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, suggest
 from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
+from kartcli.figures import FIGURES, Evaluation
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
@@ -43,64 +43,6 @@ PROGRESS_POINTS = 1_000_000
 
 OPERATING = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
 
-
-class Evaluation:
-    """One kart over one chunk of grid points; the state-matrix modes are computed once."""
-
-    def __init__(self, kart: core.Kart, grid: dict[str, Array], manoeuvre: Manoeuvre) -> None:
-        self.kart = kart
-        self.grid = grid
-        self.manoeuvre = manoeuvre
-
-    @functools.cached_property
-    def modes(self) -> core.Modes:
-        return core.modes(self.kart, self.grid["speed"])
-
-
-@dataclass(frozen=True)
-class Figure:
-    """A sweep figure: how to compute it (SI) and the operating variables it needs."""
-
-    compute: Callable[[Evaluation], Any]
-    needs: Callable[[Manoeuvre], tuple[str, ...]] = lambda _manoeuvre: ()
-
-
-def _needs_speed(_manoeuvre: Manoeuvre) -> tuple[str, ...]:
-    return ("speed",)
-
-
-def _of_modes(attribute: str) -> Figure:
-    return Figure(lambda e: getattr(e.modes, attribute), _needs_speed)
-
-
-FIGURES: dict[str, Figure] = {
-    "understeer_gradient": Figure(
-        lambda e: core.understeer_gradient(e.kart, e.manoeuvre, speed=e.grid.get("speed")),
-        lambda m: ("speed",) if m is Manoeuvre.CONSTANT_SPEED else (),
-    ),
-    "intercept": Figure(
-        lambda e: core.handling_line_intercept(
-            e.kart,
-            e.manoeuvre,
-            radius=e.grid.get("radius"),
-            steer_angle=e.grid.get("steer_angle"),
-        ),
-        lambda m: () if m is Manoeuvre.CONSTANT_SPEED else (m.held,),
-    ),
-    "locked_axle_coefficient": Figure(lambda e: core.locked_axle_coefficient(e.kart)),
-    "critical_speed": Figure(lambda e: core.critical_speed(e.kart)),
-    "neutral_steer_speed": Figure(lambda e: core.neutral_steer_speed(e.kart)),
-    "characteristic_speed": Figure(lambda e: core.characteristic_speed(e.kart)),
-    "trace": _of_modes("trace"),
-    "determinant": _of_modes("determinant"),
-    "natural_frequency": _of_modes("natural_frequency"),
-    "damping_ratio": _of_modes("damping_ratio"),
-    "stable": _of_modes("stable"),
-    "yaw_rate_gain": Figure(lambda e: core.yaw_rate_gain(e.kart, e.grid["speed"]), _needs_speed),
-    "lateral_acceleration_gain": Figure(
-        lambda e: core.lateral_acceleration_gain(e.kart, e.grid["speed"]), _needs_speed
-    ),
-}
 
 VARIABLES = (*NUMERIC_KEYS, *OPERATING)
 

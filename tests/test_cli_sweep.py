@@ -10,6 +10,7 @@ import pytest
 
 from kartcli import core, sweep
 from kartcli.config import load_kart
+from kartcli.figures import FIGURES
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv
 
@@ -55,7 +56,7 @@ def test_every_figure_against_the_core(cli) -> None:
     run = cli("sweep", "oversteer", "--vary", "speed=5,25,45", "--model", "kart", "-f", "csv")
     header, rows = read_csv(run.stdout)
     assert header[:3] == ["config", "speed", "model"]
-    assert header[3:] == list(sweep.FIGURES)
+    assert header[3:] == list(FIGURES)
     kart = load_kart("oversteer").kart
     for row in rows:
         u = number(row["speed"])

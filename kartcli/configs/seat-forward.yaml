@@ -1,0 +1,21 @@
+# The reference kart with the seat moved 30 mm forward: about 75 kg of driver
+# moving 30 mm shifts G of the 165 kg kart 14 mm forward, so b = 400 + 14 mm.
+# Everything else as in reference.yaml.
+# Based on the Lot & Dal Bianco 2016 kart with driver.
+# Source: fastest-lap, database/vehicles/kart/roberto-lot-kart-2016.xml
+# (R. Lot, N. Dal Bianco, "Lap time optimisation of a racing go-kart",
+# Vehicle System Dynamics, 2016). The axle stiffnesses are read off its Magic
+# Formula tyre at the static loads: plausible, not measured.
+name: Reference kart, seat 30 mm forward
+description: reference.yaml with G 14 mm further forward.
+mass: 165 kg                          # kart + driver, kg
+yaw_inertia: 25 kg m^2                # about the vertical axis through G, kg m²
+wheelbase: 1045 mm                    # front to rear axle, m
+cg_to_rear_axle: 414 mm               # G ahead of the rear axle (b), m; a = 631 mm
+rear_track: 1200 mm                   # rear track (t2), m
+front_cornering_stiffness: 25000 N/rad  # whole front axle (C1), N/rad
+rear_cornering_stiffness: 42000 N/rad   # whole rear axle (C2), N/rad
+rear_slip_stiffness: 24000 N          # whole rear axle, per unit longitudinal slip (Cx2), N
+front_track: 1055 mm                  # m; shown, unused by the linear model
+cg_height: 250 mm                     # m; shown, unused by the linear model
+rolling_radius: 139 mm                # rear tyre, m; shown, unused by the linear model

@@ -1,0 +1,175 @@
+"""Sensitivity of the key figures to each parameter: derivatives and elasticities.
+
+The parameters are those a race engineer changes one at a time, with the
+wheelbase and the rear weight fraction as the two coordinates of G (so a
+longer wheelbase keeps the weight split). The elasticity is the percent
+change of the figure per percent change of the parameter, ``(p / F) dF/dp``.
+
+K0 and the constant-speed K are simple enough for analytic derivatives. The
+neutral-steer speed, the critical speed and the damping ratio are
+differentiated by Richardson-extrapolated central differences with relative
+step ``ε^(1/5)``: truncation and rounding errors both near 1e-13.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from kartcli import core
+from kartcli.config import KartConfig
+from kartcli.manoeuvre import Manoeuvre
+from kartcli.render import Result, Value, clean
+
+SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
+
+#: What is varied, one at a time, with the others held.
+PARAMETERS = (
+    "mass",
+    "yaw_inertia",
+    "wheelbase",
+    "rear_weight_fraction",
+    "rear_track",
+    "front_cornering_stiffness",
+    "rear_cornering_stiffness",
+    "rear_slip_stiffness",
+)
+
+STEP = np.finfo(float).eps ** 0.2
+
+Parameters = dict[str, "float | np.ndarray"]
+
+
+def parameters(kart: core.Kart) -> dict[str, float]:
+    """The kart in the sensitivity coordinates, SI."""
+    return {
+        "mass": float(kart.m),
+        "yaw_inertia": float(kart.J),
+        "wheelbase": float(kart.l),
+        "rear_weight_fraction": float(kart.rear_weight_fraction),
+        "rear_track": float(kart.t2),
+        "front_cornering_stiffness": float(kart.C1),
+        "rear_cornering_stiffness": float(kart.C2),
+        "rear_slip_stiffness": float(kart.Cx2),
+    }
+
+
+def kart_of(p: Parameters) -> core.Kart:
+    return core.kart_from_keys(**p)
+
+
+def figures(speed: float) -> dict[str, Callable[[core.Kart], object]]:
+    """The figures whose sensitivity is reported, by row name."""
+    return {
+        f"understeer_gradient@u={speed:g}": lambda k: core.understeer_gradient(
+            k, Manoeuvre.CONSTANT_SPEED, speed=speed
+        ),
+        "understeer_gradient_ordinary": core.understeer_gradient_ordinary,
+        "neutral_steer_speed": core.neutral_steer_speed,
+        "critical_speed": core.critical_speed,
+        f"damping_ratio@u={speed:g}": lambda k: core.modes(k, speed).damping_ratio,
+    }
+
+
+def analytic_derivatives(p: dict[str, float], speed: float) -> dict[str, dict[str, float]]:
+    """dK0/dp and dK/dp (constant speed) in closed form.
+
+    ``K0 = m ((1 − f)/C1 − f/C2)`` does not depend on the wheelbase when the
+    weight split f is held; ``KR = Cx2 t2² (1/C1 + 1/C2) / (4 l)``.
+    """
+    m, f, t2 = p["mass"], p["rear_weight_fraction"], p["rear_track"]
+    l = p["wheelbase"]  # noqa: E741 - the wheelbase is l in MODEL.md
+    C1, C2, Cx2 = (
+        p["front_cornering_stiffness"],
+        p["rear_cornering_stiffness"],
+        p["rear_slip_stiffness"],
+    )
+    compliance = 1 / C1 + 1 / C2
+    dK0 = {
+        "mass": (1 - f) / C1 - f / C2,
+        "yaw_inertia": 0.0,
+        "wheelbase": 0.0,
+        "rear_weight_fraction": -m * compliance,
+        "rear_track": 0.0,
+        "front_cornering_stiffness": -m * (1 - f) / C1**2,
+        "rear_cornering_stiffness": m * f / C2**2,
+        "rear_slip_stiffness": 0.0,
+    }
+    dKR = {
+        "mass": 0.0,
+        "yaw_inertia": 0.0,
+        "wheelbase": -Cx2 * t2**2 * compliance / (4 * l**2),
+        "rear_weight_fraction": 0.0,
+        "rear_track": Cx2 * t2 * compliance / (2 * l),
+        "front_cornering_stiffness": -Cx2 * t2**2 / (4 * l * C1**2),
+        "rear_cornering_stiffness": -Cx2 * t2**2 / (4 * l * C2**2),
+        "rear_slip_stiffness": t2**2 * compliance / (4 * l),
+    }
+    dK = {k: dK0[k] + dKR[k] / speed**2 for k in PARAMETERS}
+    return {f"understeer_gradient@u={speed:g}": dK, "understeer_gradient_ordinary": dK0}
+
+
+def central_derivative(
+    figure: Callable[[core.Kart], object], p: dict[str, float], name: str
+) -> float:
+    """dF/dp by central differences at ±h and ±2h, Richardson-extrapolated (one array call)."""
+    value = p[name]
+    h = STEP * abs(value)
+    offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * h
+    varied: Parameters = {**p, name: value + offsets}
+    # a figure that does not depend on the parameter comes back as one value
+    F = np.broadcast_to(np.asarray(figure(kart_of(varied)), dtype=float), offsets.shape)
+    d1 = (F[2] - F[1]) / (2 * h)
+    d2 = (F[3] - F[0]) / (4 * h)
+    return float((4 * d1 - d2) / 3)
+
+
+def sensitivity(config: KartConfig, speed: float) -> Result:
+    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|.
+
+    A parameter at zero (no locked axle, say) has elasticity zero and no
+    derivative is computed for it; a figure that does not exist has none either.
+    """
+    p = parameters(config.kart)
+    analytic = analytic_derivatives(p, speed)
+    rows: list[dict[str, Value]] = []
+    for name, figure in figures(speed).items():
+        F = float(np.asarray(figure(config.kart)))
+        block = []
+        for parameter in PARAMETERS:
+            method = "analytic" if name in analytic else "central difference"
+            derivative: Value
+            elasticity: Value
+            if not math.isfinite(F) or p[parameter] == 0:
+                derivative, elasticity = None, (0.0 if math.isfinite(F) else None)
+            else:
+                d = (
+                    analytic[name][parameter]
+                    if name in analytic
+                    else central_derivative(figure, p, parameter)
+                )
+                derivative = clean(d)
+                elasticity = clean(d * p[parameter] / F) if F != 0 else None
+            block.append(
+                {
+                    "parameter": parameter,
+                    "figure": name,
+                    "value": clean(F),
+                    "derivative": derivative,
+                    "elasticity": elasticity,
+                    "method": method,
+                }
+            )
+        block.sort(
+            key=lambda r: -abs(r["elasticity"]) if isinstance(r["elasticity"], float) else 1.0
+        )
+        rows += block
+    title = f"Sensitivity of {config.label}, speed {speed * 3.6:g} km/h"
+    notes = [
+        "elasticity: % change of the figure per % change of the parameter; derivative in "
+        "SI units of the figure per SI unit of the parameter. K derivatives are analytic, "
+        "the others Richardson-extrapolated central differences."
+    ]
+    return Result(title, SENSITIVITY_COLUMNS, rows, notes)
