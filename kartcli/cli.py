@@ -407,6 +407,118 @@ def sensitivity(
     _emit(sensing.sensitivity(kart, float(speeds[0])), fmt.value, output)
 
 
+class DiagramKind(StrEnum):
+    handling = "handling"
+    gradient_vs_speed = "gradient-vs-speed"
+
+
+class DataFormat(StrEnum):
+    csv = "csv"
+    json = "json"
+
+
+DEFAULT_HELD = {"speed": "8,12,16", "radius": "10,20,40", "steer_angle": "1deg,2deg,3deg"}
+
+
+@app.command()
+def diagram(
+    configs: Configs,
+    kind: Annotated[
+        DiagramKind, typer.Option(help="handling (a_y/g against α1 − α2 and l/R) or K against u.")
+    ] = DiagramKind.handling,
+    manoeuvre: Annotated[
+        Manoeuvre, typer.Option("--manoeuvre", "-m", help="The quantity held constant.")
+    ] = Manoeuvre.CONSTANT_SPEED,
+    speed: Annotated[
+        str | None,
+        typer.Option(
+            help="Held speeds (default 8,12,16 m/s); for gradient-vs-speed the range "
+            "(default 5:40:0.25)."
+        ),
+    ] = None,
+    radius: Annotated[str | None, typer.Option(help="Held radii (default 10,20,40 m).")] = None,
+    steer: Annotated[
+        str | None, typer.Option(help="Held steer angles (default 1deg,2deg,3deg).")
+    ] = None,
+    max_lateral_acceleration: Annotated[
+        str, typer.Option(help="Top of the lines, e.g. 0.5g or 4.9 m/s2.")
+    ] = "0.5g",
+    sets: Sets = None,
+    fmt: Annotated[
+        DataFormat | None,
+        typer.Option("--format", "-f", help="Print the points (SI) instead of plotting."),
+    ] = None,
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output",
+            "-o",
+            metavar="FILE",
+            help="The plot (.png, .svg, .pdf), or the points with --format.",
+        ),
+    ] = None,
+) -> None:
+    """Handling diagrams (the paper's Figs. 5-7) and K against speed (Fig. 3), as plots or data."""
+    from kartcli import diagram as diagrams
+
+    if fmt is None and output is None:
+        raise InputError("diagram needs -o FILE.png|svg|pdf for a plot, or --format csv|json")
+    plot_format = None
+    if fmt is None:
+        from kartcli.plot import check_plot_path
+
+        assert output is not None
+        plot_format = check_plot_path(output)
+    _precheck(output)
+    karts = _load(configs, sets)
+    if kind is DiagramKind.gradient_vs_speed:
+        if radius is not None or steer is not None:
+            raise InputError("--kind gradient-vs-speed takes --speed only")
+        speeds = _values(speed or "5:40:0.25", "speed", "--speed")
+        result = diagrams.gradient_curves(karts, speeds)
+    else:
+        given = {"speed": speed, "radius": radius, "steer_angle": steer}
+        option_of = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
+        for name, value in given.items():
+            if value is not None and name != manoeuvre.held:
+                raise InputError(
+                    f"{option_of[name]} does not apply to --manoeuvre {manoeuvre.value}"
+                )
+        dimension = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
+        held = _values(
+            given[manoeuvre.held] or DEFAULT_HELD[manoeuvre.held],
+            dimension[manoeuvre.held],
+            option_of[manoeuvre.held],
+        )
+        top = _values(max_lateral_acceleration, "acceleration", "--max-lateral-acceleration")
+        if len(top) != 1:
+            raise InputError("--max-lateral-acceleration: give one value")
+        result = diagrams.handling_lines(karts, manoeuvre, [float(v) for v in held], float(top[0]))
+    if plot_format is None:
+        assert fmt is not None
+        _emit(result, fmt.value, output)
+        return
+    from kartcli import plot
+    from kartcli.core import neutral_steer_speed
+
+    assert output is not None
+    names = ", ".join(k.label for k in karts)
+    if kind is DiagramKind.gradient_vs_speed:
+        speeds_star = {k.label: _finite(neutral_steer_speed(k.kart)) for k in karts}
+        figure = plot.gradient_diagram(result, speeds_star, f"{names}: K against speed")
+    else:
+        figure = plot.handling_diagram(result, manoeuvre.value, f"{names}: {manoeuvre.value}")
+    plot.save(figure, output, plot_format)
+    _warn(result.warnings)
+
+
+def _finite(value: object) -> float | None:
+    from kartcli.render import clean
+
+    shown = clean(value)
+    return shown if isinstance(shown, float) else None
+
+
 def main() -> None:
     """Console-script entry point."""
     _app_for(sys.argv[1:])()

@@ -51,6 +51,7 @@ def open_output(path: Path | None) -> Iterator[BinaryIO]:
     except OSError as error:
         raise InputError(f"-o {path}: cannot create a file there: {error.strerror}") from None
     try:
+        os.fchmod(fd, _mode(path))
         with os.fdopen(fd, "wb") as stream:
             yield stream
             stream.flush()
@@ -82,6 +83,19 @@ def _silence_stdout() -> None:
     with contextlib.suppress(OSError, ValueError):
         os.dup2(devnull, sys.stdout.fileno())
     os.close(devnull)
+
+
+def _mode(path: Path) -> int:
+    """The permissions the file would get from a plain open(): mkstemp's are 0600.
+
+    A file being replaced keeps its own mode.
+    """
+    try:
+        return path.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def _reason(error: OSError) -> str:

@@ -62,6 +62,10 @@ COLUMNS: dict[str, Column] = {
     "lateral_acceleration_gain": Column(
         "m/s²/rad", "g/deg", 1 / (STANDARD_GRAVITY * _DEG), "steady a_y/δ"
     ),
+    "held_value": _text("the manoeuvre's held speed (m/s), radius (m) or steer angle (rad)"),
+    "lateral_acceleration": Column("m/s²", "g", 1 / STANDARD_GRAVITY, "a_y = u r"),
+    "slip_angle_difference": Column("rad", "deg", _DEG, "α1 − α2"),
+    "ackermann_angle": Column("rad", "deg", _DEG, "l / R"),
     "parameter": _text("kart-file key, or a derived quantity"),
     "value": Column("", "", 1.0, "in SI (`unit` column)", digits=8),
     "engineering": _text("the value in engineering units, as tables show it"),

@@ -8,7 +8,7 @@ import sys
 
 import pytest
 
-HEAVY = ("numpy", "yaml", "rich", "polars", "scipy", "pydantic")
+HEAVY = ("numpy", "yaml", "rich", "polars", "scipy", "pydantic", "matplotlib")
 
 
 def loaded_after(code: str) -> set[str]:

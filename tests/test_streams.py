@@ -125,3 +125,16 @@ def test_output_file_is_replaced_whole(cli, tmp_path: Path, fmt: str) -> None:
     assert run.exit_code == 0 and run.stdout == ""
     assert target.read_bytes() != b"old" and target.stat().st_size > 100
     assert _files(tmp_path) == [target.name]
+
+
+def test_a_new_output_file_gets_the_usual_permissions(cli, tmp_path: Path) -> None:
+    umask = os.umask(0o022)
+    try:
+        target = tmp_path / "new.csv"
+        assert cli("critical-speed", "reference", "-f", "csv", "-o", str(target)).exit_code == 0
+        assert target.stat().st_mode & 0o777 == 0o644
+        target.chmod(0o600)
+        assert cli("critical-speed", "reference", "-f", "csv", "-o", str(target)).exit_code == 0
+        assert target.stat().st_mode & 0o777 == 0o600  # a replaced file keeps its mode
+    finally:
+        os.umask(umask)
