@@ -21,7 +21,7 @@ from typer.core import TyperGroup
 
 from kartcli import __version__
 from kartcli.errors import ExitStatus, InputError, KartcliError
-from kartcli.manoeuvre import Manoeuvre
+from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
     import numpy as np
@@ -129,7 +129,7 @@ Configs = Annotated[
     list[str],
     typer.Argument(
         metavar="CONFIG...",
-        help="Kart YAML files, or names of shipped configs (reference, oversteer).",
+        help="Kart YAML files, or names of shipped configs such as reference or oversteer.",
         show_default=False,
     ),
 ]
@@ -190,6 +190,30 @@ def _values(
     return values
 
 
+HELD_OPTIONS = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
+
+
+def _held(
+    manoeuvre: Manoeuvre,
+    given: dict[str, str | None],
+    defaults: dict[str, str] | None = None,
+    *,
+    positive_steer: bool = False,
+) -> npt.NDArray[np.float64]:
+    """The held values of the manoeuvre's own option, refusing the other two options."""
+    needed = manoeuvre.held
+    for name, value in given.items():
+        if value is not None and name != needed:
+            raise InputError(
+                f"{HELD_OPTIONS[name]} does not apply to --manoeuvre {manoeuvre.value}"
+            )
+    text = given[needed] or (defaults or {}).get(needed)
+    if text is None:
+        raise InputError(f"--manoeuvre {manoeuvre.value} needs {HELD_OPTIONS[needed]}")
+    positive = needed != "steer_angle" or positive_steer
+    return _values(text, OPERATING_DIMENSIONS[needed], HELD_OPTIONS[needed], positive=positive)
+
+
 def _precheck(output: Path | None) -> None:
     if output is not None:
         from kartcli.output import check_output_path
@@ -219,17 +243,7 @@ def understeer(
     """Understeer gradient K and handling-line intercept for one manoeuvre."""
     from kartcli import reports
 
-    given = {"speed": speed, "radius": radius, "steer_angle": steer}
-    option_of = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
-    needed = manoeuvre.held
-    for name, value in given.items():
-        if value is not None and name != needed:
-            raise InputError(f"{option_of[name]} does not apply to --manoeuvre {manoeuvre.value}")
-    text = given[needed]
-    if text is None:
-        raise InputError(f"--manoeuvre {manoeuvre.value} needs {option_of[needed]}")
-    dimension = {"speed": "speed", "radius": "length", "steer_angle": "angle"}[needed]
-    held = _values(text, dimension, option_of[needed], positive=needed != "steer_angle")
+    held = _held(manoeuvre, {"speed": speed, "radius": radius, "steer_angle": steer})
     _precheck(output)
     _emit(reports.understeer(_load(configs, sets), manoeuvre, held), fmt.value, output)
 
@@ -478,18 +492,8 @@ def diagram(
         result = diagrams.gradient_curves(karts, speeds)
     else:
         given = {"speed": speed, "radius": radius, "steer_angle": steer}
-        option_of = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
-        for name, value in given.items():
-            if value is not None and name != manoeuvre.held:
-                raise InputError(
-                    f"{option_of[name]} does not apply to --manoeuvre {manoeuvre.value}"
-                )
-        dimension = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
-        held = _values(
-            given[manoeuvre.held] or DEFAULT_HELD[manoeuvre.held],
-            dimension[manoeuvre.held],
-            option_of[manoeuvre.held],
-        )
+        # a handling diagram is drawn for a left turn, so steer angles are positive too
+        held = _held(manoeuvre, given, DEFAULT_HELD, positive_steer=True)
         top = _values(max_lateral_acceleration, "acceleration", "--max-lateral-acceleration")
         if len(top) != 1:
             raise InputError("--max-lateral-acceleration: give one value")

@@ -20,3 +20,7 @@ class Manoeuvre(StrEnum):
         return {"constant-speed": "speed", "constant-radius": "radius"}.get(
             self.value, "steer_angle"
         )
+
+
+#: The operating variables a manoeuvre holds, with their dimensions (kartcli.units).
+OPERATING_DIMENSIONS = {"speed": "speed", "radius": "length", "steer_angle": "angle"}

@@ -26,7 +26,7 @@ from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, sugges
 from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
-from kartcli.manoeuvre import Manoeuvre
+from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
 
@@ -41,9 +41,7 @@ MAX_TABLE_ROWS = 10_000
 #: Points from which a progress bar is shown (when stderr is a terminal).
 PROGRESS_POINTS = 1_000_000
 
-OPERATING = {"speed": "speed", "radius": "length", "steer_angle": "angle"}
-
-
+OPERATING = OPERATING_DIMENSIONS
 VARIABLES = (*NUMERIC_KEYS, *OPERATING)
 
 
