@@ -19,6 +19,8 @@ from __future__ import annotations
 import argparse
 import os
 import platform
+import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -50,6 +52,36 @@ def measure(command: list[str]) -> tuple[float, int]:
     assert process.stderr is not None
     process.stderr.close()
     return elapsed, usage.ru_maxrss * 1024
+
+
+def instructions(command: list[str]) -> int | None:
+    """Instructions executed by ``command`` under callgrind; None without valgrind."""
+    if shutil.which("valgrind") is None:
+        return None
+    result = subprocess.run(
+        ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *command],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        check=True,
+    )
+    return int(re.findall(r"Collected : (\d+)", result.stderr)[-1])
+
+
+def compare_instructions(command: list[str], baseline: list[str], limit: float) -> bool:
+    """The same comparison in instructions executed: the same count on every run."""
+    ours, theirs = instructions(command), instructions(baseline)
+    if ours is None or theirs is None:
+        print("  instructions: valgrind is not installed, not counted\n")
+        return True
+    ratio = ours / theirs
+    held = ratio <= limit
+    print(
+        f"  instructions {ours:,} vs {theirs:,}: ratio {ratio:.3f}  target ≤ {limit}  "
+        f"{'ok' if held else 'MISSED'}\n"
+    )
+    return held
 
 
 def compare(
@@ -91,26 +123,27 @@ def main() -> None:
     results = []
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp)
+        version, bare_typer = [*KARTCLI, "--version"], [PY, "-c", "import typer"]
         results.append(
             compare(
-                "1. kartcli --version  vs  python -c 'import typer'",
-                [*KARTCLI, "--version"],
-                [PY, "-c", "import typer"],
-                runs,
-                1.2,
+                "1. kartcli --version  vs  python -c 'import typer'", version, bare_typer, runs, 1.2
             )
         )
+        results.append(compare_instructions(version, bare_typer, 1.2))
+        imports = [PY, "-c", "import typer, numpy, yaml"]
         for fmt in ("json", "csv"):
+            command = [*KARTCLI, "critical-speed", "reference", "--format", fmt]
             results.append(
                 compare(
                     f"2. kartcli critical-speed reference --format {fmt}  vs  "
                     "python -c 'import typer, numpy, yaml'",
-                    [*KARTCLI, "critical-speed", "reference", "--format", fmt],
-                    [PY, "-c", "import typer, numpy, yaml"],
+                    command,
+                    imports,
                     runs,
                     1.1,
                 )
             )
+            results.append(compare_instructions(command, imports, 1.1))
         sweep = [
             *KARTCLI,
             "sweep",
