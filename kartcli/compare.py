@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 from kartcli import core
 from kartcli.config import KEYS, KartConfig
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.render import COLUMNS, Result, Value, clean
+from kartcli.render import COLUMNS, Result, Value, as_text, clean
 
 if TYPE_CHECKING:
     from rich.text import Text
@@ -242,9 +242,6 @@ def _unique(labels: list[str]) -> list[str]:
 
 def to_table(comparison: Comparison, *, colour: bool) -> str:
     """The comparison pivoted: a row per figure, value and signed delta per setup."""
-    import io
-
-    from rich.console import Console
     from rich.table import Table
 
     table = Table(title=comparison.result.title, title_justify="left", header_style="bold")
@@ -269,10 +266,7 @@ def to_table(comparison: Comparison, *, colour: bool) -> str:
             line.append(_shown(cells[setup]["value"], column.scale))
             line.append(_delta(cells[setup]["delta"], column.scale, comparison.rising[name]))
         table.add_row(*line)
-    buffer = io.StringIO()
-    console = Console(file=buffer, force_terminal=colour, width=10_000, no_color=not colour)
-    console.print(table, crop=False)
-    return "\n".join(line.rstrip() for line in buffer.getvalue().splitlines()) + "\n"
+    return as_text(table, colour=colour)
 
 
 def _shown(value: Value, scale: float) -> str:

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from kartcli.errors import InputError, NotComputableError
+from kartcli.output import open_output
 from kartcli.render import Result
 from kartcli.units import STANDARD_GRAVITY
 
@@ -152,8 +153,6 @@ def gradient_diagram(result: Result, neutral_speeds: dict[str, float | None], ti
 
 def save(figure: Any, path: Path, fmt: str) -> None:
     """Write the plot whole or not at all."""
-    from kartcli.output import open_output
-
     plt = _pyplot()
     try:
         with open_output(path) as stream:

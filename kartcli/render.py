@@ -167,7 +167,6 @@ def table_cell(name: str, value: Value) -> str:
 
 def to_table(result: Result, *, colour: bool) -> str:
     """A rich table as text; colour only for a terminal."""
-    from rich.console import Console
     from rich.table import Table
 
     table = Table(title=result.title, title_justify="left", header_style="bold")
@@ -179,12 +178,24 @@ def to_table(result: Result, *, colour: bool) -> str:
         table.add_column(header(name), justify="right" if numeric else "left")
     for row in result.rows:
         table.add_row(*(table_cell(c, row[c]) for c in shown))
+    return as_text(table, *result.notes, colour=colour)
+
+
+def as_text(table: object, *notes: str, colour: bool) -> str:
+    """A rich renderable and plain notes as text at natural width; colour for a terminal."""
+    from rich.console import Console
+
     buffer = io.StringIO()
     console = Console(file=buffer, force_terminal=colour, width=10_000, no_color=not colour)
     console.print(table, crop=False)
-    for note in result.notes:
+    for note in notes:
         console.print(note, highlight=False, markup=False)
     return "\n".join(line.rstrip() for line in buffer.getvalue().splitlines()) + "\n"
+
+
+def largest_magnitude(rows: list[dict[str, Value]], column: str) -> float:
+    """The largest |value| of a float column, 0 when it has none."""
+    return max((abs(v) for r in rows if isinstance(v := r.get(column), float)), default=0.0)
 
 
 def render(result: Result, fmt: str, *, colour: bool = False) -> str:

@@ -19,7 +19,7 @@ from kartcli import core
 from kartcli.config import KEYS, KartConfig
 from kartcli.core.validity import small_angle_warnings
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.render import Result, Value, clean
+from kartcli.render import COLUMNS, Column, Result, Value, clean, largest_magnitude
 
 UNDERSTEER_COLUMNS = (
     "config",
@@ -123,11 +123,6 @@ def understeer(
     )
 
 
-def largest_magnitude(rows: list[dict[str, Value]], column: str) -> float:
-    """The largest |value| of a float column, 0 when it has none."""
-    return max((abs(v) for r in rows if isinstance(v := r.get(column), float)), default=0.0)
-
-
 def critical_speed(configs: list[KartConfig]) -> Result:
     """Critical, neutral-steer and characteristic speeds, with a sentence per vehicle."""
     rows: list[dict[str, Value]] = []
@@ -191,8 +186,6 @@ def stability(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Res
 
 def show(configs: list[KartConfig]) -> Result:
     """The parsed parameters in SI, with the derived a, b and weight split."""
-    from kartcli.render import COLUMNS
-
     rows: list[dict[str, Value]] = []
     for config in configs:
         for key, spec in KEYS.items():
@@ -228,8 +221,6 @@ def show(configs: list[KartConfig]) -> Result:
 def _show_row(
     config: KartConfig, key: str, value: object, unit: str, source: str
 ) -> dict[str, Value]:
-    from kartcli.render import COLUMNS, Column
-
     if isinstance(value, str):
         shown: Value = value
         engineering = ""

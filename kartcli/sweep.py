@@ -8,6 +8,7 @@ written by polars (CSV, JSON, Parquet), imported only here.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import math
 import sys
@@ -28,7 +29,7 @@ from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 from kartcli.ranges import Values, parse_spec
-from kartcli.render import Result, Value, clean
+from kartcli.render import Result, Value, clean, largest_magnitude
 
 Array: TypeAlias = "npt.NDArray[Any]"
 
@@ -329,8 +330,6 @@ def table(plan: Plan, configs: list[KartConfig]) -> Result:
                 row.update({n: clean(columns[n][i]) for n in plan.columns[1:]})
                 row["model"] = plan.models[int(columns["model"][i])]
                 rows.append(row)
-    from kartcli.reports import largest_magnitude
-
     warnings = small_angle_warnings(
         largest_magnitude(rows, "steer_angle"), largest_magnitude(rows, "intercept")
     )
@@ -348,8 +347,6 @@ class _NoProgress:
 def _progress(points: int) -> Any:
     if points < PROGRESS_POINTS or not sys.stderr.isatty():
         return _NoProgress()
-    import contextlib
-
     from rich.console import Console
     from rich.progress import Progress
 
