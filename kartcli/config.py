@@ -7,6 +7,7 @@ whose message names the file (or ``--set``), the key and what was expected.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -175,21 +176,18 @@ class _DuplicateKey(Exception):
         self.line = line
 
 
-_LOADER: Any = None
-
-
+@functools.cache
 def _loader_class() -> Any:
     """A safe loader that also refuses duplicate keys (PyYAML keeps the last silently)."""
-    global _LOADER
-    if _LOADER is None:
-        import yaml
+    import yaml
 
-        base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    base: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
-        def construct_mapping(loader: Any, node: Any, deep: bool = False) -> Any:
+    class KartLoader(base):  # type: ignore[misc]
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
             seen: set[object] = set()
             for key_node, _value in node.value:
-                key = loader.construct_object(key_node, deep=deep)
+                key = self.construct_object(key_node, deep=deep)
                 try:
                     duplicate = key in seen
                 except TypeError:
@@ -197,20 +195,9 @@ def _loader_class() -> Any:
                 if duplicate:
                     raise _DuplicateKey(key, key_node.start_mark.line + 1)
                 seen.add(key)
-            return base.construct_mapping(loader, node, deep)
+            return super().construct_mapping(node, deep)
 
-        _LOADER = type("KartLoader", (base,), {})
-        _LOADER.add_constructor("tag:yaml.org,2002:map", _mapping_constructor(construct_mapping))
-    return _LOADER
-
-
-def _mapping_constructor(construct_mapping: Any) -> Any:
-    def construct(loader: Any, node: Any) -> Any:
-        data: dict[object, object] = {}
-        yield data
-        data.update(construct_mapping(loader, node))
-
-    return construct
+    return KartLoader
 
 
 def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
