@@ -57,9 +57,6 @@ class KartcliGroup(TyperGroup):
             status = super().main(
                 args, prog_name or "kartcli", complete_var, standalone_mode=False, **extra
             )
-        except click_exceptions.NoArgsIsHelpError as error:
-            sys.stderr.write(error.format_message() + "\n")
-            sys.exit(ExitStatus.USAGE)
         except click_exceptions.UsageError as error:
             command = error.ctx.command_path if error.ctx else "kartcli"
             fail(f"{error.format_message()} (see '{command} --help')", ExitStatus.USAGE)
@@ -82,7 +79,8 @@ _APP_SETTINGS: dict[str, Any] = {
         "axle (SAE 2002-01-2179). Every command reports the kart and its ordinary "
         "counterpart (the same kart with a differential)."
     ),
-    "no_args_is_help": True,
+    # No command is a usage error on stderr, like any other: stdout is for data.
+    "no_args_is_help": False,
     "add_completion": False,
     "pretty_exceptions_enable": False,
     "context_settings": {"help_option_names": ["-h", "--help"]},

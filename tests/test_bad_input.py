@@ -361,3 +361,28 @@ def test_every_required_key_missing_in_turn(cli, tmp_path: Path, key: str) -> No
 
 def test_catalogue_is_large_enough() -> None:
     assert len(CASES) >= 40
+
+
+def test_no_command_is_a_usage_error_on_stderr(cli) -> None:
+    run = cli()
+    assert run.exit_code == 2 and run.stdout == ""
+    assert run.stderr == "kartcli: error: Missing command. (see 'kartcli --help')\n"
+
+
+def test_help_and_version_go_to_stdout(cli) -> None:
+    from kartcli import __version__
+
+    assert cli("--version").stdout == f"kartcli {__version__}\n"
+    run = cli("--help")
+    assert run.exit_code == 0 and run.stderr == ""
+    for command in (
+        "understeer",
+        "critical-speed",
+        "stability",
+        "sweep",
+        "show",
+        "compare",
+        "sensitivity",
+        "diagram",
+    ):
+        assert command in run.stdout

@@ -109,8 +109,6 @@ def test_ci_runs_the_quick_start_commands_as_written() -> None:
     assert commands[1] in ci
 
 
-
-
 def test_images_the_readme_shows_exist() -> None:
     images = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", README.read_text())
     assert len(images) == 4
