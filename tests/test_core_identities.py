@@ -74,7 +74,10 @@ def test_constant_speed_gradient_tends_to_K0_and_exceeds_it(kart: Kart) -> None:
         core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u) for u in (5.0, 1e7)
     )
     assert slow > K0
-    assert_allclose(fast, K0, rtol=1e-8, atol=1e-15)
+    # K0's own terms set the scale: K0 itself may be zero for a neutral kart
+    scale = kart.m / kart.l * (kart.b / kart.C1 + kart.a / kart.C2)
+    assert abs(fast - K0) < 1e-9 * scale
+    assert fast - K0 < slow - K0
     assert core.understeer_gradient(kart, Manoeuvre.CONSTANT_RADIUS) == K0
 
 
