@@ -197,9 +197,12 @@ def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
         evaluations = [Evaluation(kart, grid, plan.manoeuvre) for kart in karts.values()]
         for name in plan.figures:
             per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
-            columns[name] = (
-                per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
-            )
+            column = per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
+            if column.dtype.kind == "f":
+                # a figure that overflows for an extreme kart is missing, like one that
+                # does not exist: never inf in the output
+                column = np.where(np.isfinite(column), column, np.nan)
+            columns[name] = column
         yield columns
 
 

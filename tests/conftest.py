@@ -87,3 +87,17 @@ def read_csv(text: str) -> tuple[list[str], list[dict[str, str]]]:
 def number(cell: str) -> float | None:
     """A CSV cell as the float it round-trips to; None when empty."""
     return None if cell == "" else float(cell)
+
+
+def _hypothesis_profiles() -> None:
+    """CI runs a fixed set of examples so that a red run can be replayed; locally they vary."""
+    import os
+
+    from hypothesis import settings
+
+    settings.register_profile("ci", derandomize=True, deadline=None, print_blob=True)
+    settings.register_profile("dev", deadline=None)
+    settings.load_profile("ci" if os.environ.get("CI") else "dev")
+
+
+_hypothesis_profiles()

@@ -141,3 +141,22 @@ class TestRanges:
         np.testing.assert_allclose(kmh, [10, 20, 30], rtol=1e-15)
         degrees = parse_values("1,2,3 deg", "angle", "x")
         np.testing.assert_allclose(degrees, np.radians([1, 2, 3]), rtol=1e-15)
+
+
+def test_sweep_of_an_overflowing_kart_writes_no_inf(cli) -> None:
+    """Found by fuzzing: a denormal mass overflows the state matrix to inf."""
+    run = cli(
+        "sweep",
+        "oversteer",
+        "--vary",
+        "mass=2.2250738585e-313:1.0:1.0",
+        "--vary",
+        "speed=10,40",
+        "-f",
+        "csv",
+    )
+    assert run.exit_code == 0
+    _, rows = read_csv(run.stdout)
+    cells = [c.lower() for row in rows for c in row.values()]
+    assert not any(c.lstrip("+-") in ("inf", "nan") for c in cells)
+    assert rows[0]["determinant"] == ""
