@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from kartcli import core
-from kartcli.config import KEYS, KartConfig
+from kartcli.config import KEYS, KartConfig, geometry
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import COLUMNS, Result, Value, as_text, clean
 
@@ -164,14 +164,7 @@ def _damping_ratio(kart: core.Kart, u: float) -> object:
 
 def parameters(config: KartConfig) -> dict[str, float]:
     """Every numeric parameter of a setup in SI, the three ways of placing G included."""
-    values = dict(config.values)
-    kart = config.kart
-    values.update(
-        wheelbase=float(kart.l),
-        cg_to_front_axle=float(kart.a),
-        cg_to_rear_axle=float(kart.b),
-        rear_weight_fraction=float(kart.rear_weight_fraction),
-    )
+    values = {**config.values, **geometry(config.kart)}
     return {key: values[key] for key in KEYS if key in values}
 
 

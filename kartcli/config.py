@@ -82,6 +82,21 @@ class KartConfig:
     origins: dict[str, tuple[str, object]] = field(default_factory=dict)
 
 
+def without_placements(values: dict[str, float]) -> dict[str, float]:
+    """``values`` less the way G is placed: for a ``--set`` or ``--vary`` that places it anew."""
+    return {key: value for key, value in values.items() if key not in CG_PLACEMENTS}
+
+
+def geometry(kart: Kart) -> dict[str, float]:
+    """Where G is, all three ways, with the wheelbase (SI): what a file may give only one of."""
+    return {
+        "wheelbase": float(kart.l),
+        "cg_to_front_axle": float(kart.a),
+        "cg_to_rear_axle": float(kart.b),
+        "rear_weight_fraction": float(kart.rear_weight_fraction),
+    }
+
+
 def shipped_configs() -> list[str]:
     """Names of the configs installed with kartcli."""
     return sorted(p.stem for p in SHIPPED_DIR.glob("*.yaml"))
@@ -246,8 +261,7 @@ def load_kart(spec: str, overrides: dict[str, str] | None = None) -> KartConfig:
         _store(key, value, spec, values, text, origins)
     for key, value in (overrides or {}).items():
         if key in CG_PLACEMENTS:
-            for other in CG_PLACEMENTS:
-                values.pop(other, None)
+            values = without_placements(values)
         _store(key, value, f"--set {key}", values, text, origins)
     return build(spec, path.stem, values, text, origins)
 

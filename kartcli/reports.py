@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
 from kartcli import core
-from kartcli.config import KEYS, KartConfig
+from kartcli.config import KEYS, KartConfig, geometry
 from kartcli.core.validity import small_angle_warnings
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import COLUMNS, Column, Result, Value, clean, largest_magnitude
@@ -200,33 +200,38 @@ def show(configs: list[KartConfig]) -> Result:
                         config, key, config.values[key], COLUMNS[key].si_unit, origin + unused
                     )
                 )
-        kart = config.kart
-        derived = {
-            "cg_to_front_axle": kart.a,
-            "cg_to_rear_axle": kart.b,
-            "wheelbase": kart.l,
-            "rear_weight_fraction": kart.rear_weight_fraction,
-        }
+        derived = geometry(config.kart)
         for key, value in derived.items():
             if key not in config.values:
                 rows.append(_show_row(config, key, value, COLUMNS[key].si_unit, "derived"))
+        front = 1 - derived["rear_weight_fraction"]  # shown in % like the rear fraction
         rows.append(
             _show_row(
-                config, "front_weight_fraction", 1 - float(kart.rear_weight_fraction), "", "derived"
+                config,
+                "front_weight_fraction",
+                front,
+                "",
+                "derived",
+                COLUMNS["rear_weight_fraction"],
             )
         )
     return Result("Kart parameters", SHOW_COLUMNS, rows)
 
 
 def _show_row(
-    config: KartConfig, key: str, value: object, unit: str, source: str
+    config: KartConfig,
+    key: str,
+    value: object,
+    unit: str,
+    source: str,
+    column: Column | None = None,
 ) -> dict[str, Value]:
     if isinstance(value, str):
         shown: Value = value
         engineering = ""
     else:
         shown = clean(value)
-        column = COLUMNS.get(key, Column("", "%", 100.0))
+        column = column or COLUMNS[key]
         number = float(value) * column.scale  # type: ignore[arg-type]
         engineering = f"{number:.6g} {column.table_unit}".rstrip()
     return {

@@ -23,7 +23,14 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
 from kartcli import core
-from kartcli.config import CG_PLACEMENTS, KEYS, NUMERIC_KEYS, KartConfig, suggest
+from kartcli.config import (
+    CG_PLACEMENTS,
+    KEYS,
+    NUMERIC_KEYS,
+    KartConfig,
+    suggest,
+    without_placements,
+)
 from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
@@ -162,20 +169,21 @@ def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[
 
 def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[str, core.Kart]:
     """The kart (and ordinary) arrays for one chunk of grid points."""
-    values: dict[str, Any] = dict(config.values)
-    for axis in plan.axes:
-        if axis.name in CG_PLACEMENTS:
-            for other in CG_PLACEMENTS:
-                values.pop(other, None)
+    values: dict[str, Any] = config.values
+    if any(axis.name in CG_PLACEMENTS for axis in plan.axes):
+        values = without_placements(values)
     used = {k: v for k, v in values.items() if KEYS[k].used}
     used.update({k: v for k, v in columns.items() if k in KEYS and KEYS[k].used})
     try:
         kart = core.kart_from_keys(**used)
     except core.ParameterError as error:
         varied = [a.name for a in plan.axes if a.name in KEYS]
-        where = f"--vary {error.key}" if error.key in varied else f"{config.source}: {error.key}"
-        if error.key not in varied and varied:
+        if error.key in varied:
+            where = f"--vary {error.key}"
+        elif varied:
             where = f"{config.source} with --vary {', '.join(varied)}: {error.key}"
+        else:
+            where = f"{config.source}: {error.key}"
         raise InputError(f"{where}: {error.rule}") from None
     karts = {"kart": kart, "ordinary": kart.ordinary()}
     return {m: karts[m] for m in plan.models}
