@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 from kartcli import core
 from kartcli.config import KEYS, KartConfig, geometry
+from kartcli.figures import evaluate
 from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import COLUMNS, Result, Value, as_text, clean
 
@@ -22,6 +23,11 @@ if TYPE_CHECKING:
 COMPARE_COLUMNS = ("setup", "figure", "value", "delta", "unit")
 
 Figure = Callable[[core.Kart], object]
+#: What an increase and a decrease of a figure mean, in words.
+Direction = tuple[str, str]
+
+UNDERSTEER: Direction = ("towards understeer", "towards oversteer")
+STABLE: Direction = ("stable up to a higher speed", "unstable from a lower speed")
 
 
 @dataclass(frozen=True)
@@ -32,44 +38,55 @@ class KeyFigure:
     column: str  #: the COLUMNS entry giving units and meaning
     label: str  #: how the table names it
     compute: Figure
-    rising: str | None = None  #: what an increase means, in words
+    direction: Direction | None = None
 
 
-def _at(
-    figure: Callable[[core.Kart, float], object], value: float
-) -> Callable[[core.Kart], object]:
-    return lambda kart: figure(kart, value)
+def _of(
+    name: str,
+    manoeuvre: Manoeuvre = Manoeuvre.CONSTANT_SPEED,
+    *,
+    ordinary: bool = False,
+    **operating_point: float,
+) -> Figure:
+    """A figure of the registry, for the kart or its ordinary counterpart, at one point."""
+
+    def compute(kart: core.Kart) -> object:
+        return evaluate(name, kart.ordinary() if ordinary else kart, manoeuvre, **operating_point)
+
+    return compute
 
 
 def key_figures(speeds: list[float], radii: list[float]) -> list[KeyFigure]:
     """The figures a race engineer compares, at the speeds and radii given (SI)."""
-    towards = "towards understeer"
+    steer, radius = Manoeuvre.CONSTANT_STEER, Manoeuvre.CONSTANT_RADIUS
+    gradient = "understeer_gradient"
+    # K of the constant-radius manoeuvre is K0 itself (MODEL.md)
     figures = [
         KeyFigure(
             "understeer_gradient_ordinary",
-            "understeer_gradient",
+            gradient,
             "K0, ordinary vehicle",
-            core.understeer_gradient_ordinary,
-            towards,
-        ),
+            _of(gradient, radius),
+            UNDERSTEER,
+        )
     ]
     figures += [
         KeyFigure(
-            f"understeer_gradient@u={u:g}",
-            "understeer_gradient",
+            f"{gradient}@u={u:g}",
+            gradient,
             f"K, constant speed {u * 3.6:g} km/h",
-            _at(_constant_speed_gradient, u),
-            towards,
+            _of(gradient, speed=u),
+            UNDERSTEER,
         )
         for u in speeds
     ]
     figures.append(
         KeyFigure(
-            "understeer_gradient_constant_steer",
-            "understeer_gradient",
+            f"{gradient}_constant_steer",
+            gradient,
             "K, constant steer",
-            lambda k: core.understeer_gradient(k, Manoeuvre.CONSTANT_STEER),
-            towards,
+            _of(gradient, steer),
+            UNDERSTEER,
         )
     )
     figures += [
@@ -77,8 +94,8 @@ def key_figures(speeds: list[float], radii: list[float]) -> list[KeyFigure]:
             f"intercept@R={R:g}",
             "intercept",
             f"α1 − α2 at a_y = 0, radius {R:g} m",
-            _at(_radius_intercept, R),
-            towards,
+            _of("intercept", radius, radius=R),
+            UNDERSTEER,
         )
         for R in radii
     ]
@@ -87,35 +104,35 @@ def key_figures(speeds: list[float], radii: list[float]) -> list[KeyFigure]:
             "locked_axle_coefficient",
             "locked_axle_coefficient",
             "locked-axle coefficient KR",
-            core.locked_axle_coefficient,
+            _of("locked_axle_coefficient"),
         ),
         KeyFigure(
             "neutral_steer_speed",
             "neutral_steer_speed",
             "neutral-steer speed",
-            core.neutral_steer_speed,
-            "understeers up to a higher speed",
+            _of("neutral_steer_speed"),
+            ("understeers up to a higher speed", "understeers up to a lower speed"),
         ),
         KeyFigure(
             "critical_speed",
             "critical_speed",
             "critical speed, kart",
-            core.critical_speed,
-            "stable up to a higher speed",
+            _of("critical_speed"),
+            STABLE,
         ),
         KeyFigure(
             "critical_speed_ordinary",
             "critical_speed",
             "critical speed, ordinary vehicle",
-            lambda k: core.critical_speed(k.ordinary()),
-            "stable up to a higher speed",
+            _of("critical_speed", ordinary=True),
+            STABLE,
         ),
         KeyFigure(
             "characteristic_speed",
             "characteristic_speed",
             "characteristic speed",
-            core.characteristic_speed,
-            "peak yaw-rate gain at a higher speed",
+            _of("characteristic_speed"),
+            ("peak yaw-rate gain at a higher speed", "peak yaw-rate gain at a lower speed"),
         ),
     ]
     for u in speeds:
@@ -125,41 +142,25 @@ def key_figures(speeds: list[float], radii: list[float]) -> list[KeyFigure]:
                 f"yaw_rate_gain@u={u:g}",
                 "yaw_rate_gain",
                 f"yaw-rate gain at {at}",
-                _at(core.yaw_rate_gain, u),
-                "more responsive",
+                _of("yaw_rate_gain", speed=u),
+                ("more responsive", "less responsive"),
             ),
             KeyFigure(
                 f"natural_frequency@u={u:g}",
                 "natural_frequency",
                 f"natural frequency at {at}",
-                _at(_natural_frequency, u),
-                "quicker",
+                _of("natural_frequency", speed=u),
+                ("quicker", "slower"),
             ),
             KeyFigure(
                 f"damping_ratio@u={u:g}",
                 "damping_ratio",
                 f"damping ratio at {at}",
-                _at(_damping_ratio, u),
-                "more damped",
+                _of("damping_ratio", speed=u),
+                ("more damped", "less damped"),
             ),
         ]
     return figures
-
-
-def _constant_speed_gradient(kart: core.Kart, u: float) -> object:
-    return core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
-
-
-def _radius_intercept(kart: core.Kart, R: float) -> object:
-    return core.handling_line_intercept(kart, Manoeuvre.CONSTANT_RADIUS, radius=R)
-
-
-def _natural_frequency(kart: core.Kart, u: float) -> object:
-    return core.modes(kart, u).natural_frequency
-
-
-def _damping_ratio(kart: core.Kart, u: float) -> object:
-    return core.modes(kart, u).damping_ratio
 
 
 def parameters(config: KartConfig) -> dict[str, float]:
@@ -176,7 +177,7 @@ class Comparison:
     setups: list[str]
     labels: dict[str, str]  #: figure name → table label
     columns: dict[str, str]  #: figure name → COLUMNS entry
-    rising: dict[str, str | None]
+    directions: dict[str, Direction | None]
 
 
 def compare(
@@ -214,9 +215,9 @@ def compare(
             )
     labels = {f.name: f.label for f in figures} | {k: k for k in shown}
     columns = {f.name: f.column for f in figures} | {k: k for k in shown}
-    rising = {f.name: f.rising for f in figures} | dict.fromkeys(shown)
+    directions = {f.name: f.direction for f in figures} | dict.fromkeys(shown)
     result = Result("Setup comparison", COMPARE_COLUMNS, rows)
-    return Comparison(result, setups, labels, columns, rising)
+    return Comparison(result, setups, labels, columns, directions)
 
 
 def _column(figures: list[KeyFigure], name: str) -> str:
@@ -257,7 +258,7 @@ def to_table(comparison: Comparison, *, colour: bool) -> str:
         ]
         for setup in others:
             line.append(_shown(cells[setup]["value"], column.scale))
-            line.append(_delta(cells[setup]["delta"], column.scale, comparison.rising[name]))
+            line.append(_delta(cells[setup]["delta"], column.scale, comparison.directions[name]))
         table.add_row(*line)
     return as_text(table, colour=colour)
 
@@ -268,27 +269,12 @@ def _shown(value: Value, scale: float) -> str:
     return "—" if value is None else str(value)
 
 
-def _delta(delta: Value, scale: float, rising: str | None) -> Text:
+def _delta(delta: Value, scale: float, direction: Direction | None) -> Text:
     from rich.text import Text
 
     if not isinstance(delta, float):
         return Text("—")
     if delta == 0:
         return Text("0", style="dim")
-    words = ""
-    if rising:
-        words = f" ({rising})" if delta > 0 else f" ({_opposite(rising)})"
+    words = f" ({direction[0] if delta > 0 else direction[1]})" if direction else ""
     return Text(f"{delta * scale:+.4g}{words}", style="green" if delta > 0 else "red")
-
-
-def _opposite(rising: str) -> str:
-    opposites = {
-        "towards understeer": "towards oversteer",
-        "more responsive": "less responsive",
-        "quicker": "slower",
-        "more damped": "less damped",
-        "stable up to a higher speed": "unstable from a lower speed",
-        "understeers up to a higher speed": "understeers up to a lower speed",
-        "peak yaw-rate gain at a higher speed": "peak yaw-rate gain at a lower speed",
-    }
-    return opposites[rising]

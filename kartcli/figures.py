@@ -78,3 +78,13 @@ FIGURES: dict[str, Figure] = {
         lambda e: core.lateral_acceleration_gain(e.kart, e.grid["speed"]), _needs_speed
     ),
 }
+
+
+def evaluate(
+    name: str,
+    kart: core.Kart,
+    manoeuvre: Manoeuvre = Manoeuvre.CONSTANT_SPEED,
+    **operating_point: Any,
+) -> Any:
+    """One figure of one kart (or array of karts) at an operating point, e.g. ``speed=15``."""
+    return FIGURES[name].compute(Evaluation(kart, operating_point, manoeuvre))

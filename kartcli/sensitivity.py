@@ -20,7 +20,6 @@ import numpy as np
 
 from kartcli import core
 from kartcli.config import KartConfig
-from kartcli.manoeuvre import Manoeuvre
 from kartcli.render import Result, Value, clean
 
 SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
@@ -56,21 +55,19 @@ def parameters(kart: core.Kart) -> dict[str, float]:
     }
 
 
-def kart_of(p: Parameters) -> core.Kart:
-    return core.kart_from_keys(**p)
-
-
 def figures(speed: float) -> dict[str, Callable[[core.Kart], object]]:
-    """The figures whose sensitivity is reported, by row name."""
-    return {
-        f"understeer_gradient@u={speed:g}": lambda k: core.understeer_gradient(
-            k, Manoeuvre.CONSTANT_SPEED, speed=speed
-        ),
-        "understeer_gradient_ordinary": core.understeer_gradient_ordinary,
-        "neutral_steer_speed": core.neutral_steer_speed,
-        "critical_speed": core.critical_speed,
-        f"damping_ratio@u={speed:g}": lambda k: core.modes(k, speed).damping_ratio,
-    }
+    """The figures whose sensitivity is reported, by row name: a subset of compare's."""
+    from kartcli.compare import key_figures
+
+    by_name = {f.name: f.compute for f in key_figures([speed], [])}
+    names = (
+        f"understeer_gradient@u={speed:g}",
+        "understeer_gradient_ordinary",
+        "neutral_steer_speed",
+        "critical_speed",
+        f"damping_ratio@u={speed:g}",
+    )
+    return {name: by_name[name] for name in names}
 
 
 def analytic_derivatives(p: dict[str, float], speed: float) -> dict[str, dict[str, float]]:
@@ -120,7 +117,9 @@ def central_derivative(
     offsets = np.array([-2.0, -1.0, 1.0, 2.0]) * h
     varied: Parameters = {**p, name: value + offsets}
     # a figure that does not depend on the parameter comes back as one value
-    F = np.broadcast_to(np.asarray(figure(kart_of(varied)), dtype=float), offsets.shape)
+    F = np.broadcast_to(
+        np.asarray(figure(core.kart_from_keys(**varied)), dtype=float), offsets.shape
+    )
     d1 = (F[2] - F[1]) / (2 * h)
     d2 = (F[3] - F[0]) / (4 * h)
     return float((4 * d1 - d2) / 3)

@@ -20,13 +20,12 @@ from kartcli.core.steady_state import oversteer_moment
 
 def state_matrix(kart: Kart, speed: ArrayLike) -> npt.NDArray[np.float64]:
     """The state matrix ``A`` for the state ``[v, r]``, shape ``(..., 2, 2)``, SI."""
-    m, J, a, b, C1, C2 = kart.m, kart.J, kart.a, kart.b, kart.C1, kart.C2
+    m, J, C1, C2 = kart.m, kart.J, kart.C1, kart.C2
     u = np.asarray(speed, dtype=float)
-    yaw_damping = a**2 * C1 + b**2 * C2 + kart.Cx2 * kart.t2**2 / 4
     A11 = -(C1 + C2) / (m * u)
-    A12 = -(a * C1 - b * C2) / (m * u) - u
-    A21 = -(a * C1 - b * C2) / (J * u)
-    A22 = -yaw_damping / (J * u)
+    A12 = -oversteer_moment(kart) / (m * u) - u
+    A21 = -oversteer_moment(kart) / (J * u)
+    A22 = -_yaw_damping(kart) / (J * u)
     A11, A12, A21, A22 = np.broadcast_arrays(A11, A12, A21, A22)
     return np.stack([np.stack([A11, A12], -1), np.stack([A21, A22], -1)], -2)
 
@@ -42,8 +41,12 @@ def input_matrix(kart: Kart) -> npt.NDArray[np.float64]:
 def trace(kart: Kart, speed: ArrayLike) -> ArrayLike:
     """``tr A``, 1/s; negative for every forward speed."""
     u = np.asarray(speed, dtype=float)
-    yaw_damping = kart.a**2 * kart.C1 + kart.b**2 * kart.C2 + kart.Cx2 * kart.t2**2 / 4
-    return scalar_or_array(-(kart.C1 + kart.C2) / (kart.m * u) - yaw_damping / (kart.J * u))
+    return scalar_or_array(-(kart.C1 + kart.C2) / (kart.m * u) - _yaw_damping(kart) / (kart.J * u))
+
+
+def _yaw_damping(kart: Kart) -> ArrayLike:
+    """``a² C1 + b² C2 + Cx2 t2² / 4``, N m²: the last term is the locked axle's."""
+    return kart.a**2 * kart.C1 + kart.b**2 * kart.C2 + kart.Cx2 * kart.t2**2 / 4
 
 
 def determinant(kart: Kart, speed: ArrayLike) -> ArrayLike:
