@@ -162,11 +162,9 @@ def _load(configs: list[str], sets: list[str] | None) -> list[KartConfig]:
 
 
 def _emit(result: Result, fmt: str, output: Path | None) -> None:
-    from kartcli.output import check_output_path, write_text
+    from kartcli.output import write_text
     from kartcli.render import render
 
-    if output is not None:
-        check_output_path(output)
     colour = output is None and fmt == "table" and sys.stdout.isatty()
     write_text(render(result, fmt, colour=colour), output)
     _warn(result.warnings)
@@ -186,6 +184,14 @@ def _values(
     if positive and not (values > 0).all():
         raise InputError(f"{option} {text!r}: every value must be greater than zero")
     return values
+
+
+def _value(text: str, dimension: str, option: str) -> float:
+    """An option that takes exactly one positive value."""
+    values = _values(text, dimension, option)
+    if len(values) != 1:
+        raise InputError(f"{option} {text!r}: give one {dimension}")
+    return float(values[0])
 
 
 HELD_OPTIONS = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}
@@ -385,14 +391,7 @@ def compare(
 
         changed = ", ".join(sets)
         configs[1:] = [replace(c, label=f"{c.label} ({changed})") for c in configs[1:]]
-    comparison = comparing.compare(configs, speeds, radii, show_all=show_all)
-    if fmt is Format.table:
-        from kartcli.output import write_text
-
-        colour = output is None and sys.stdout.isatty()
-        write_text(comparing.to_table(comparison, colour=colour), output)
-    else:
-        _emit(comparison.result, fmt.value, output)
+    _emit(comparing.compare(configs, speeds, radii, show_all=show_all), fmt.value, output)
 
 
 @app.command()
@@ -411,12 +410,10 @@ def sensitivity(
     each parameter, ranked by magnitude."""
     from kartcli import sensitivity as sensing
 
-    speeds = _values(speed, "speed", "--speed")
-    if len(speeds) != 1:
-        raise InputError(f"--speed {speed!r}: give one speed")
+    at = _value(speed, "speed", "--speed")
     _precheck(output)
     (kart,) = _load([config], sets)
-    _emit(sensing.sensitivity(kart, float(speeds[0])), fmt.value, output)
+    _emit(sensing.sensitivity(kart, at), fmt.value, output)
 
 
 class DiagramKind(StrEnum):
@@ -492,33 +489,23 @@ def diagram(
         given = {"speed": speed, "radius": radius, "steer_angle": steer}
         # a handling diagram is drawn for a left turn, so steer angles are positive too
         held = _held(manoeuvre, given, DEFAULT_HELD, positive_steer=True)
-        top = _values(max_lateral_acceleration, "acceleration", "--max-lateral-acceleration")
-        if len(top) != 1:
-            raise InputError("--max-lateral-acceleration: give one value")
-        result = diagrams.handling_lines(karts, manoeuvre, [float(v) for v in held], float(top[0]))
+        top = _value(max_lateral_acceleration, "acceleration", "--max-lateral-acceleration")
+        result = diagrams.handling_lines(karts, manoeuvre, [float(v) for v in held], top)
     if plot_format is None:
         assert fmt is not None
         _emit(result, fmt.value, output)
         return
     from kartcli import plot
-    from kartcli.core import neutral_steer_speed
 
     assert output is not None
     names = ", ".join(k.label for k in karts)
     if kind is DiagramKind.gradient_vs_speed:
-        speeds_star = {k.label: _finite(neutral_steer_speed(k.kart)) for k in karts}
-        figure = plot.gradient_diagram(result, speeds_star, f"{names}: K against speed")
+        marks = diagrams.neutral_steer_speeds(karts)
+        figure = plot.gradient_diagram(result, marks, f"{names}: K against speed")
     else:
         figure = plot.handling_diagram(result, manoeuvre.value, f"{names}: {manoeuvre.value}")
     plot.save(figure, output, plot_format)
     _warn(result.warnings)
-
-
-def _finite(value: object) -> float | None:
-    from kartcli.render import clean
-
-    shown = clean(value)
-    return shown if isinstance(shown, float) else None
 
 
 def main() -> None:

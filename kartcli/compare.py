@@ -182,9 +182,10 @@ class Comparison:
 
 def compare(
     configs: list[KartConfig], speeds: list[float], radii: list[float], *, show_all: bool = False
-) -> Comparison:
+) -> Result:
     """Rows for every setup: parameters that differ from BASE (all with ``show_all``), then
-    the key figures; ``delta`` is the setup's value minus BASE's."""
+    the key figures; ``delta`` is the setup's value minus BASE's. Its table is the pivot
+    of :func:`to_table`."""
     setups = _unique([c.label for c in configs])
     params = [parameters(c) for c in configs]
     shown = [k for k in KEYS if k in params[0] or any(k in p for p in params)]
@@ -217,7 +218,9 @@ def compare(
     columns = {f.name: f.column for f in figures} | {k: k for k in shown}
     directions = {f.name: f.direction for f in figures} | dict.fromkeys(shown)
     result = Result("Setup comparison", COMPARE_COLUMNS, rows)
-    return Comparison(result, setups, labels, columns, directions)
+    comparison = Comparison(result, setups, labels, columns, directions)
+    result.layout = lambda colour: to_table(comparison, colour=colour)
+    return result
 
 
 def _column(figures: list[KeyFigure], name: str) -> str:

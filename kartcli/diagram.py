@@ -116,6 +116,12 @@ def handling_lines(
     return Result(title, HANDLING_COLUMNS, rows, warnings=warnings)
 
 
+def neutral_steer_speeds(configs: list[KartConfig]) -> dict[str, float | None]:
+    """u* of each kart, to mark on the K-against-u plot; None where it does not exist."""
+    speeds = {c.label: clean(core.neutral_steer_speed(c.kart)) for c in configs}
+    return {label: u if isinstance(u, float) else None for label, u in speeds.items()}
+
+
 def gradient_curves(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Result:
     """K against u for the constant-speed manoeuvre (the paper's Fig. 3)."""
     rows: list[dict[str, Value]] = []

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
@@ -106,6 +106,8 @@ class Result:
     notes: list[str] = field(default_factory=list)
     #: Said on stderr: results outside the range the linear model is valid for.
     warnings: list[str] = field(default_factory=list)
+    #: A table of another shape than a row per row (compare's pivot), given colour or not.
+    layout: Callable[[bool], str] | None = None
 
 
 def clean(value: object) -> Value:
@@ -204,4 +206,6 @@ def render(result: Result, fmt: str, *, colour: bool = False) -> str:
         return to_csv(result)
     if fmt == "json":
         return to_json(result)
+    if result.layout is not None:
+        return result.layout(colour)
     return to_table(result, colour=colour)
