@@ -35,8 +35,9 @@ from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
+from kartcli.output import open_output
 from kartcli.ranges import Values, parse_spec
-from kartcli.render import Result, Value, clean, largest_magnitude
+from kartcli.render import Result, Value, clean
 
 Array: TypeAlias = "npt.NDArray[Any]"
 
@@ -189,11 +190,12 @@ def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[st
     return {m: karts[m] for m in plan.models}
 
 
-def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
+def chunks(plan: Plan, config: KartConfig, largest: dict[str, float]) -> Iterator[dict[str, Array]]:
     """Columns of the output rows, chunk by chunk: varied values, then figures (SI).
 
     Rows run point by point with the models interleaved; the ``model`` column
-    holds each row's index into ``plan.models``.
+    holds each row's index into ``plan.models``. ``largest`` collects the
+    largest |steer_angle| and |intercept|, for the small-angle warnings.
     """
     n_models = len(plan.models)
     for flat, grid in _grid_chunks(plan):
@@ -211,6 +213,10 @@ def chunks(plan: Plan, config: KartConfig) -> Iterator[dict[str, Array]]:
                 # does not exist: never inf in the output
                 column = np.where(np.isfinite(column), column, np.nan)
             columns[name] = column
+        for name in ("steer_angle", "intercept"):
+            if name in columns and len(columns[name]):
+                peak = float(np.nanmax(np.abs(columns[name]), initial=0.0))
+                largest[name] = max(largest.get(name, 0.0), peak)
         yield columns
 
 
@@ -238,8 +244,6 @@ def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) ->
     """
     for config in configs:
         validate(plan, config)
-    from kartcli.output import open_output
-
     largest: dict[str, float] = {}
     with open_output(output) as stream, _progress(plan.points * len(configs)) as advance:
         frames = _frames(plan, configs, advance, largest)
@@ -247,6 +251,10 @@ def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) ->
             _parquet(plan, frames, stream)
         else:
             (_write_csv if fmt == "csv" else _write_json)(frames, stream, output is not None)
+    return _warnings(largest)
+
+
+def _warnings(largest: dict[str, float]) -> list[str]:
     return small_angle_warnings(largest.get("steer_angle", 0.0), largest.get("intercept", 0.0))
 
 
@@ -256,17 +264,13 @@ def _frames(
     advance: Callable[[int], None],
     largest: dict[str, float],
 ) -> Iterator[Any]:
-    """Polars frames of the chunks; ``largest`` collects max |steer_angle| and |intercept|."""
+    """Polars frames of the chunks (``largest`` as for :func:`chunks`)."""
     import polars as pl
 
     n_models = len(plan.models)
     model_names = pl.Series("model", plan.models, dtype=pl.String)
     for config in configs:
-        for columns in chunks(plan, config):
-            for name in ("steer_angle", "intercept"):
-                if name in columns and len(columns[name]):
-                    peak = float(np.nanmax(np.abs(columns[name]), initial=0.0))
-                    largest[name] = max(largest.get(name, 0.0), peak)
+        for columns in chunks(plan, config, largest):
             rows = len(columns["model"])
             data: dict[str, Any] = {"config": pl.repeat(config.label, rows, eager=True)}
             for name in plan.columns[1:]:
@@ -334,30 +338,20 @@ def table(plan: Plan, configs: list[KartConfig]) -> Result:
     for config in configs:
         validate(plan, config)
     rows: list[dict[str, Value]] = []
+    largest: dict[str, float] = {}
     for config in configs:
-        for columns in chunks(plan, config):
+        for columns in chunks(plan, config, largest):
             for i in range(len(columns["model"])):
                 row: dict[str, Value] = {"config": config.label}
                 row.update({n: clean(columns[n][i]) for n in plan.columns[1:]})
                 row["model"] = plan.models[int(columns["model"][i])]
                 rows.append(row)
-    warnings = small_angle_warnings(
-        largest_magnitude(rows, "steer_angle"), largest_magnitude(rows, "intercept")
-    )
-    return Result("Sweep", plan.columns, rows, warnings=warnings)
-
-
-class _NoProgress:
-    def __enter__(self) -> Callable[[int], None]:
-        return lambda _n: None
-
-    def __exit__(self, *_exc: object) -> None:
-        return None
+    return Result("Sweep", plan.columns, rows, warnings=_warnings(largest))
 
 
 def _progress(points: int) -> Any:
     if points < PROGRESS_POINTS or not sys.stderr.isatty():
-        return _NoProgress()
+        return contextlib.nullcontext(lambda _n: None)
     from rich.console import Console
     from rich.progress import Progress
 
