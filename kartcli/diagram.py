@@ -14,11 +14,10 @@ import numpy as np
 
 from kartcli import core
 from kartcli.config import KartConfig
-from kartcli.core.validity import MAX_LATERAL_ACCELERATION
+from kartcli.core.validity import small_angle_warnings
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.render import Result, Value, clean
+from kartcli.render import Result, Value, clean, largest_magnitude
 from kartcli.reports import models
-from kartcli.units import STANDARD_GRAVITY
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -105,13 +104,11 @@ def handling_lines(
                             "radius": clean(np.asarray(turn.radius)[i]),
                         }
                     )
-    warnings = []
-    if max_lateral_acceleration > MAX_LATERAL_ACCELERATION:
-        warnings.append(
-            f"lateral acceleration up to {max_lateral_acceleration / STANDARD_GRAVITY:.2g} g is "
-            f"beyond the linear range of the model (≤ "
-            f"{MAX_LATERAL_ACCELERATION / STANDARD_GRAVITY:.1f} g)"
-        )
+    warnings = small_angle_warnings(
+        largest_magnitude(rows, "steer_angle"),
+        largest_magnitude(rows, "slip_angle_difference"),
+        largest_magnitude(rows, "lateral_acceleration"),
+    )
     title = f"Handling diagram, {manoeuvre.value}"
     return Result(title, HANDLING_COLUMNS, rows, warnings=warnings)
 

@@ -161,10 +161,22 @@ def test_bad_diagram_arguments(cli, args, message) -> None:
 def test_beyond_the_linear_range_warns(cli) -> None:
     run = cli("diagram", "reference", "--max-lateral-acceleration", "0.8g", "-f", "csv")
     assert run.exit_code == 0
-    assert run.stderr == (
-        "kartcli: warning: lateral acceleration up to 0.8 g is beyond the "
-        "linear range of the model (≤ 0.6 g)\n"
-    )
+    assert run.stderr.splitlines() == [
+        "kartcli: warning: a steer angle of 11.1 deg is beyond the small-angle range of the "
+        "linear model (|δ| ≤ 10 deg)",
+        "kartcli: warning: lateral acceleration up to 0.8 g is beyond the linear range of the "
+        "model (≤ 0.6 g)",
+    ]
     assert math.isclose(
         max(number(r["lateral_acceleration"]) for r in read_csv(run.stdout)[1]), 0.8 * 9.80665
     )
+
+
+def test_tight_radius_warns_of_large_slip_angles(cli) -> None:
+    tight = cli("diagram", "reference", "-m", "constant-radius", "--radius", "3", "-f", "csv")
+    assert tight.exit_code == 0
+    assert (
+        "kartcli: warning: α1 − α2 reaches 10.1 deg, beyond the small-slip range of the "
+        "linear model (|α| ≤ 5 deg)"
+    ) in tight.stderr.splitlines()
+    assert cli("diagram", "reference", "-f", "csv").stderr == ""
