@@ -12,10 +12,12 @@ import contextlib
 import io
 import math
 import sys
+import threading
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypeAlias
+from typing import TYPE_CHECKING, Any, TypeAlias, TypeVar
 
 import numpy as np
 
@@ -35,7 +37,7 @@ from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
-from kartcli.output import open_output
+from kartcli.output import open_output, system_error
 from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
 
@@ -194,8 +196,10 @@ def chunks(plan: Plan, config: KartConfig, largest: dict[str, float]) -> Iterato
     """Columns of the output rows, chunk by chunk: varied values, then figures (SI).
 
     Rows run point by point with the models interleaved; the ``model`` column
-    holds each row's index into ``plan.models``. ``largest`` collects the
-    largest |steer_angle| and |intercept|, for the small-angle warnings.
+    holds each row's index into ``plan.models``. A figure may be NaN or ±inf
+    (one that does not exist, or overflows for an extreme kart): every writer
+    shows both as missing. ``largest`` collects the largest finite
+    |steer_angle| and |intercept|, for the small-angle warnings.
     """
     n_models = len(plan.models)
     for flat, grid in _grid_chunks(plan):
@@ -207,15 +211,13 @@ def chunks(plan: Plan, config: KartConfig, largest: dict[str, float]) -> Iterato
         evaluations = [Evaluation(kart, grid, plan.manoeuvre) for kart in karts.values()]
         for name in plan.figures:
             per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
-            column = per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
-            if column.dtype.kind == "f":
-                # a figure that overflows for an extreme kart is missing, like one that
-                # does not exist: never inf in the output
-                column = np.where(np.isfinite(column), column, np.nan)
-            columns[name] = column
+            columns[name] = (
+                per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
+            )
         for name in ("steer_angle", "intercept"):
-            if name in columns and len(columns[name]):
-                peak = float(np.nanmax(np.abs(columns[name]), initial=0.0))
+            if name in columns:
+                values = np.abs(columns[name])
+                peak = float(np.max(values, where=np.isfinite(values), initial=0.0))
                 largest[name] = max(largest.get(name, 0.0), peak)
         yield columns
 
@@ -247,10 +249,12 @@ def run(plan: Plan, configs: list[KartConfig], fmt: str, output: Path | None) ->
     largest: dict[str, float] = {}
     with open_output(output) as stream, _progress(plan.points * len(configs)) as advance:
         frames = _frames(plan, configs, advance, largest)
+        finish = _finish(plan, configs)
         if fmt == "parquet":
-            _parquet(plan, frames, stream)
+            _parquet(plan, frames, finish, stream)
         else:
-            (_write_csv if fmt == "csv" else _write_json)(frames, stream, output is not None)
+            rows = _ahead(frame.select(finish) for frame in frames)
+            (_write_csv if fmt == "csv" else _write_json)(rows, stream, output is not None)
     return _warnings(largest)
 
 
@@ -264,67 +268,152 @@ def _frames(
     advance: Callable[[int], None],
     largest: dict[str, float],
 ) -> Iterator[Any]:
-    """Polars frames of the chunks (``largest`` as for :func:`chunks`)."""
+    """The chunks as polars frames of numbers, ``config`` and ``model`` as indices.
+
+    ``largest`` as for :func:`chunks`.
+    """
     import polars as pl
 
     n_models = len(plan.models)
-    model_names = pl.Series("model", plan.models, dtype=pl.String)
-    for config in configs:
+    for index, config in enumerate(configs):
         for columns in chunks(plan, config, largest):
             rows = len(columns["model"])
-            data: dict[str, Any] = {"config": pl.repeat(config.label, rows, eager=True)}
-            for name in plan.columns[1:]:
-                data[name] = model_names.gather(columns[name]) if name == "model" else columns[name]
-            yield pl.DataFrame(data, nan_to_null=True)
+            yield pl.DataFrame({"config": np.full(rows, index, dtype=np.uint32), **columns})
             advance(rows // n_models)
 
 
-def _write_csv(frames: Iterator[Any], stream: Any, to_file: bool) -> None:
+def _finish(plan: Plan, configs: list[KartConfig]) -> list[Any]:
+    """Polars expressions turning a frame of :func:`_frames` into output rows.
+
+    Indices become names and a non-finite figure becomes null (an empty CSV
+    field, JSON null, a Parquet null).
+    """
+    import polars as pl
+
+    names = {
+        "config": dict(enumerate(config.label for config in configs)),
+        "model": dict(enumerate(plan.models)),
+    }
+    finished = []
+    for name in plan.columns:
+        column = pl.col(name)
+        if name in names:
+            column = column.replace_strict(names[name], return_dtype=pl.String)
+        elif name != "stable":
+            column = pl.when(column.is_finite()).then(column)
+        finished.append(column.alias(name))
+    return finished
+
+
+_T = TypeVar("_T")
+
+
+def _ahead(items: Iterator[_T]) -> Iterator[_T]:
+    """``items``, each computed in a helper thread while the caller uses the one before.
+
+    numpy and polars release the GIL, so chunk k+1 is evaluated while polars
+    writes chunk k. Closing early waits for the item in hand, then stops.
+    """
+    from concurrent.futures import ThreadPoolExecutor
+
+    end = object()
+    with ThreadPoolExecutor(1, thread_name_prefix="kartcli-sweep") as pool:
+        pending = pool.submit(next, items, end)
+        while (item := pending.result()) is not end:
+            pending = pool.submit(next, items, end)
+            yield item  # type: ignore[misc]
+
+
+def _write_csv(rows: Iterator[Any], stream: Any, to_file: bool) -> None:
     """CSV rows. Polars writes a file itself; for stdout it writes into a buffer
     that Python then writes, so that a closed pipe is a BrokenPipeError."""
-    for i, frame in enumerate(frames):
+    buffer = io.BytesIO()
+    for i, frame in enumerate(rows):
         if to_file:
             frame.write_csv(stream, include_header=i == 0)
-        else:
-            buffer = io.BytesIO()
-            frame.write_csv(buffer, include_header=i == 0)
-            stream.write(buffer.getbuffer())
+            continue
+        buffer.seek(0)
+        buffer.truncate()
+        frame.write_csv(buffer, include_header=i == 0)
+        stream.write(buffer.getbuffer())
 
 
-def _write_json(frames: Iterator[Any], stream: Any, _to_file: bool) -> None:
+def _write_json(rows: Iterator[Any], stream: Any, _to_file: bool) -> None:
     """One JSON list of row objects, from polars' newline-delimited rows."""
     stream.write(b"[")
     separator = b"\n"
-    for frame in frames:
+    for frame in rows:
         buffer = io.BytesIO()
         frame.write_ndjson(buffer)
-        rows = buffer.getvalue().rstrip(b"\n")
-        if rows:
+        lines = buffer.getvalue().rstrip(b"\n")
+        if lines:
             stream.write(separator)
-            stream.write(rows.replace(b"\n", b",\n"))
+            stream.write(lines.replace(b"\n", b",\n"))
             separator = b",\n"
     stream.write(b"]\n" if separator == b"\n" else b"\n]\n")
 
 
-def _parquet(plan: Plan, frames: Iterator[Any], stream: Any) -> None:
+def _parquet(plan: Plan, frames: Iterator[Any], finish: list[Any], stream: Any) -> None:
+    """Parquet through polars' streaming sink, the one incremental Parquet writer polars has."""
+    import polars as pl
     from polars.io.plugins import register_io_source
 
-    schema = _schema(plan)
+    types: dict[str, Any] = {"config": pl.UInt32, "model": pl.UInt8, "stable": pl.Boolean}
+    schema = {name: types.get(name, pl.Float64) for name in plan.columns}
+    source = _PolarsSource(frames)
+    try:
+        register_io_source(source, schema=schema).select(finish).sink_parquet(stream)
+    except pl.exceptions.ComputeError as error:
+        # polars reports a failed write (a full disk) as a ComputeError
+        raise system_error(str(error)) or error from None
+    finally:
+        source.close()
 
-    def source(*_args: Any) -> Iterator[Any]:
-        for frame in frames:
-            yield frame.cast(schema)
 
-    register_io_source(source, schema=schema).sink_parquet(stream)
+class _PolarsSource:
+    """Frames for polars' streaming engine, which pulls them from its own threads.
 
+    After a sink fails, one of those threads may still be inside the frames or
+    about to call in, and a foreign thread that enters Python while the
+    interpreter shuts down aborts the process ("FATAL: exception not
+    rethrown"). :meth:`close` therefore ends the stream and, unless polars
+    read it to the end, waits until no call has been made for :attr:`QUIET` s.
+    """
 
-def _schema(plan: Plan) -> dict[str, Any]:
-    import polars as pl
+    QUIET = 0.05
 
-    types: dict[str, Any] = {"config": pl.String, "model": pl.String}
-    for name in plan.columns:
-        types.setdefault(name, pl.Boolean if name == "stable" else pl.Float64)
-    return {name: types[name] for name in plan.columns}
+    def __init__(self, frames: Iterator[Any]) -> None:
+        self._frames = frames
+        self._lock = threading.Lock()
+        self._busy = 0
+        self._last = time.monotonic()
+        self._closed = self._ended = False
+
+    def __call__(self, *_args: Any) -> Iterator[Any]:
+        while True:
+            with self._lock:
+                if self._closed:
+                    return
+                self._busy += 1
+            try:
+                frame = next(self._frames, None)
+            finally:
+                with self._lock:
+                    self._busy -= 1
+                    self._last = time.monotonic()
+            if frame is None:
+                self._ended = True
+                return
+            yield frame
+
+    def close(self) -> None:
+        with self._lock:
+            self._closed = True
+        while not self._ended:
+            with self._lock:
+                if not self._busy and time.monotonic() - self._last > self.QUIET:
+                    return
+            time.sleep(self.QUIET / 5)
 
 
 def table(plan: Plan, configs: list[KartConfig]) -> Result:

@@ -8,12 +8,14 @@ import resource
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
 import pytest
 
-from kartcli import sweep
+from kartcli import output, sweep
+from kartcli.errors import OutputError
 
 KARTCLI = [sys.executable, "-m", "kartcli"]
 LONG_SWEEP = [
@@ -50,10 +52,11 @@ def test_shell_pipe_into_head() -> None:
     assert len(result.stdout.splitlines()) == 3
 
 
-def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path: Path) -> None:
-    target = tmp_path / "sweep.csv"
+@pytest.mark.parametrize("fmt", ["csv", "json", "parquet"])
+def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path: Path, fmt: str) -> None:
+    target = tmp_path / f"sweep.{fmt}"
     with subprocess.Popen(
-        [*KARTCLI, *LONG_SWEEP, "-f", "csv", "-o", str(target)],
+        [*KARTCLI, *LONG_SWEEP, "-f", fmt, "-o", str(target)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     ) as process:
@@ -73,11 +76,17 @@ def _limit_file_size() -> None:
     resource.setrlimit(resource.RLIMIT_FSIZE, (200_000, 200_000))
 
 
-def test_full_disk_leaves_no_file(tmp_path: Path) -> None:
-    """A file-size limit makes writes fail with EFBIG, as a full disk fails with ENOSPC."""
-    target = tmp_path / "sweep.csv"
+@pytest.mark.parametrize("fmt", ["csv", "json", "parquet"])
+def test_full_disk_leaves_no_file(tmp_path: Path, fmt: str) -> None:
+    """A file-size limit makes writes fail with EFBIG, as a full disk fails with ENOSPC.
+
+    Parquet is written by polars' streaming engine, whose threads call back
+    into Python; the process must still end with one line and status 3, not
+    a traceback or an abort.
+    """
+    target = tmp_path / f"sweep.{fmt}"
     result = subprocess.run(
-        [*KARTCLI, *LONG_SWEEP, "-f", "csv", "-o", str(target)],
+        [*KARTCLI, *LONG_SWEEP, "-f", fmt, "-o", str(target)],
         capture_output=True,
         preexec_fn=_limit_file_size,
         timeout=60,
@@ -138,3 +147,68 @@ def test_a_new_output_file_gets_the_usual_permissions(cli, tmp_path: Path) -> No
         assert target.stat().st_mode & 0o777 == 0o600  # a replaced file keeps its mode
     finally:
         os.umask(umask)
+
+
+def test_a_failed_write_back_fails_the_output(tmp_path: Path, monkeypatch) -> None:
+    """An error that the background write-back meets (EIO) is not lost: the
+    kernel reports it once, so the final fsync alone could miss it."""
+    calls = []
+
+    def failing_sync(fd: int) -> None:
+        calls.append(fd)
+        raise OSError(errno.EIO, os.strerror(errno.EIO))
+
+    monkeypatch.setattr(output._Writeback, "INTERVAL", 0.001)
+    monkeypatch.setattr(os, "fdatasync", failing_sync)
+    target = tmp_path / "out.csv"
+    failure = pytest.raises(OutputError, match=r"writing failed: Input/output error$")
+    with failure, output.open_output(target) as stream:
+        stream.write(b"rows\n")
+        deadline = time.monotonic() + 10
+        while not calls and time.monotonic() < deadline:
+            time.sleep(0.005)
+    assert calls and _files(tmp_path) == []
+
+
+def test_write_back_while_writing_keeps_every_byte(tmp_path: Path, monkeypatch) -> None:
+    synced = []
+    real_sync = os.fdatasync
+    monkeypatch.setattr(output._Writeback, "INTERVAL", 0.001)
+    monkeypatch.setattr(os, "fdatasync", lambda fd: synced.append(real_sync(fd)))
+    target = tmp_path / "out.bin"
+    blocks = [bytes([i]) * 65536 for i in range(64)]
+    with output.open_output(target) as stream:
+        for block in blocks:
+            stream.write(block)
+            stream.flush()
+            time.sleep(0.002)  # let the write-back run between writes
+    assert synced and target.read_bytes() == b"".join(blocks)
+
+
+def test_read_ahead_passes_on_the_producers_error() -> None:
+    def items():
+        yield 1
+        yield 2
+        raise ValueError("chunk 3")
+
+    seen = []
+    with pytest.raises(ValueError, match="chunk 3"):
+        for item in sweep._ahead(items()):
+            seen.append(item)
+    assert seen == [1, 2]
+
+
+def test_read_ahead_stops_when_the_consumer_does() -> None:
+    produced = []
+
+    def items():
+        for i in range(100):
+            produced.append(i)
+            yield i
+
+    before = threading.active_count()
+    ahead = sweep._ahead(items())
+    assert next(ahead) == 0
+    ahead.close()
+    assert produced == [0, 1]  # one item in hand, one read ahead, no more
+    assert threading.active_count() == before

@@ -6,7 +6,8 @@ locked axle only adds the yaw damping ``Cx2 t2² / (4 J u)`` to ``A22``.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, NamedTuple
+import functools
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -75,53 +76,77 @@ def critical_speed(kart: Kart) -> ArrayLike:
         )
 
 
-class Modes(NamedTuple):
-    """Eigenvalues of ``A`` and what they say (SI); ``λ1`` has the larger real part."""
+class Modes:
+    """Eigenvalues of ``A`` and what they say (SI); ``λ1`` has the larger real part.
 
-    trace: ArrayLike  #: tr A, 1/s
-    determinant: ArrayLike  #: det A, 1/s²
-    eigenvalue_1: npt.NDArray[np.complex128]  #: λ1, 1/s
-    eigenvalue_2: npt.NDArray[np.complex128]  #: λ2, 1/s
-    natural_frequency: ArrayLike  #: ωn = √det, rad/s; NaN when det ≤ 0
-    damping_ratio: ArrayLike  #: ζ = −tr / (2 √det); NaN when det ≤ 0
-    stable: npt.NDArray[np.bool_]  #: both real parts negative
+    Built from ``tr A`` and ``det A``; each other quantity is computed the
+    first time it is read, so a sweep of ``ζ`` never forms complex eigenvalues.
+    """
+
+    def __init__(self, trace: ArrayLike, determinant: ArrayLike) -> None:
+        tr, det = np.broadcast_arrays(
+            np.asarray(trace, dtype=float), np.asarray(determinant, dtype=float)
+        )
+        self._tr, self._det = tr, det
+        self.trace = scalar_or_array(tr)  #: tr A, 1/s
+        self.determinant = scalar_or_array(det)  #: det A, 1/s²
+
+    @functools.cached_property
+    def natural_frequency(self) -> ArrayLike:
+        """``ωn = √det``, rad/s; NaN when ``det ≤ 0``."""
+        det = self._det
+        positive = det > 0
+        return scalar_or_array(np.where(positive, np.sqrt(np.where(positive, det, 1.0)), np.nan))
+
+    @functools.cached_property
+    def damping_ratio(self) -> ArrayLike:
+        """``ζ = −tr / (2 √det)``; NaN when ``det ≤ 0``."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return scalar_or_array(-self._tr / (2 * np.asarray(self.natural_frequency)))
+
+    @functools.cached_property
+    def stable(self) -> npt.NDArray[np.bool_]:
+        """Both real parts negative: ``tr < 0`` and ``det > 0``."""
+        return (self._tr < 0) & (self._det > 0)
+
+    @functools.cached_property
+    def _eigenvalues(self) -> tuple[npt.NDArray[np.complex128], npt.NDArray[np.complex128]]:
+        """``λ = tr/2 ± √(tr²/4 − det)``, the real roots without cancellation.
+
+        The larger-magnitude real root comes first, the other as ``det / λ``.
+        """
+        tr, det = self._tr, self._det
+        half = tr / 2
+        # tr²/4 − det scaled by s² so that neither square overflows for extreme karts.
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.maximum(np.abs(half), np.sqrt(np.abs(det)))
+            s = np.where(s > 0, s, 1.0)
+            scaled = (half / s) ** 2 - (det / s) / s
+        root = s * np.sqrt(np.abs(scaled))
+        real_roots = scaled >= 0
+        # tr < 0, so half - root is the larger-magnitude real root.
+        big = half - root
+        with np.errstate(divide="ignore", invalid="ignore"):
+            small = np.where(big != 0, det / big, 0.0)
+        lambda_1 = np.where(real_roots, small + 0j, half + root * 1j)
+        lambda_2 = np.where(real_roots, big + 0j, half - root * 1j)
+        return lambda_1, lambda_2
+
+    @property
+    def eigenvalue_1(self) -> npt.NDArray[np.complex128]:
+        """λ1, 1/s: the larger real part."""
+        return self._eigenvalues[0]
+
+    @property
+    def eigenvalue_2(self) -> npt.NDArray[np.complex128]:
+        """λ2, 1/s."""
+        return self._eigenvalues[1]
 
 
 def modes(kart: Kart, speed: ArrayLike) -> Modes:
-    """Eigenvalues ``λ = tr/2 ± √(tr²/4 − det)`` in closed form, with ωn and ζ.
+    """The modes of straight running at ``speed``: eigenvalues, ωn and ζ, in closed form.
 
-    Real roots are computed without cancellation: the larger-magnitude root
-    first, the other as ``det / λ``. An overdamped pair gives two real
-    eigenvalues and ``ζ > 1``; after the critical speed ``det < 0`` and there
-    is no natural frequency.
+    An overdamped pair gives two real eigenvalues and ``ζ > 1``; after the
+    critical speed ``det < 0`` and there is no natural frequency.
     """
-    tr = np.asarray(trace(kart, speed), dtype=float)
-    det = np.asarray(determinant(kart, speed), dtype=float)
-    tr, det = np.broadcast_arrays(tr, det)
-    half = tr / 2
-    # tr²/4 − det scaled by s² so that neither square overflows for extreme karts.
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.maximum(np.abs(half), np.sqrt(np.abs(det)))
-        s = np.where(s > 0, s, 1.0)
-        scaled = (half / s) ** 2 - (det / s) / s
-    root = s * np.sqrt(np.abs(scaled))
-    real_roots = scaled >= 0
-    # tr < 0, so half - root is the larger-magnitude real root.
-    big = half - root
-    with np.errstate(divide="ignore", invalid="ignore"):
-        small = np.where(big != 0, det / big, 0.0)
-    lambda_1 = np.where(real_roots, small + 0j, half + root * 1j)
-    lambda_2 = np.where(real_roots, big + 0j, half - root * 1j)
-    positive = det > 0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        omega_n = np.where(positive, np.sqrt(np.where(positive, det, 1.0)), np.nan)
-        zeta = np.where(positive, -tr / (2 * omega_n), np.nan)
-    return Modes(
-        trace=scalar_or_array(tr),
-        determinant=scalar_or_array(det),
-        eigenvalue_1=lambda_1,
-        eigenvalue_2=lambda_2,
-        natural_frequency=scalar_or_array(omega_n),
-        damping_ratio=scalar_or_array(zeta),
-        stable=(tr < 0) & positive,
-    )
+    return Modes(trace(kart, speed), determinant(kart, speed))
