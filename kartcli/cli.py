@@ -509,8 +509,46 @@ def diagram(
 
 
 def main() -> None:
-    """Console-script entry point."""
-    _app_for(sys.argv[1:])()
+    """Console-script entry point.
+
+    The process ends without the interpreter's teardown: with numpy and
+    polars loaded, freeing every module at exit costs 40-100 ms (more than
+    most commands take to run). Exit handlers still run and the standard
+    streams are flushed first; every output file is already closed.
+    """
+    try:
+        _app_for(sys.argv[1:])()
+        status: object = ExitStatus.OK
+    except SystemExit as done:
+        status = done.code
+    _exit_now(status)
+
+
+def _exit_now(status: object) -> NoReturn:
+    """``sys.exit(status)`` without tearing the interpreter down."""
+    import atexit
+    import os
+
+    if isinstance(status, int):
+        code = status
+    else:
+        if status is not None:
+            print(status, file=sys.stderr)
+        code = 0 if status is None else 1
+    atexit._run_exitfuncs()  # what the interpreter would run before its teardown
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except BrokenPipeError:
+            code = code or ExitStatus.BROKEN_PIPE
+        except OSError as error:
+            if stream is sys.stdout:
+                sys.stderr.write(f"kartcli: error: stdout: writing failed: {error.strerror}\n")
+                code = code or ExitStatus.OUTPUT_FAILED
+        except ValueError:  # closed by the caller
+            pass
+    os._exit(code)
 
 
 def _app_for(args: list[str]) -> typer.Typer:

@@ -9,11 +9,12 @@ directory must already exist: kartcli creates nothing but the named file.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
@@ -38,7 +39,7 @@ def check_output_path(path: Path) -> None:
 
 
 @contextlib.contextmanager
-def open_output(path: Path | None) -> Iterator[BinaryIO]:
+def open_output(path: Path | None) -> Iterator[Stream]:
     """A binary stream to ``path`` (atomically) or to stdout when ``path`` is None."""
     if path is None:
         with _stdout() as stream:
@@ -53,10 +54,10 @@ def open_output(path: Path | None) -> Iterator[BinaryIO]:
         raise InputError(f"-o {path}: cannot create a file there: {error.strerror}") from None
     try:
         os.fchmod(fd, _mode(path))
-        with os.fdopen(fd, "wb") as stream:
+        with os.fdopen(fd, "wb") as file:
             with _Writeback(fd):
-                yield stream
-            stream.flush()
+                yield Stream(file)
+            file.flush()
             os.fsync(fd)
         os.replace(temporary, path)
     except OSError as error:
@@ -102,20 +103,65 @@ class _Writeback:
             raise self._error
 
 
+def _write_whole(write: Callable[[memoryview], int | None], data: bytes | memoryview) -> int:
+    """Write every byte of ``data`` with ``write``, or raise.
+
+    ``io.BufferedWriter.write`` returns a short count, and no error, when
+    the system takes only part of a large write (a full disk, a file-size
+    limit); the error comes with the next write, and there may be none.
+    """
+    view = memoryview(data).cast("B")
+    total = len(view)
+    while view:
+        written = write(view)
+        if not written:
+            raise OSError(errno.EIO, "the system accepted no more bytes")
+        view = view[written:]
+    return total
+
+
+class Stream:
+    """An output stream whose ``write`` writes every byte or raises.
+
+    ``file`` is the binary file underneath, for a writer that writes to it
+    itself: polars writes to a real file's descriptor directly (only when
+    given the file object of the ``io`` module) and checks every write.
+    """
+
+    def __init__(self, file: BinaryIO) -> None:
+        self.file = file
+
+    def write(self, data: bytes | memoryview, /) -> int:
+        return _write_whole(self.file.write, data)
+
+    def flush(self) -> None:
+        self.file.flush()
+
+    def tell(self) -> int:
+        return self.file.tell()
+
+    def seek(self, offset: int, whence: int = os.SEEK_SET, /) -> int:
+        return self.file.seek(offset, whence)
+
+
 @contextlib.contextmanager
-def _stdout() -> Iterator[BinaryIO]:
-    stream = sys.stdout.buffer
+def _stdout() -> Iterator[Stream]:
+    sys.stdout.flush()
+    stream = Stream(sys.stdout.buffer)
     try:
         yield stream
         stream.flush()
     except BrokenPipeError:
         _silence_stdout()
         raise BrokenPipe("") from None
+    except OSError as error:
+        _silence_stdout()
+        raise OutputError(f"stdout: writing failed: {_reason(error)}") from None
 
 
 def _silence_stdout() -> None:
-    # Python flushes stdout again at exit; point it at /dev/null so that
-    # the closed pipe does not produce a second error there.
+    # stdout is flushed again at exit; point it at /dev/null so that a
+    # closed pipe or a full disk does not produce a second error there.
     devnull = os.open(os.devnull, os.O_WRONLY)
     with contextlib.suppress(OSError, ValueError):
         os.dup2(devnull, sys.stdout.fileno())

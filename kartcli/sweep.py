@@ -37,7 +37,7 @@ from kartcli.core.validity import small_angle_warnings
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import FIGURES, Evaluation
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
-from kartcli.output import open_output, system_error
+from kartcli.output import Stream, open_output, system_error
 from kartcli.ranges import Values, parse_spec
 from kartcli.render import Result, Value, clean
 
@@ -324,13 +324,13 @@ def _ahead(items: Iterator[_T]) -> Iterator[_T]:
             yield item  # type: ignore[misc]
 
 
-def _write_csv(rows: Iterator[Any], stream: Any, to_file: bool) -> None:
+def _write_csv(rows: Iterator[Any], stream: Stream, to_file: bool) -> None:
     """CSV rows. Polars writes a file itself; for stdout it writes into a buffer
     that Python then writes, so that a closed pipe is a BrokenPipeError."""
     buffer = io.BytesIO()
     for i, frame in enumerate(rows):
         if to_file:
-            frame.write_csv(stream, include_header=i == 0)
+            frame.write_csv(stream.file, include_header=i == 0)
             continue
         buffer.seek(0)
         buffer.truncate()
@@ -338,7 +338,7 @@ def _write_csv(rows: Iterator[Any], stream: Any, to_file: bool) -> None:
         stream.write(buffer.getbuffer())
 
 
-def _write_json(rows: Iterator[Any], stream: Any, _to_file: bool) -> None:
+def _write_json(rows: Iterator[Any], stream: Stream, _to_file: bool) -> None:
     """One JSON list of row objects, from polars' newline-delimited rows."""
     stream.write(b"[")
     separator = b"\n"
@@ -353,7 +353,7 @@ def _write_json(rows: Iterator[Any], stream: Any, _to_file: bool) -> None:
     stream.write(b"]\n" if separator == b"\n" else b"\n]\n")
 
 
-def _parquet(plan: Plan, frames: Iterator[Any], finish: list[Any], stream: Any) -> None:
+def _parquet(plan: Plan, frames: Iterator[Any], finish: list[Any], stream: Stream) -> None:
     """Parquet through polars' streaming sink, the one incremental Parquet writer polars has."""
     import polars as pl
     from polars.io.plugins import register_io_source
@@ -362,7 +362,7 @@ def _parquet(plan: Plan, frames: Iterator[Any], finish: list[Any], stream: Any) 
     schema = {name: types.get(name, pl.Float64) for name in plan.columns}
     source = _PolarsSource(frames)
     try:
-        register_io_source(source, schema=schema).select(finish).sink_parquet(stream)
+        register_io_source(source, schema=schema).select(finish).sink_parquet(stream.file)
     except pl.exceptions.ComputeError as error:
         # polars reports a failed write (a full disk) as a ComputeError
         raise system_error(str(error)) or error from None

@@ -212,3 +212,60 @@ def test_read_ahead_stops_when_the_consumer_does() -> None:
     ahead.close()
     assert produced == [0, 1]  # one item in hand, one read ahead, no more
     assert threading.active_count() == before
+
+
+def _limit_file_size_to_1k() -> None:
+    resource.setrlimit(resource.RLIMIT_FSIZE, (1024, 1024))
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["show", "reference"],
+        ["show", "reference", "-f", "json"],
+        ["sweep", "reference", "--vary", "speed=0.01:100:0.01", "-f", "csv"],
+        ["sweep", "reference", "--vary", "speed=0.01:100:0.01", "-f", "json"],
+    ],
+)
+def test_stdout_on_a_full_disk_fails_clearly(tmp_path: Path, args: list[str]) -> None:
+    """One large write that the system takes only in part is an error, not a
+    silently shortened output with status 0."""
+    with (tmp_path / "out").open("wb") as stdout:
+        result = subprocess.run(
+            [*KARTCLI, *args],
+            stdout=stdout,
+            stderr=subprocess.PIPE,
+            preexec_fn=_limit_file_size_to_1k,
+            timeout=60,
+        )
+    assert result.returncode == 3
+    assert result.stderr.decode() == "kartcli: error: stdout: writing failed: File too large\n"
+
+
+def test_a_single_write_cut_short_leaves_no_file(tmp_path: Path) -> None:
+    """A table is one write, larger than the file's buffer."""
+    target = tmp_path / "out.txt"
+    result = subprocess.run(
+        [*KARTCLI, "sweep", "reference", "--vary", "speed=1:100:1", "-o", str(target)],
+        capture_output=True,
+        preexec_fn=_limit_file_size_to_1k,
+        timeout=60,
+    )
+    assert result.returncode == 3
+    assert (
+        result.stderr.decode() == f"kartcli: error: -o {target}: writing failed: File too large\n"
+    )
+    assert _files(tmp_path) == []
+
+
+def test_short_writes_are_continued_and_no_progress_is_an_error() -> None:
+    written = bytearray()
+
+    def grudging(view: memoryview) -> int:
+        written.extend(view[:3])
+        return min(3, len(view))
+
+    assert output._write_whole(grudging, b"0123456789") == 10
+    assert bytes(written) == b"0123456789"
+    with pytest.raises(OSError, match="accepted no more bytes"):
+        output._write_whole(lambda _view: 0, b"x")
