@@ -4,7 +4,7 @@ Runs every command and its baseline alternately (so that a slow moment of the
 machine hits both), takes medians of wall time, and reads each process's peak
 resident memory from ``os.wait4``. Only the standard library is needed:
 
-    python benchmarks/run.py            # all targets, 15 runs each (sweeps: 7)
+    python benchmarks/run.py            # all targets, 15 runs each (sweeps: 7, csv module: 5)
     python benchmarks/run.py --quick    # fewer runs, for a look
 
 Wall times on a shared virtual machine wander by 10-20 % between runs, so the
@@ -63,7 +63,8 @@ def instructions(command: list[str]) -> int | None:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
-        env=ENV,
+        # a fixed hash seed: with random ones the count moves by about 2 %
+        env={**ENV, "PYTHONHASHSEED": "0"},
         check=True,
     )
     return int(re.findall(r"Collected : (\d+)", result.stderr)[-1])
@@ -89,10 +90,10 @@ def compare(
     command: list[str],
     baseline: list[str],
     runs: int,
-    limit: float,
+    limit: float | None,
     at_least: bool = False,
 ) -> bool:
-    """Print median times and their ratio; True when the target holds."""
+    """Print median times and their ratio; True when the target holds (or there is none)."""
     ours: list[float] = []
     theirs: list[float] = []
     measure(command), measure(baseline)  # warm the file cache
@@ -101,12 +102,15 @@ def compare(
         theirs.append(measure(baseline)[0])
     a, b = statistics.median(ours), statistics.median(theirs)
     ratio = a / b
-    held = ratio >= limit if at_least else ratio <= limit
-    sign = "≥" if at_least else "≤"
+    if limit is None:
+        held, verdict = True, "(not a target)"
+    else:
+        held = ratio >= limit if at_least else ratio <= limit
+        verdict = f"target {'≥' if at_least else '≤'} {limit}  {'ok' if held else 'MISSED'}"
     print(
         f"{name}\n  kartcli  median {a * 1e3:8.1f} ms   (min {min(ours) * 1e3:.1f})\n"
         f"  baseline median {b * 1e3:8.1f} ms   (min {min(theirs) * 1e3:.1f})\n"
-        f"  ratio {ratio:.2f}  target {sign} {limit}  {'ok' if held else 'MISSED'}\n"
+        f"  ratio {ratio:.2f}  {verdict}\n"
     )
     return held
 
@@ -144,6 +148,15 @@ def main() -> None:
                 )
             )
             results.append(compare_instructions(command, imports, 1.1))
+        # Not a target: kartcli skips the interpreter's teardown at exit, so this
+        # shows how it compares with a script that does the same.
+        compare(
+            "   for reference: critical-speed --format json  vs  the same imports, then os._exit",
+            [*KARTCLI, "critical-speed", "reference", "--format", "json"],
+            [PY, "-c", "import typer, numpy, yaml, os; os._exit(0)"],
+            runs,
+            None,
+        )
         sweep = [
             *KARTCLI,
             "sweep",
@@ -174,7 +187,7 @@ def main() -> None:
                 "3b. the csv module writing the same rows  vs  kartcli sweep (speed-up)",
                 [*baseline, "csv", "1000000", str(out / "csv.csv")],
                 sweep,
-                3,
+                5,
                 10.0,
                 at_least=True,
             )

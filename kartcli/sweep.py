@@ -196,10 +196,9 @@ def chunks(plan: Plan, config: KartConfig, largest: dict[str, float]) -> Iterato
     """Columns of the output rows, chunk by chunk: varied values, then figures (SI).
 
     Rows run point by point with the models interleaved; the ``model`` column
-    holds each row's index into ``plan.models``. A figure may be NaN or ±inf
-    (one that does not exist, or overflows for an extreme kart): every writer
-    shows both as missing. ``largest`` collects the largest finite
-    |steer_angle| and |intercept|, for the small-angle warnings.
+    holds each row's index into ``plan.models``; a missing figure is NaN.
+    ``largest`` collects the largest |steer_angle| and |intercept|, for the
+    small-angle warnings.
     """
     n_models = len(plan.models)
     for flat, grid in _grid_chunks(plan):
@@ -211,13 +210,15 @@ def chunks(plan: Plan, config: KartConfig, largest: dict[str, float]) -> Iterato
         evaluations = [Evaluation(kart, grid, plan.manoeuvre) for kart in karts.values()]
         for name in plan.figures:
             per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
-            columns[name] = (
-                per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
-            )
+            column = per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
+            if column.dtype.kind == "f" and not np.isfinite(column).all():
+                # a figure that overflows for an extreme kart is missing, like one
+                # that does not exist: never inf in the output
+                column = np.where(np.isfinite(column), column, np.nan)
+            columns[name] = column
         for name in ("steer_angle", "intercept"):
-            if name in columns:
-                values = np.abs(columns[name])
-                peak = float(np.max(values, where=np.isfinite(values), initial=0.0))
+            if name in columns and len(columns[name]):
+                peak = float(np.nanmax(np.abs(columns[name]), initial=0.0))
                 largest[name] = max(largest.get(name, 0.0), peak)
         yield columns
 
@@ -285,8 +286,8 @@ def _frames(
 def _finish(plan: Plan, configs: list[KartConfig]) -> list[Any]:
     """Polars expressions turning a frame of :func:`_frames` into output rows.
 
-    Indices become names and a non-finite figure becomes null (an empty CSV
-    field, JSON null, a Parquet null).
+    Indices become names and NaN becomes null (an empty CSV field, JSON
+    null, a Parquet null).
     """
     import polars as pl
 
@@ -300,7 +301,7 @@ def _finish(plan: Plan, configs: list[KartConfig]) -> list[Any]:
         if name in names:
             column = column.replace_strict(names[name], return_dtype=pl.String)
         elif name != "stable":
-            column = pl.when(column.is_finite()).then(column)
+            column = column.fill_nan(None)
         finished.append(column.alias(name))
     return finished
 
