@@ -4,12 +4,12 @@ Runs every command and its baseline alternately (so that a slow moment of the
 machine hits both), takes medians of wall time, and reads each process's peak
 resident memory from ``os.wait4``. Only the standard library is needed:
 
-    python benchmarks/run.py            # all targets, 15 runs each (sweeps: 7, csv module: 5)
+    python benchmarks/run.py            # 15 runs per target (sweeps 7, csv module 5)
     python benchmarks/run.py --quick    # fewer runs, for a look
 
 Wall times on a shared virtual machine wander by 10-20 % between runs, so the
 start-up targets are also counted in instructions with valgrind's callgrind
-when it is installed: the count is the same on every run.
+when it is installed (with a fixed hash seed the count barely moves).
 
 The interpreter running this script must be the one kartcli is installed in.
 """
@@ -92,14 +92,19 @@ def compare(
     runs: int,
     limit: float | None,
     at_least: bool = False,
+    baseline_runs: int = 1,
 ) -> bool:
-    """Print median times and their ratio; True when the target holds (or there is none)."""
+    """Print median times and their ratio; True when the target holds (or there is none).
+
+    ``baseline_runs`` runs of the baseline follow each run of the command:
+    more samples of a short baseline against a long command.
+    """
     ours: list[float] = []
     theirs: list[float] = []
     measure(command), measure(baseline)  # warm the file cache
     for _ in range(runs):
         ours.append(measure(command)[0])
-        theirs.append(measure(baseline)[0])
+        theirs.extend(measure(baseline)[0] for _ in range(baseline_runs))
     a, b = statistics.median(ours), statistics.median(theirs)
     ratio = a / b
     if limit is None:
@@ -190,6 +195,7 @@ def main() -> None:
                 5,
                 10.0,
                 at_least=True,
+                baseline_runs=3,  # kartcli takes 0.6 s to the csv module's 6: sample it more
             )
         )
         big = [

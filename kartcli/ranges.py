@@ -45,12 +45,16 @@ class LinearRange:
 
     def take(self, index: npt.NDArray[np.intp]) -> npt.NDArray[np.float64]:
         """The SI values at the given positions."""
-        values = self.start + self.step * index.astype(float)
+        values = index.astype(float)  # a new array: the rest works in place
+        values *= self.step
+        values += self.start
         if self.decimals is not None:
-            values = np.round(values, self.decimals)
+            np.round(values, self.decimals, out=values)
         if self.stop is not None:
             values[index == self.count - 1] = self.stop
-        return values * self.factor
+        if self.factor != 1:
+            values *= self.factor
+        return values
 
     def __array__(self, dtype: object = None, copy: object = None) -> npt.NDArray[np.float64]:
         return self.take(np.arange(self.count))

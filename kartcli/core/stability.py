@@ -94,9 +94,7 @@ class Modes:
     @functools.cached_property
     def natural_frequency(self) -> ArrayLike:
         """``ωn = √det``, rad/s; NaN when ``det ≤ 0``."""
-        det = self._det
-        positive = det > 0
-        return scalar_or_array(np.where(positive, np.sqrt(np.where(positive, det, 1.0)), np.nan))
+        return scalar_or_array(np.sqrt(np.where(self._det > 0, self._det, np.nan)))
 
     @functools.cached_property
     def damping_ratio(self) -> ArrayLike:
