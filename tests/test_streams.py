@@ -269,3 +269,30 @@ def test_short_writes_are_continued_and_no_progress_is_an_error() -> None:
     assert bytes(written) == b"0123456789"
     with pytest.raises(OSError, match="accepted no more bytes"):
         output._write_whole(lambda _view: 0, b"x")
+
+
+def _close_stdout() -> None:
+    os.close(1)
+
+
+@pytest.mark.parametrize("args", [["--version"], ["critical-speed", "reference", "-f", "csv"]])
+def test_output_to_a_closed_stdout_fails_clearly(args: list[str]) -> None:
+    result = subprocess.run(
+        [*KARTCLI, *args], stderr=subprocess.PIPE, preexec_fn=_close_stdout, timeout=60
+    )
+    assert result.returncode == 3
+    assert result.stderr.decode() == (
+        "kartcli: error: stdout: is closed; nothing can be written there (use -o FILE)\n"
+    )
+
+
+def test_a_closed_stdout_does_not_matter_with_o(tmp_path: Path) -> None:
+    target = tmp_path / "cs.csv"
+    result = subprocess.run(
+        [*KARTCLI, "critical-speed", "reference", "-f", "csv", "-o", str(target)],
+        stderr=subprocess.PIPE,
+        preexec_fn=_close_stdout,
+        timeout=60,
+    )
+    assert result.returncode == 0 and result.stderr == b""
+    assert target.read_text().startswith("config,model,critical_speed,")
