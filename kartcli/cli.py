@@ -68,6 +68,12 @@ class KartcliGroup(TyperGroup):
             if error.status == ExitStatus.BROKEN_PIPE:
                 sys.exit(error.status)
             fail(str(error), error.status)
+        except BrokenPipeError:
+            sys.exit(ExitStatus.BROKEN_PIPE)
+        except OSError as error:
+            # Files kartcli reads or writes raise its own errors; what is left is
+            # typer printing help or usage to a stdout that cannot take it.
+            fail(f"stdout: writing failed: {error.strerror or error}", ExitStatus.OUTPUT_FAILED)
         sys.exit(status if isinstance(status, int) else ExitStatus.OK)
 
 
