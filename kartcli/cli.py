@@ -20,7 +20,7 @@ from typer._click import exceptions as click_exceptions
 from typer.core import TyperGroup
 
 from kartcli import __version__
-from kartcli.errors import ExitStatus, InputError, KartcliError, OutputError
+from kartcli.errors import ExitStatus, InputError, KartcliError
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
@@ -115,11 +115,9 @@ class ModelChoice(StrEnum):
 
 def _version(value: bool) -> None:
     if value:
-        if sys.stdout is None:  # started with stdout closed (`>&-`)
-            from kartcli.output import STDOUT_CLOSED
+        from kartcli.output import write_text
 
-            raise OutputError(STDOUT_CLOSED)
-        sys.stdout.write(f"kartcli {__version__}\n")
+        write_text(f"kartcli {__version__}\n", None)
         raise typer.Exit()
 
 

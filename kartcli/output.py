@@ -20,9 +20,6 @@ from typing import BinaryIO
 
 from kartcli.errors import ExitStatus, InputError, KartcliError, OutputError
 
-#: The message for output asked of a stdout that the shell closed.
-STDOUT_CLOSED = "stdout: is closed; nothing can be written there (use -o FILE)"
-
 
 class BrokenPipe(KartcliError):
     """The reader of stdout went away; end quietly."""
@@ -150,7 +147,7 @@ class Stream:
 @contextlib.contextmanager
 def _stdout() -> Iterator[Stream]:
     if sys.stdout is None:  # started with stdout closed (`>&-`)
-        raise OutputError(STDOUT_CLOSED)
+        raise OutputError("stdout: is closed; nothing can be written there (use -o FILE)")
     sys.stdout.flush()
     stream = Stream(sys.stdout.buffer)
     try:
