@@ -225,6 +225,8 @@ def _limit_file_size_to_1k() -> None:
         ["show", "reference", "-f", "json"],
         ["sweep", "reference", "--vary", "speed=0.01:100:0.01", "-f", "csv"],
         ["sweep", "reference", "--vary", "speed=0.01:100:0.01", "-f", "json"],
+        ["--help"],  # printed by typer, not by kartcli's writers
+        ["sweep", "--help"],
     ],
 )
 def test_stdout_on_a_full_disk_fails_clearly(tmp_path: Path, args: list[str]) -> None:
@@ -296,17 +298,3 @@ def test_a_closed_stdout_does_not_matter_with_o(tmp_path: Path) -> None:
     )
     assert result.returncode == 0 and result.stderr == b""
     assert target.read_text().startswith("config,model,critical_speed,")
-
-
-@pytest.mark.parametrize("args", [["--help"], ["sweep", "--help"]])
-def test_help_on_a_full_disk_fails_clearly(tmp_path: Path, args: list[str]) -> None:
-    with (tmp_path / "help.txt").open("wb") as stdout:
-        result = subprocess.run(
-            [*KARTCLI, *args],
-            stdout=stdout,
-            stderr=subprocess.PIPE,
-            preexec_fn=_limit_file_size_to_1k,
-            timeout=60,
-        )
-    assert result.returncode == 3
-    assert result.stderr.decode() == "kartcli: error: stdout: writing failed: File too large\n"
