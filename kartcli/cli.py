@@ -73,7 +73,10 @@ class KartcliGroup(TyperGroup):
         except OSError as error:
             # Files kartcli reads or writes raise its own errors; what is left is
             # typer printing help or usage to a stdout that cannot take it.
-            fail(f"stdout: writing failed: {error.strerror or error}", ExitStatus.OUTPUT_FAILED)
+            from kartcli.output import stdout_failed
+
+            failure = stdout_failed(error)
+            fail(str(failure), failure.status)
         sys.exit(status if isinstance(status, int) else ExitStatus.OK)
 
 
@@ -552,7 +555,9 @@ def _exit_now(status: object) -> NoReturn:
             code = code or ExitStatus.BROKEN_PIPE
         except OSError as error:
             if stream is sys.stdout:
-                sys.stderr.write(f"kartcli: error: stdout: writing failed: {error.strerror}\n")
+                from kartcli.output import stdout_failed
+
+                sys.stderr.write(f"kartcli: error: {stdout_failed(error)}\n")
                 code = code or ExitStatus.OUTPUT_FAILED
         except ValueError:  # closed by the caller
             pass

@@ -158,7 +158,12 @@ def _stdout() -> Iterator[Stream]:
         raise BrokenPipe("") from None
     except OSError as error:
         _silence_stdout()
-        raise OutputError(f"stdout: writing failed: {_reason(error)}") from None
+        raise stdout_failed(error) from None
+
+
+def stdout_failed(error: OSError) -> OutputError:
+    """The error for a write to stdout that the system refused (a full disk)."""
+    return OutputError(f"stdout: writing failed: {_reason(error)}")
 
 
 def _silence_stdout() -> None:
