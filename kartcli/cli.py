@@ -70,6 +70,12 @@ class KartcliGroup(TyperGroup):
             fail(str(error), error.status)
         except BrokenPipeError:
             sys.exit(ExitStatus.BROKEN_PIPE)
+        except SystemExit as done:
+            # rich and click answer a closed pipe under help with exit status 1,
+            # raised while handling the BrokenPipeError; kartcli's status is 141
+            if isinstance(done.__context__, BrokenPipeError):
+                sys.exit(ExitStatus.BROKEN_PIPE)
+            raise
         except OSError as error:
             # Files kartcli reads or writes raise its own errors; what is left is
             # typer printing help or usage to a stdout that cannot take it.

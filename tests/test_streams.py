@@ -45,6 +45,22 @@ def test_output_closed_early_ends_quietly() -> None:
     assert stderr == b""
 
 
+@pytest.mark.parametrize(
+    "args",
+    [["--help"], ["sweep", "--help"], ["--version"], ["critical-speed", "reference", "-f", "csv"]],
+)
+def test_a_pipe_closed_before_output_exits_141(args: list[str]) -> None:
+    read_end, write_end = os.pipe()
+    os.close(read_end)  # the reader is gone before kartcli writes anything
+    try:
+        result = subprocess.run(
+            [*KARTCLI, *args], stdout=write_end, stderr=subprocess.PIPE, timeout=60
+        )
+    finally:
+        os.close(write_end)
+    assert (result.returncode, result.stderr) == (141, b"")
+
+
 def test_shell_pipe_into_head() -> None:
     script = f"{' '.join(KARTCLI)} {' '.join(LONG_SWEEP)} -f csv | head -3"
     result = subprocess.run(["bash", "-c", script], capture_output=True, timeout=60)
