@@ -93,11 +93,13 @@ def compare(
     limit: float | None,
     at_least: bool = False,
     baseline_runs: int = 1,
+    labels: tuple[str, str] = ("kartcli", "baseline"),
 ) -> bool:
     """Print median times and their ratio; True when the target holds (or there is none).
 
     ``baseline_runs`` runs of the baseline follow each run of the command:
-    more samples of a short baseline against a long command.
+    more samples of a short baseline against a long command. ``labels`` name
+    the two in the report.
     """
     ours: list[float] = []
     theirs: list[float] = []
@@ -112,9 +114,10 @@ def compare(
     else:
         held = ratio >= limit if at_least else ratio <= limit
         verdict = f"target {'≥' if at_least else '≤'} {limit}  {'ok' if held else 'MISSED'}"
+    width = max(map(len, labels))
     print(
-        f"{name}\n  kartcli  median {a * 1e3:8.1f} ms   (min {min(ours) * 1e3:.1f})\n"
-        f"  baseline median {b * 1e3:8.1f} ms   (min {min(theirs) * 1e3:.1f})\n"
+        f"{name}\n  {labels[0]:{width}} median {a * 1e3:8.1f} ms   (min {min(ours) * 1e3:.1f})\n"
+        f"  {labels[1]:{width}} median {b * 1e3:8.1f} ms   (min {min(theirs) * 1e3:.1f})\n"
         f"  ratio {ratio:.2f}  {verdict}\n"
     )
     return held
@@ -195,8 +198,20 @@ def main() -> None:
                 5,
                 10.0,
                 at_least=True,
-                baseline_runs=3,  # kartcli takes 0.6 s to the csv module's 6: sample it more
+                baseline_runs=3,  # kartcli takes 0.5 s to the csv module's 5: sample it more
+                labels=("csv module", "kartcli"),
             )
+        )
+        # Not a target: how far the fastest writer itself is ahead of the csv module,
+        # the ceiling for any tool that writes with it.
+        compare(
+            "   for reference: the csv module  vs  numpy + polars write_csv (speed-up)",
+            [*baseline, "csv", "1000000", str(out / "csv.csv")],
+            [*baseline, "polars", "1000000", str(out / "polars.csv")],
+            5,
+            None,
+            baseline_runs=3,
+            labels=("csv module", "polars"),
         )
         big = [
             *KARTCLI,
