@@ -172,10 +172,10 @@ Output = Annotated[
 
 
 def _load(configs: list[str], sets: list[str] | None) -> list[KartConfig]:
-    from kartcli.config import load_kart, parse_assignment
+    from kartcli.config import distinct_labels, load_kart, parse_assignment
 
     overrides = dict(parse_assignment(item) for item in sets or [])
-    return [load_kart(spec, overrides) for spec in configs]
+    return distinct_labels([load_kart(spec, overrides) for spec in configs])
 
 
 def _emit(result: Result, fmt: str, output: Path | None) -> None:
@@ -397,12 +397,12 @@ def compare(
 ) -> None:
     """Setups side by side: differing parameters and key figures, with deltas from BASE."""
     from kartcli import compare as comparing
-    from kartcli.config import load_kart
+    from kartcli.config import distinct_labels, load_kart
 
     speeds = [float(u) for u in _values(speed, "speed", "--speed")]
     radii = [float(r) for r in _values(radius, "length", "--radius")] if radius else []
     _precheck(output)
-    configs = [load_kart(base), *_load(others, sets)]
+    configs = distinct_labels([load_kart(base), *_load(others, sets)])
     if sets:
         from dataclasses import replace
 

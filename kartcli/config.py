@@ -8,7 +8,7 @@ whose message names the file (or ``--set``), the key and what was expected.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -63,7 +63,8 @@ class KartConfig:
     Attributes
     ----------
     label : str
-        The file's stem, used in the ``config`` column of every output.
+        The file's stem, used in the ``config`` column of every output (see
+        :func:`distinct_labels`).
     source : str
         The file as the user named it, for messages.
     values : dict
@@ -95,6 +96,24 @@ def geometry(kart: Kart) -> dict[str, float]:
         "cg_to_rear_axle": float(kart.b),
         "rear_weight_fraction": float(kart.rear_weight_fraction),
     }
+
+
+def distinct_labels(configs: list[KartConfig]) -> list[KartConfig]:
+    """``configs``, those whose stems coincide labelled by the path as given instead.
+
+    ``setups/monday/kart.yaml`` and ``setups/tuesday/kart.yaml`` would both be
+    ``kart``, and their rows could not be told apart. The same file named twice
+    keeps its stem: it is the same setup.
+    """
+    sources: dict[str, set[str]] = {}
+    for config in configs:
+        sources.setdefault(Path(config.source).stem, set()).add(config.source)
+    return [
+        replace(config, label=config.source)
+        if len(sources[Path(config.source).stem]) > 1
+        else config
+        for config in configs
+    ]
 
 
 def shipped_configs() -> list[str]:

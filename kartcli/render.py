@@ -34,7 +34,7 @@ def _text(meaning: str) -> Column:
 
 
 COLUMNS: dict[str, Column] = {
-    "config": _text("config file stem"),
+    "config": _text("config file stem; the path as given when two different files share a stem"),
     "model": _text("kart, or ordinary (the same kart with a differential: Cx2 = 0)"),
     "manoeuvre": _text("constant-speed, constant-radius or constant-steer"),
     "behaviour": _text("understeer, neutral or oversteer (sign of the understeer gradient)"),
@@ -71,7 +71,7 @@ COLUMNS: dict[str, Column] = {
     "engineering": _text("the value in engineering units, as tables show it"),
     "unit": _text("SI unit of `value`"),
     "source": _text("where the value came from: the file, --set, or derived"),
-    "setup": _text("config file stem, made unique (#2) when a file is compared with itself"),
+    "setup": _text("as `config`, made unique (#2) when a file is compared with itself"),
     "figure": _text("parameter key or figure name; @u= and @R= give the speed (m/s) or radius (m)"),
     "delta": Column("", "", 1.0, "value minus the base setup's, in the row's unit", digits=6),
     "derivative": Column("", "", 1.0, "dF/dp in SI units of the figure per SI unit of p", digits=6),

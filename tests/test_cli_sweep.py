@@ -9,7 +9,7 @@ import polars as pl
 import pytest
 
 from kartcli import core, sweep
-from kartcli.config import load_kart
+from kartcli.config import SHIPPED_DIR, load_kart
 from kartcli.figures import FIGURES
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv
@@ -142,6 +142,8 @@ def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
     assert cli(*args, "-f", "parquet", "-o", str(target)).exit_code == 0
     frame = pl.read_parquet(target)
     assert frame.columns == list(rows[0]) == list(objects[0])
+    # plain strings for Parquet readers (CSV and JSON are written from an Enum)
+    assert frame.schema["config"] == frame.schema["model"] == pl.String
     for csv_row, json_row, parquet_row in zip(
         rows, objects, frame.iter_rows(named=True), strict=True
     ):
@@ -152,6 +154,25 @@ def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
                 assert (cell == "true") is json_row[name] is parquet_row[name]
             else:
                 assert number(cell) == json_row[name] == parquet_row[name]
+
+
+def test_config_labels_repeated_and_by_path_in_every_format(cli, tmp_path) -> None:
+    monday, tuesday = tmp_path / "monday" / "kart.yaml", tmp_path / "tuesday" / "kart.yaml"
+    for path in (monday, tuesday):
+        path.parent.mkdir()
+        path.write_text((SHIPPED_DIR / "oversteer.yaml").read_text())
+    args = ("sweep", str(monday), "reference", str(tuesday), "reference", "--vary", "speed=5,9")
+    expected = [str(monday)] * 4 + ["reference"] * 4 + [str(tuesday)] * 4 + ["reference"] * 4
+    for fmt in ("csv", "json", "parquet"):
+        target = tmp_path / f"grid.{fmt}"
+        assert cli(*args, "-f", fmt, "-o", str(target)).exit_code == 0
+        if fmt == "csv":
+            labels = [r["config"] for r in read_csv(target.read_text())[1]]
+        elif fmt == "json":
+            labels = [o["config"] for o in json.loads(target.read_text())]
+        else:
+            labels = pl.read_parquet(target)["config"].to_list()
+        assert labels == expected, fmt
 
 
 def test_streams_in_chunks(cli, monkeypatch) -> None:
