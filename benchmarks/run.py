@@ -2,7 +2,8 @@
 
 Runs every command and its baseline alternately (so that a slow moment of the
 machine hits both), takes medians of wall time, and reads each process's peak
-resident memory from ``os.wait4``. Only the standard library is needed:
+resident memory from ``os.wait4``; the disks are synced, untimed, before each
+run. Only the standard library is needed:
 
     python benchmarks/run.py            # 15 runs per target (sweeps 7, csv module 5)
     python benchmarks/run.py --quick    # fewer runs, for a look
@@ -40,7 +41,13 @@ ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
 def measure(command: list[str]) -> tuple[float, int]:
-    """Wall time (s) and peak RSS (bytes) of one run, output discarded."""
+    """Wall time (s) and peak RSS (bytes) of one run, output discarded.
+
+    The disks are synced first, outside the timing (hyperfine's ``--prepare
+    sync``): otherwise a run that leaves 120 MB to be written back slows the
+    next one, which is charged for the other's I/O.
+    """
+    os.sync()
     start = time.perf_counter()
     process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
     _, status, usage = os.wait4(process.pid, 0)
