@@ -289,7 +289,7 @@ def _finish(plan: Plan, configs: list[KartConfig], fmt: str) -> list[Any]:
     Indices become names and NaN becomes null (an empty CSV field, JSON
     null, a Parquet null). For CSV and JSON the names are an Enum column,
     whose text polars writes faster than a String column's (a 10^6-point
-    CSV sweep: 8 % less CPU); Parquet keeps plain strings for its readers.
+    CSV sweep: 4-8 % less CPU); Parquet keeps plain strings for its readers.
     """
     import polars as pl
 
