@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from kartcli.cli import app
-from kartcli.config import load_kart
+from kartcli.config import SHIPPED_DIR, load_kart
 from kartcli.core import Kart, kart_from_keys
 
 #: Parameter sets the core is checked on: the shipped karts, a kart whose
@@ -72,6 +73,18 @@ def cli() -> object:
         return Run(result.exit_code, result.stdout, result.stderr)
 
     return run
+
+
+def same_stem(directory: Path, *configs: str) -> list[str]:
+    """Each shipped config copied to ``directory/<config>-setup/kart.yaml``: files
+    whose stems coincide. Their paths, as arguments."""
+    paths = []
+    for config in configs:
+        path = directory / f"{config}-setup" / "kart.yaml"
+        path.parent.mkdir(exist_ok=True)
+        path.write_text((SHIPPED_DIR / f"{config}.yaml").read_text())
+        paths.append(str(path))
+    return paths
 
 
 def read_csv(text: str) -> tuple[list[str], list[dict[str, str]]]:

@@ -9,9 +9,9 @@ import math
 import pytest
 
 from kartcli import core
-from kartcli.config import SHIPPED_DIR, load_kart
+from kartcli.config import load_kart
 from kartcli.manoeuvre import Manoeuvre
-from tests.conftest import number, read_csv
+from tests.conftest import number, read_csv, same_stem
 
 
 def _rows(run) -> dict[tuple[str, str], dict[str, str]]:
@@ -222,9 +222,6 @@ def test_sensitivity_takes_one_speed(cli) -> None:
 
 
 def test_setups_sharing_a_file_name_are_labelled_by_their_paths(cli, tmp_path) -> None:
-    monday, tuesday = tmp_path / "monday" / "kart.yaml", tmp_path / "tuesday" / "kart.yaml"
-    for path, config in ((monday, "reference"), (tuesday, "oversteer")):
-        path.parent.mkdir()
-        path.write_text((SHIPPED_DIR / f"{config}.yaml").read_text())
-    rows = _rows(cli("compare", str(monday), str(tuesday), "-f", "csv"))
-    assert {s for s, _ in rows} == {str(monday), str(tuesday)}
+    monday, tuesday = same_stem(tmp_path, "reference", "oversteer")
+    rows = _rows(cli("compare", monday, tuesday, "-f", "csv"))
+    assert {s for s, _ in rows} == {monday, tuesday}

@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 from kartcli import core
-from kartcli.config import SHIPPED_DIR, load_kart
-from tests.conftest import number, read_csv
+from kartcli.config import load_kart
+from tests.conftest import number, read_csv, same_stem
 
 
 def test_csv_columns_and_values(cli) -> None:
@@ -61,15 +61,11 @@ def test_output_file_gets_the_data_and_stdout_stays_empty(cli, tmp_path) -> None
 
 
 def test_files_sharing_a_stem_are_labelled_by_their_paths(cli, tmp_path) -> None:
-    text = (SHIPPED_DIR / "reference.yaml").read_text()
-    monday, tuesday = tmp_path / "monday" / "kart.yaml", tmp_path / "tuesday" / "kart.yaml"
-    for path in (monday, tuesday):
-        path.parent.mkdir()
-        path.write_text(text)
-    run = cli("critical-speed", str(monday), str(tuesday), "reference", "-f", "csv")
+    monday, tuesday = same_stem(tmp_path, "reference", "oversteer")
+    run = cli("critical-speed", monday, tuesday, "reference", "-f", "csv")
     assert run.exit_code == 0 and run.stderr == ""
     _, rows = read_csv(run.stdout)
-    assert [r["config"] for r in rows] == [str(monday)] * 2 + [str(tuesday)] * 2 + ["reference"] * 2
+    assert [r["config"] for r in rows] == [monday] * 2 + [tuesday] * 2 + ["reference"] * 2
     # the same file named twice is the same setup and keeps its stem
-    _, rows = read_csv(cli("critical-speed", str(monday), str(monday), "-f", "csv").stdout)
+    _, rows = read_csv(cli("critical-speed", monday, monday, "-f", "csv").stdout)
     assert [r["config"] for r in rows] == ["kart"] * 4

@@ -9,10 +9,10 @@ import polars as pl
 import pytest
 
 from kartcli import core, sweep
-from kartcli.config import SHIPPED_DIR, load_kart
+from kartcli.config import load_kart
 from kartcli.figures import FIGURES
 from kartcli.manoeuvre import Manoeuvre
-from tests.conftest import number, read_csv
+from tests.conftest import number, read_csv, same_stem
 
 
 def test_grid_is_the_cartesian_product_in_vary_order(cli) -> None:
@@ -157,12 +157,9 @@ def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
 
 
 def test_config_labels_repeated_and_by_path_in_every_format(cli, tmp_path) -> None:
-    monday, tuesday = tmp_path / "monday" / "kart.yaml", tmp_path / "tuesday" / "kart.yaml"
-    for path in (monday, tuesday):
-        path.parent.mkdir()
-        path.write_text((SHIPPED_DIR / "oversteer.yaml").read_text())
-    args = ("sweep", str(monday), "reference", str(tuesday), "reference", "--vary", "speed=5,9")
-    expected = [str(monday)] * 4 + ["reference"] * 4 + [str(tuesday)] * 4 + ["reference"] * 4
+    monday, tuesday = same_stem(tmp_path, "oversteer", "seat-forward")
+    args = ("sweep", monday, "reference", tuesday, "reference", "--vary", "speed=5,9")
+    expected = [monday] * 4 + ["reference"] * 4 + [tuesday] * 4 + ["reference"] * 4
     for fmt in ("csv", "json", "parquet"):
         target = tmp_path / f"grid.{fmt}"
         assert cli(*args, "-f", fmt, "-o", str(target)).exit_code == 0
