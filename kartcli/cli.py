@@ -171,11 +171,20 @@ Output = Annotated[
 ]
 
 
-def _load(configs: list[str], sets: list[str] | None) -> list[KartConfig]:
-    from kartcli.config import distinct_labels, load_kart, parse_assignment
+def _load(
+    configs: list[str], sets: list[str] | None, *, base: str | None = None
+) -> list[KartConfig]:
+    """The configs with ``--set`` applied, labelled apart; implausible values are warned of.
+
+    ``base`` (compare's) comes first and takes no ``--set``.
+    """
+    from kartcli.config import distinct_labels, implausible, load_kart, parse_assignment
 
     overrides = dict(parse_assignment(item) for item in sets or [])
-    return distinct_labels([load_kart(spec, overrides) for spec in configs])
+    loaded = [load_kart(base)] if base is not None else []
+    loaded += [load_kart(spec, overrides) for spec in configs]
+    _warn(list(dict.fromkeys(w for config in loaded for w in implausible(config))))
+    return distinct_labels(loaded)
 
 
 def _emit(result: Result, fmt: str, output: Path | None) -> None:
@@ -397,12 +406,11 @@ def compare(
 ) -> None:
     """Setups side by side: differing parameters and key figures, with deltas from BASE."""
     from kartcli import compare as comparing
-    from kartcli.config import distinct_labels, load_kart
 
     speeds = [float(u) for u in _values(speed, "speed", "--speed")]
     radii = [float(r) for r in _values(radius, "length", "--radius")] if radius else []
     _precheck(output)
-    configs = distinct_labels([load_kart(base), *_load(others, sets)])
+    configs = _load(others, sets, base=base)
     if sets:
         from dataclasses import replace
 

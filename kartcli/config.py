@@ -16,7 +16,7 @@ from kartcli.core import CG_PLACEMENTS, Kart, ParameterError, kart_from_keys
 
 __all__ = ["CG_PLACEMENTS", "KEYS", "NUMERIC_KEYS", "KartConfig", "load_kart"]
 from kartcli.errors import InputError, printable
-from kartcli.units import UnitError, describe, parse_quantity, split_quantity
+from kartcli.units import DIMENSIONS, UnitError, describe, parse_quantity, split_quantity
 
 #: Larger than any kart file needs to be; keeps a wrong file from being parsed at all.
 MAX_FILE_BYTES = 1_000_000
@@ -26,30 +26,51 @@ SHIPPED_DIR = Path(__file__).parent / "configs"
 
 
 class KeySpec(NamedTuple):
-    """One kart-file key: its dimension (None for text), meaning, and whether required."""
+    """One kart-file key: its dimension (None for text), meaning, and whether required.
+
+    ``plausible`` is the SI range of any vehicle kartcli models, from a child's
+    kart to a truck with a locked axle; a value outside it is computed but
+    warned about, as it is most likely in the wrong unit (``wheelbase: 1045``
+    is 1045 m).
+    """
 
     dimension: str | None
     meaning: str
     required: bool = True
     used: bool = True
+    plausible: tuple[float, float] | None = None
 
+
+_LENGTH = (0.3, 15.0)
+_TRACK = (0.3, 4.0)
+_STIFFNESS = (1e3, 1e7)
 
 KEYS: dict[str, KeySpec] = {
     "name": KeySpec(None, "label shown in tables", required=False),
     "description": KeySpec(None, "free text", required=False),
-    "mass": KeySpec("mass", "kart + driver"),
-    "yaw_inertia": KeySpec("inertia", "yaw moment of inertia about G"),
-    "wheelbase": KeySpec("length", "front to rear axle"),
+    "mass": KeySpec("mass", "kart + driver", plausible=(20.0, 60_000.0)),
+    "yaw_inertia": KeySpec("inertia", "yaw moment of inertia about G", plausible=(1.0, 1e6)),
+    "wheelbase": KeySpec("length", "front to rear axle", plausible=_LENGTH),
     "cg_to_front_axle": KeySpec("length", "G behind the front axle (a)", required=False),
     "cg_to_rear_axle": KeySpec("length", "G ahead of the rear axle (b)", required=False),
     "rear_weight_fraction": KeySpec("fraction", "static weight on the rear axle", required=False),
-    "rear_track": KeySpec("length", "rear track (t2)"),
-    "front_cornering_stiffness": KeySpec("cornering stiffness", "whole front axle (C1)"),
-    "rear_cornering_stiffness": KeySpec("cornering stiffness", "whole rear axle (C2)"),
-    "rear_slip_stiffness": KeySpec("slip stiffness", "whole rear axle, per unit slip (Cx2)"),
-    "front_track": KeySpec("length", "front track", required=False, used=False),
-    "cg_height": KeySpec("length", "height of G", required=False, used=False),
-    "rolling_radius": KeySpec("length", "rear tyre rolling radius", required=False, used=False),
+    "rear_track": KeySpec("length", "rear track (t2)", plausible=_TRACK),
+    "front_cornering_stiffness": KeySpec(
+        "cornering stiffness", "whole front axle (C1)", plausible=_STIFFNESS
+    ),
+    "rear_cornering_stiffness": KeySpec(
+        "cornering stiffness", "whole rear axle (C2)", plausible=_STIFFNESS
+    ),
+    "rear_slip_stiffness": KeySpec(
+        "slip stiffness", "whole rear axle, per unit slip (Cx2)", plausible=_STIFFNESS
+    ),
+    "front_track": KeySpec("length", "front track", required=False, used=False, plausible=_TRACK),
+    "cg_height": KeySpec(
+        "length", "height of G", required=False, used=False, plausible=(0.05, 3.0)
+    ),
+    "rolling_radius": KeySpec(
+        "length", "rear tyre rolling radius", required=False, used=False, plausible=(0.05, 1.5)
+    ),
 }
 
 #: Keys that take a number, i.e. that `--set` and `sweep --vary` can give a value.
@@ -114,6 +135,53 @@ def distinct_labels(configs: list[KartConfig]) -> list[KartConfig]:
         else config
         for config in configs
     ]
+
+
+def implausible(config: KartConfig) -> list[str]:
+    """Warnings for the values outside their key's plausible range, in file order.
+
+    For a bare number, the accepted units that would bring it into the range
+    are suggested (``wheelbase: 1045`` -> ``'1045 mm' or '1045 cm'``).
+    """
+    found = []
+    for key, (origin, raw) in config.origins.items():
+        spec, si = KEYS[key], config.values.get(key)
+        if spec.plausible is None or spec.dimension is None or si is None:
+            continue
+        low, high = spec.plausible
+        if low <= si <= high:
+            continue
+        unit = DIMENSIONS[spec.dimension].si_unit
+        message = f"{_where(origin, key)}: {_number(si)} {unit} is outside {plausible_range(key)}"
+        number = _bare_number(raw)
+        if number is not None:
+            units = DIMENSIONS[spec.dimension].units.items()
+            meant = [f"'{number:g} {u}'" for u, f in units if low <= number * f <= high]
+            if meant:
+                message += f"; did you mean {' or '.join(meant)}?"
+        found.append(message)
+    return found
+
+
+def plausible_range(key: str) -> str:
+    """``"0.3 to 15 m"``: a key's plausible range as people read it."""
+    spec = KEYS[key]
+    assert spec.plausible is not None and spec.dimension is not None
+    low, high = spec.plausible
+    return f"{_number(low)} to {_number(high)} {DIMENSIONS[spec.dimension].si_unit}"
+
+
+def _number(x: float) -> str:
+    """``10,000,000`` rather than ``1e+07`` for the magnitudes of kart parameters."""
+    return f"{x:,.0f}" if 1e3 <= abs(x) < 1e9 and float(x).is_integer() else f"{x:g}"
+
+
+def _bare_number(raw: object) -> float | None:
+    """The number of a value given without a unit; None when it has one."""
+    if isinstance(raw, int | float) and not isinstance(raw, bool):
+        return float(raw)
+    parsed = split_quantity(raw) if isinstance(raw, str) else None
+    return parsed[0] if parsed is not None and not parsed[1] else None
 
 
 def shipped_configs() -> list[str]:
@@ -242,6 +310,11 @@ def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+def _where(origin: str, key: str) -> str:
+    """``kart.yaml: mass`` for messages, or ``--set mass``, which names the key already."""
+    return origin if origin == f"--set {key}" else f"{origin}: {key}"
+
+
 def parse_value(key: str, value: object, origin: str) -> float:
     """One numeric key's value in SI, or an :class:`InputError` naming origin and key."""
     dimension = KEYS[key].dimension
@@ -249,10 +322,10 @@ def parse_value(key: str, value: object, origin: str) -> float:
     try:
         si = parse_quantity(value, dimension)
     except UnitError as error:
-        raise InputError(f"{origin}: {key}: {error}") from None
+        raise InputError(f"{_where(origin, key)}: {error}") from None
     if dimension == "fraction" and 1 < si <= 100 and not isinstance(value, str):
         raise InputError(
-            f"{origin}: {key}: expected {describe(dimension)}, "
+            f"{_where(origin, key)}: expected {describe(dimension)}, "
             f"got {value} (did you mean '{value} %'?)"
         )
     return si
@@ -296,7 +369,7 @@ def _store(
     origins[key] = (origin, value)
     if KEYS[key].dimension is None:
         if isinstance(value, bool) or not isinstance(value, str | int | float):
-            raise InputError(f"{origin}: {key}: expected text, got {type(value).__name__}")
+            raise InputError(f"{_where(origin, key)}: expected text, got {type(value).__name__}")
         text[key] = str(value)
     else:
         values[key] = parse_value(key, value, origin)
@@ -327,7 +400,7 @@ def build(
         # A rule on a derived symbol (b from a, say) is reported on the key given.
         key = error.key if error.key in values else placements[0]
         origin, raw = origins.get(key, (spec, values.get(key)))
-        raise InputError(f"{origin}: {key}: {error.rule}, got {str(raw)[:40]!r}") from None
+        raise InputError(f"{_where(origin, key)}: {error.rule}, got {str(raw)[:40]!r}") from None
     return KartConfig(label, spec, values, text, kart, origins)
 
 

@@ -229,7 +229,7 @@ CASES: dict[str, Case] = {
         "reference",
         "--set",
         "mass=-5kg",
-        says="--set mass: mass: must be greater than zero, got '-5kg'",
+        says="--set mass: must be greater than zero, got '-5kg'",
     ),
     "set text": case(
         None,
@@ -245,7 +245,7 @@ CASES: dict[str, Case] = {
         "reference",
         "--set",
         "wheelbase=3kg",
-        says="--set wheelbase: wheelbase: 'kg' is a unit of mass",
+        says="--set wheelbase: 'kg' is a unit of mass",
     ),
     # speed, radius, steer and format options
     "zero speed": case(

@@ -89,7 +89,9 @@ def test_extreme_magnitudes_give_finite_numbers_or_none_and_no_noise(cli, overri
         extra = ("--set", "cg_to_front_axle=0.6e150") if key == "wheelbase" else ()
         run = cli(*command, "--set", override, *extra, "-f", "json")
         assert run.exit_code == 0, run.stderr
-        assert run.stderr == ""
+        # the implausible value is warned of, and nothing else (no numpy noise)
+        [line] = run.stderr.splitlines()
+        assert line.startswith(f"kartcli: warning: --set {key}: ") and " is outside " in line
         json.loads(run.stdout, parse_constant=_refuse)
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 from typer.testing import CliRunner
 
 from kartcli.cli import app
-from kartcli.config import KEYS
+from kartcli.config import KEYS, plausible_range
 from kartcli.errors import ExitStatus
 from kartcli.render import COLUMNS
 from kartcli.units import DIMENSIONS
@@ -37,8 +37,8 @@ def _examples(block: str) -> str:
 
 def keys_table() -> str:
     lines = [
-        "| key | meaning | units accepted (bare number: first) | required |",
-        "|---|---|---|---|",
+        "| key | meaning | units accepted (bare number: first) | required | plausible (SI) |",
+        "|---|---|---|---|---|",
     ]
     for key, spec in KEYS.items():
         if spec.dimension is None:
@@ -54,7 +54,8 @@ def keys_table() -> str:
         )
         if not spec.used:
             required += ", unused by the model"
-        lines.append(f"| `{key}` | {spec.meaning} | {units} | {required} |")
+        plausible = plausible_range(key) if spec.plausible else ""
+        lines.append(f"| `{key}` | {spec.meaning} | {units} | {required} | {plausible} |")
     return "\n".join(lines)
 
 

@@ -1,0 +1,85 @@
+"""Values far outside what any vehicle has: used as given, warned of once on stderr,
+with the units that would make a bare number plausible."""
+
+from __future__ import annotations
+
+import pytest
+
+from kartcli import core
+from kartcli.config import KEYS, implausible, load_kart, shipped_configs
+from tests.conftest import PARAMETER_SETS, number, read_csv
+from tests.test_bad_input import kart_yaml
+
+
+def test_a_bare_number_in_the_wrong_unit_is_computed_and_warned_of(cli) -> None:
+    run = cli("critical-speed", "reference", "--set", "wheelbase=1045", "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr == (
+        "kartcli: warning: --set wheelbase: 1,045 m is outside 0.3 to 15 m; "
+        "did you mean '1045 mm' or '1045 cm'?\n"
+    )
+    _, rows = read_csv(run.stdout)
+    kart = load_kart("reference", {"wheelbase": "1045"}).kart
+    assert kart.l == 1045.0
+    assert number(rows[0]["critical_speed"]) == core.critical_speed(kart)
+
+
+def test_a_file_gets_one_line_per_value_in_file_order(cli, tmp_path) -> None:
+    path = tmp_path / "drawing.yaml"
+    path.write_text(
+        kart_yaml(mass="165000", front_cornering_stiffness="436", rear_slip_stiffness="24 N")
+    )
+    run = cli("show", str(path), "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr.splitlines() == [
+        f"kartcli: warning: {path}: mass: 165,000 kg is outside 20 to 60,000 kg; "
+        "did you mean '165000 g'?",
+        f"kartcli: warning: {path}: front_cornering_stiffness: 436 N/rad is outside "
+        "1,000 to 10,000,000 N/rad; did you mean '436 kN/rad' or '436 N/deg'?",
+        # a unit was given: nothing to suggest
+        f"kartcli: warning: {path}: rear_slip_stiffness: 24 N is outside 1,000 to 10,000,000 N",
+    ]
+
+
+def test_the_same_file_twice_is_warned_of_once(cli, tmp_path) -> None:
+    path = tmp_path / "wide.yaml"
+    path.write_text(kart_yaml(rear_track="1200"))
+    run = cli("critical-speed", str(path), str(path), "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr == (
+        f"kartcli: warning: {path}: rear_track: 1,200 m is outside 0.3 to 4 m; "
+        "did you mean '1200 mm'?\n"
+    )
+    assert len(read_csv(run.stdout)[1]) == 4
+
+
+@pytest.mark.parametrize("key", [k for k, s in KEYS.items() if s.plausible])
+def test_the_range_ends_are_plausible_and_just_beyond_is_not(key: str) -> None:
+    low, high = KEYS[key].plausible or (0.0, 0.0)
+    for value, warned in ((low, False), (high, False), (low * 0.99, True), (high * 1.01, True)):
+        # G placed by weight fraction, so that any wheelbase builds a kart
+        config = load_kart("reference", {key: repr(value), "rear_weight_fraction": "0.4"})
+        assert config.values[key] == value
+        assert bool(implausible(config)) is warned, (key, value)
+
+
+@pytest.mark.parametrize("config", shipped_configs())
+def test_shipped_configs_are_plausible(config: str) -> None:
+    assert implausible(load_kart(config)) == []
+
+
+@pytest.mark.parametrize("name", sorted(PARAMETER_SETS))
+def test_the_parameter_sets_of_the_tests_are_plausible(name: str) -> None:
+    kart = PARAMETER_SETS[name]
+    given = {
+        "mass": kart.m,
+        "yaw_inertia": kart.J,
+        "wheelbase": kart.l,
+        "rear_track": kart.t2,
+        "front_cornering_stiffness": kart.C1,
+        "rear_cornering_stiffness": kart.C2,
+        "rear_slip_stiffness": kart.Cx2,
+    }
+    overrides = {k: repr(float(v)) for k, v in given.items()}
+    config = load_kart("reference", {**overrides, "rear_weight_fraction": "0.4"})
+    assert implausible(config) == []
