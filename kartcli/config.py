@@ -120,21 +120,19 @@ def geometry(kart: Kart) -> dict[str, float]:
 
 
 def distinct_labels(configs: list[KartConfig]) -> list[KartConfig]:
-    """``configs``, those whose stems coincide labelled by the path as given instead.
+    """``configs`` labelled by the path as given when two different paths share a stem.
 
     ``setups/monday/kart.yaml`` and ``setups/tuesday/kart.yaml`` would both be
-    ``kart``, and their rows could not be told apart. The same file named twice
-    keeps its stem: it is the same setup.
+    ``kart``, and their rows could not be told apart; then every config of the
+    run is labelled by its path (a shipped config's is its name), so that two
+    labels are equal exactly when the configs were named alike.
     """
     sources: dict[str, set[str]] = {}
     for config in configs:
         sources.setdefault(Path(config.source).stem, set()).add(config.source)
-    return [
-        replace(config, label=config.source)
-        if len(sources[Path(config.source).stem]) > 1
-        else config
-        for config in configs
-    ]
+    if all(len(named) == 1 for named in sources.values()):
+        return configs
+    return [replace(config, label=config.source) for config in configs]
 
 
 def implausible(config: KartConfig) -> list[str]:

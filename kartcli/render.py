@@ -34,7 +34,7 @@ def _text(meaning: str) -> Column:
 
 
 COLUMNS: dict[str, Column] = {
-    "config": _text("config file stem; the path as given when two different files share a stem"),
+    "config": _text("config file stem; the config as named when two different files share a stem"),
     "model": _text("kart, or ordinary (the same kart with a differential: Cx2 = 0)"),
     "manoeuvre": _text("constant-speed, constant-radius or constant-steer"),
     "behaviour": _text("understeer, neutral or oversteer (sign of the understeer gradient)"),
