@@ -108,6 +108,17 @@ def _line(points: list[tuple[float, float]]) -> tuple[float, float]:
     return slope, intercept
 
 
+def _assert_line_is(
+    line: tuple[float, float], kart: Kart, manoeuvre: Manoeuvre, **held: float
+) -> None:
+    """The measured line has the closed-form slope K and intercept of ``manoeuvre``."""
+    slope, intercept = line
+    assert_allclose(slope, core.understeer_gradient(kart, manoeuvre), rtol=1e-6, atol=1e-10)
+    assert_allclose(
+        intercept, core.handling_line_intercept(kart, manoeuvre, **held), rtol=1e-7, atol=1e-12
+    )
+
+
 def test_handling_lines_from_the_state_matrix(kart: Kart) -> None:
     """The slope and intercept of each manoeuvre's line in the handling diagram."""
     stable_speeds = [u for u in SPEEDS if core.determinant(kart, u) > 0 and u > 5]
@@ -122,27 +133,10 @@ def test_handling_lines_from_the_state_matrix(kart: Kart) -> None:
             A, B = numeric_A_B(kart, u)
             r_per_delta = -np.linalg.solve(A, B)[1]
             points.append(_linear_steady(kart, u, u / (R * r_per_delta)))
-        slope, intercept = _line(points)
-        assert_allclose(
-            slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_RADIUS), rtol=1e-6, atol=1e-10
-        )
-        assert_allclose(
-            intercept,
-            core.handling_line_intercept(kart, Manoeuvre.CONSTANT_RADIUS, radius=R),
-            rtol=1e-7,
-            atol=1e-12,
-        )
+        _assert_line_is(_line(points), kart, Manoeuvre.CONSTANT_RADIUS, radius=R)
     for delta in (0.01, 0.03):  # constant steer: vary u
-        slope, intercept = _line([_linear_steady(kart, u, delta) for u in (4.0, 6.0, 9.0, 12.0)])
-        assert_allclose(
-            slope, core.understeer_gradient(kart, Manoeuvre.CONSTANT_STEER), rtol=1e-6, atol=1e-10
-        )
-        assert_allclose(
-            intercept,
-            core.handling_line_intercept(kart, Manoeuvre.CONSTANT_STEER, steer_angle=delta),
-            rtol=1e-7,
-            atol=1e-12,
-        )
+        points = [_linear_steady(kart, u, delta) for u in (4.0, 6.0, 9.0, 12.0)]
+        _assert_line_is(_line(points), kart, Manoeuvre.CONSTANT_STEER, steer_angle=delta)
 
 
 def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None:
