@@ -83,6 +83,7 @@ def check(fmt: str, output: Path | None, dpi: int | None, size: tuple[float, flo
     """
     if output is None:
         raise InputError(f"--format {fmt}: a plot needs -o FILE (or -o - for stdout)")
+    _require_matplotlib()
     if is_stdout(output) and sys.stdout is not None and sys.stdout.isatty():
         raise InputError(f"-o -: a {fmt} plot is not written to a terminal; redirect stdout")
     if fmt not in RASTER:
@@ -118,15 +119,20 @@ def settings(
     return inches or default, check(fmt, output, dpi, inches or default)
 
 
-def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend, or a clear error when matplotlib is missing."""
+def _require_matplotlib() -> Any:
+    """The matplotlib package, or a clear error when the optional extra is not installed."""
     try:
         import matplotlib
     except ImportError:
         raise NotComputableError(
             "plotting needs matplotlib, which is not installed: pip install 'kartcli[plot]'"
         ) from None
-    matplotlib.use("Agg")
+    return matplotlib
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend, or a clear error when matplotlib is missing."""
+    _require_matplotlib().use("Agg")
     import matplotlib.pyplot as plt
 
     return plt

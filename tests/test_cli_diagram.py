@@ -130,9 +130,20 @@ def test_plot_failure_leaves_no_file(cli, tmp_path, monkeypatch) -> None:
     assert list(tmp_path.iterdir()) == []
 
 
-def test_missing_matplotlib_names_the_extra(cli, tmp_path, monkeypatch) -> None:
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["diagram", "reference"],
+        ["diagram", "reference", "oversteer", "--kind", "gradient-vs-speed"],
+        ["step-steer", "reference"],
+        ["frequency-response", "reference"],
+        ["montecarlo", "reference", "--tolerance", "front_cornering_stiffness=±10%"],
+    ],
+    ids=["handling", "gradient-vs-speed", "step-steer", "frequency-response", "montecarlo"],
+)
+def test_missing_matplotlib_names_the_extra(cli, tmp_path, monkeypatch, args) -> None:
     monkeypatch.setitem(sys.modules, "matplotlib", None)
-    run = cli("diagram", "reference", "-o", str(tmp_path / "plot.png"))
+    run = cli(*args, "-o", str(tmp_path / "plot.png"))
     assert run.exit_code == 1
     assert run.stderr == (
         "kartcli: error: plotting needs matplotlib, which is not installed: "
