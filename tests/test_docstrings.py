@@ -10,6 +10,7 @@ import kartcli
 
 PACKAGE = Path(kartcli.__file__).parent
 
+
 def undocumented(body: list[ast.stmt], where: str, prefix: str = "") -> list[str]:
     """The public functions, classes and methods of ``body`` without a docstring."""
     found = []

@@ -62,6 +62,7 @@ PLOT_FREQUENCIES = (0.05, 20.0, 400)
 #: The plot's size in inches when --size is not given.
 PLOT_SIZE = (10.0, 6.4)
 
+
 def command(
     configs: Configs,
     speed: Annotated[

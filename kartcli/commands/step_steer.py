@@ -97,6 +97,7 @@ class Level(NamedTuple):
 #: The plot's size in inches when --size is not given.
 PLOT_SIZE = (10.0, 4.2)
 
+
 def command(
     configs: Configs,
     speed: Annotated[
