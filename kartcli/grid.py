@@ -41,7 +41,7 @@ from kartcli.output import Stream, open_output, raise_if_stopped, system_error
 from kartcli.ranges import Values, implausible, parse_spec
 from kartcli.result import Result, Value, clean
 from kartcli.tyre_keys import TYRE_KEY
-from kartcli.validity import NoSteadyState, UnreachableTurns, small_angle_warnings
+from kartcli.validity import NoSteadyState, UnreachableTurns, small_angle_warnings, values_of
 
 Array: TypeAlias = "npt.NDArray[Any]"
 
@@ -242,10 +242,10 @@ class Tally:
 
     def __init__(self, plan: Plan) -> None:
         steady = [n for n in plan.figures if FIGURES[n].of_steady_turn(plan.manoeuvre)]
-        self.unreachable = UnreachableTurns(", ".join(steady)) if steady else None
+        self.unreachable = UnreachableTurns(values_of(steady)) if steady else None
         transients = [n for n in plan.figures if FIGURES[n].transient]
         self.missing = (
-            NoSteadyState(f"{', '.join(transients)} are empty there") if transients else None
+            NoSteadyState(f"the {values_of(transients)} are empty there") if transients else None
         )
         self.largest: dict[str, float] = {}
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import abc
 import math
+from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
@@ -115,6 +116,11 @@ class _PointsBeyond(abc.ABC):
             for where, (count, total, lowest) in self._counts.items()
             if count
         ]
+
+
+def values_of(figures: Iterable[str]) -> str:
+    """``values of a, b``: figures named so that a warning's verb agrees with one or many."""
+    return "values of " + ", ".join(figures)
 
 
 class UnreachableTurns(_PointsBeyond):

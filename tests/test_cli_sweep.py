@@ -32,8 +32,8 @@ def test_grid_is_the_cartesian_product_in_vary_order(cli) -> None:
     assert run.exit_code == 0
     assert run.stderr == (
         "kartcli: warning: oversteer (ordinary): points at or above the critical speed: 2 of 6 "
-        "(from 30 m/s, 108 km/h); no steady turn can be held there, so the "
-        "understeer_gradient there describe turns that cannot be reached\n"
+        "(from 30 m/s, 108 km/h); no steady turn can be held there, so the values "
+        "of understeer_gradient there describe turns that cannot be reached\n"
     )
     header, rows = read_csv(run.stdout)
     assert header == ["config", "speed", "rear_track", "model", "understeer_gradient", "stable"]
@@ -330,7 +330,7 @@ def test_transient_figures_when_named_against_the_core(cli) -> None:
         "no steady state at or above the critical speed" in line for line in lines
     )
     assert lines[0].startswith("kartcli: warning: oversteer (kart): ")
-    assert lines[0].endswith(f"{', '.join(step + frequency)} are empty there")
+    assert lines[0].endswith(f"the values of {', '.join(step + frequency)} are empty there")
 
 
 def test_transient_options_need_their_figures(cli) -> None:

@@ -62,8 +62,8 @@ def test_sweep_warns_for_figures_of_the_steady_turn_only(cli, fmt: str) -> None:
     )
     assert steady.exit_code == 0
     assert steady.stderr.splitlines() == [
-        warning("kart", 1, 3, "40 m/s, 144 km/h", "yaw_rate_gain"),
-        warning("ordinary", 3, 3, "30 m/s, 108 km/h", "yaw_rate_gain"),
+        warning("kart", 1, 3, "40 m/s, 144 km/h", "values of yaw_rate_gain"),
+        warning("ordinary", 3, 3, "30 m/s, 108 km/h", "values of yaw_rate_gain"),
     ]
     # modes above the critical speed say that it is unstable: nothing unreachable
     modes = cli(
@@ -90,7 +90,7 @@ def test_sweep_counts_points_against_each_points_own_critical_speed(cli) -> None
     )
     assert run.exit_code == 0
     assert run.stderr.splitlines() == [
-        warning("kart", 1, 2, "36.6 m/s, 131.8 km/h", "understeer_gradient")
+        warning("kart", 1, 2, "36.6 m/s, 131.8 km/h", "values of understeer_gradient")
     ]
 
 
@@ -123,10 +123,10 @@ def test_the_library_issues_the_same_warning() -> None:
     with pytest.warns(kartcli.ModelWarning) as caught:
         kartcli.sweep(["oversteer"], vary={"speed": [30.0, 40.0]}, figures=["yaw_rate_gain"])
     assert [str(w.message) for w in caught] == [
-        warning("kart", 1, 2, "40 m/s, 144 km/h", "yaw_rate_gain").removeprefix(
+        warning("kart", 1, 2, "40 m/s, 144 km/h", "values of yaw_rate_gain").removeprefix(
             "kartcli: warning: "
         ),
-        warning("ordinary", 2, 2, "30 m/s, 108 km/h", "yaw_rate_gain").removeprefix(
+        warning("ordinary", 2, 2, "30 m/s, 108 km/h", "values of yaw_rate_gain").removeprefix(
             "kartcli: warning: "
         ),
     ]

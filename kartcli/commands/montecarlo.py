@@ -283,10 +283,10 @@ def rows(
     """The statistics of every figure for every config and model, and the summaries behind
     them (``plot`` adds the quantiles the histograms' range is taken from)."""
     from kartcli import sampling
-    from kartcli.validity import UnreachableTurns
+    from kartcli.validity import UnreachableTurns, values_of
 
     steady = [f.label for f in study.figures if f.steady]
-    unreachable = UnreachableTurns(", ".join(steady)) if steady else None
+    unreachable = UnreachableTurns(values_of(steady)) if steady else None
     quantiles = sampling.QUANTILES + (PLOT_RANGE if plot else ())
     summaries = [
         sampling.summarise(study, config, quantiles=quantiles, unreachable=unreachable)

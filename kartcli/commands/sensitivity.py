@@ -162,7 +162,7 @@ def rows(
             )
         block.sort(key=_ranking)
         found += block
-    beyond = UnreachableTurns("understeer gradient")
+    beyond = UnreachableTurns("understeer gradients")
     with_radius = None if lateral_acceleration is None else speed**2 / lateral_acceleration
     beyond.add(config.label, config.kart, speed, radius=with_radius)
     missing = NoSteadyState("the yaw-rate response figures are empty there")

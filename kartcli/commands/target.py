@@ -218,7 +218,7 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
 
     from kartcli import solving
     from kartcli.columns import engineering
-    from kartcli.validity import UnreachableTurns
+    from kartcli.validity import UnreachableTurns, values_of
 
     setup = solving.Setup(config, keys)
     unknowns = []
@@ -236,7 +236,7 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
         answer = solving.solve_many(setup, goals, unknowns)
     found: list[dict[str, Value]] = []
     steady = [g for g in goals if g.figure.steady]
-    beyond = UnreachableTurns(", ".join(g.figure.label for g in steady)) if steady else None
+    beyond = UnreachableTurns(values_of(g.figure.label for g in steady)) if steady else None
     for number, solution in enumerate(answer.solutions, start=1):
         for unknown, goal, new, achieved in zip(
             unknowns, goals, solution.values, solution.achieved, strict=True
@@ -261,8 +261,7 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
                 if speed is not None:
                     beyond.add(f"{config.label} (solution {number})", kart, np.array([speed]))
     ranges_text = ", ".join(
-        f"{u.key} {engineering(u.key, u.low)} to {engineering(u.key, u.high)}"
-        for u in unknowns
+        f"{u.key} {engineering(u.key, u.low)} to {engineering(u.key, u.high)}" for u in unknowns
     )
     notes = [
         f"searched: {ranges_text}; found by {answer.method}; each solution gives its "
@@ -313,4 +312,3 @@ def to_table(result: Result, *, colour: bool) -> str:
         colour=colour,
         width=WIDTH.get(),
     )
-
