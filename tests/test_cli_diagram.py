@@ -87,6 +87,21 @@ def test_gradient_against_speed_points(cli) -> None:
     assert len(rows) == 16
 
 
+def test_gradient_against_speed_warns_past_u_cr_only_for_speeds_given(cli) -> None:
+    # the default range is carried past u_cr to draw it; a --speed past it is the user's
+    default = cli("diagram", "oversteer", "--kind", "gradient-vs-speed", "-f", "csv", "--strict")
+    assert (default.exit_code, default.stderr) == (0, "")
+    assert max(number(row["speed"]) for row in read_csv(default.stdout)[1]) > 36.5
+    given = cli(
+        "diagram", "oversteer", "--kind", "gradient-vs-speed", "--speed", "30,40", "-f", "csv"
+    )
+    assert given.exit_code == 0
+    assert [line.partition(": points")[0] for line in given.stderr.splitlines()] == [
+        "kartcli: warning: oversteer (kart)",
+        "kartcli: warning: oversteer (ordinary)",
+    ]
+
+
 @pytest.mark.parametrize(
     ("suffix", "magic"), [(".png", b"\x89PNG\r\n\x1a\n"), (".svg", b"<?xml"), (".pdf", b"%PDF-")]
 )
@@ -104,11 +119,8 @@ def test_every_kind_renders(cli, tmp_path, suffix, magic, kind) -> None:
     run = cli("diagram", "reference", "oversteer", *kind, "-o", str(target))
     assert run.exit_code == 0, run.stderr
     assert run.stdout == ""
-    # the default 5-40 m/s of K against u passes oversteer's critical speeds
-    beyond = ["oversteer (kart)", "oversteer (ordinary)"] if kind[0] == "--kind" else []
-    assert [line.partition(": points")[0] for line in run.stderr.splitlines()] == [
-        f"kartcli: warning: {vehicle}" for vehicle in beyond
-    ]
+    # K against u runs past oversteer's critical speeds by default, which the plot marks
+    assert run.stderr == ""
     data = target.read_bytes()
     assert data.startswith(magic) and len(data) > 5000
     if suffix == ".svg":

@@ -177,7 +177,8 @@ def command(
     karts = load(configs, sets)
     if kind is DiagramKind.gradient_vs_speed:
         along = gradient_speeds(karts, at) if speeds is None else speeds
-        result = gradient_curves(karts, along, at)
+        # the default range runs past u_cr on purpose, to show it: no warning for that
+        result = gradient_curves(karts, along, at, warn_unreachable=speeds is not None)
     else:
         result = handling_lines(karts, manoeuvre, [float(v) for v in lines], top)
     if chosen not in PLOTS:
@@ -377,9 +378,13 @@ def gradient_curves(
     configs: list[KartConfig],
     speeds: npt.NDArray[np.float64],
     lateral_acceleration: float | None = None,
+    *,
+    warn_unreachable: bool = True,
 ) -> Result:
     """K against u for the constant-speed manoeuvre (the paper's Fig. 3), at
     ``lateral_acceleration`` (m/s²) where the differential kinks the line.
+
+    With ``warn_unreachable``, speeds at or above a critical speed are warned of.
 
     Raises
     ------
@@ -417,7 +422,8 @@ def gradient_curves(
                 for u, k in zip(speeds, np.broadcast_to(K, speeds.shape), strict=True)
             ]
     title = "Understeer gradient against speed"
-    return Result(title, GRADIENT_COLUMNS, found, warnings=beyond.warnings())
+    warnings = beyond.warnings() if warn_unreachable else []
+    return Result(title, GRADIENT_COLUMNS, found, warnings=warnings)
 
 
 def held_label(manoeuvre: str, value: float) -> str:
