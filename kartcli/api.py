@@ -7,9 +7,11 @@ The numbers are those of the command line, computed by the same code:
 ``kartcli critical-speed --format json`` exactly. The equations are in
 docs/model.md.
 
-Warnings the command line prints on stderr (implausible values, results
-outside the linear range, steady turns beyond the critical speed) are issued
-here as :class:`kartcli.errors.ModelWarning`; errors are
+Warnings the command line prints on stderr are issued here as
+:class:`kartcli.errors.ModelWarning`: implausible values by :func:`load`,
+everything ``kartcli sweep`` warns of by :func:`sweep`, and by the figure
+methods of :class:`Kart` steady turns at or above the critical speed and
+steer angles or lateral accelerations beyond the linear range. Errors are
 :class:`kartcli.errors.InputError`, a :class:`ValueError`.
 """
 
@@ -147,16 +149,21 @@ class Kart:
             differential that needs a point the values do not place
             (:class:`kartcli.core.OperatingPointError`).
         """
-        return _array_like(
-            core.understeer_gradient(
-                self.model,
-                manoeuvre,
-                speed=speed,
-                radius=radius,
-                steer_angle=steer_angle,
-                lateral_acceleration=lateral_acceleration,
-            )
+        K = core.understeer_gradient(
+            self.model,
+            manoeuvre,
+            speed=speed,
+            radius=radius,
+            steer_angle=steer_angle,
+            lateral_acceleration=lateral_acceleration,
         )
+        if speed is None and radius is not None and lateral_acceleration is not None:
+            # a point on a constant-radius line has the speed u = √(a_y R)
+            with np.errstate(invalid="ignore"):
+                speed = np.sqrt(np.multiply(lateral_acceleration, radius))
+        self._warn_beyond("understeer gradients", speed, radius)
+        self._warn_nonlinear(steer_angle, lateral_acceleration)
+        return _array_like(K)
 
     def turn(
         self,
@@ -200,11 +207,15 @@ class Kart:
 
     def yaw_rate_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state r/δ at ``speed`` (m/s), 1/s; nan at the critical speed."""
-        return _array_like(core.yaw_rate_gain(self.model, speed))
+        gain = core.yaw_rate_gain(self.model, speed)
+        self._warn_beyond("yaw-rate gains", speed)
+        return _array_like(gain)
 
     def lateral_acceleration_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state a_y/δ at ``speed`` (m/s), m/s² per rad; nan at the critical speed."""
-        return _array_like(core.lateral_acceleration_gain(self.model, speed))
+        gain = core.lateral_acceleration_gain(self.model, speed)
+        self._warn_beyond("lateral-acceleration gains", speed)
+        return _array_like(gain)
 
     def stability(self, speed: ArrayLike) -> Stability:
         """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s)."""
@@ -231,13 +242,49 @@ class Kart:
 
         if name not in FIGURES:
             raise ValueError(f"unknown figure {name!r}; expected one of {', '.join(FIGURES)}")
-        missing = [n for n in FIGURES[name].needs(Manoeuvre.parse(manoeuvre)) if n not in at]
+        held = Manoeuvre.parse(manoeuvre)
+        missing = [n for n in FIGURES[name].needs(held) if n not in at]
         if missing:
             raise ValueError(f"figure {name!r} needs {', '.join(missing)}")
-        return _figure(evaluate(name, self.model, manoeuvre, **at))
+        found = _figure(evaluate(name, self.model, held, **at))
+        if FIGURES[name].of_steady_turn(held):
+            self._warn_beyond(f"values of {name}", at["speed"], at.get("radius"))
+        self._warn_nonlinear(at.get("steer_angle"), at.get("lateral_acceleration"))
+        return found
 
     def __repr__(self) -> str:
         return f"kartcli.Kart({self.label!r})"
+
+    def _warn_beyond(
+        self, said: str, speed: ArrayLike | None, radius: ArrayLike | None = None
+    ) -> None:
+        """Warn of steady turns at or above the critical speed, as the command line does."""
+        from kartcli.validity import UnreachableTurns
+
+        if speed is None:
+            return
+        u = np.asarray(speed, dtype=float)
+        placed = np.isfinite(u)
+        beyond = UnreachableTurns(said)
+        r = None if radius is None else np.broadcast_to(np.asarray(radius, float), u.shape)[placed]
+        beyond.add(self.label, self.model, u[placed], radius=r)
+        _warn(beyond.warnings(), stacklevel=4)
+
+    def _warn_nonlinear(
+        self, steer_angle: ArrayLike | None, lateral_acceleration: ArrayLike | None
+    ) -> None:
+        """Warn of steer angles (rad) and lateral accelerations (m/s²) beyond the linear range."""
+        from kartcli.validity import small_angle_warnings
+
+        def largest(value: ArrayLike | None) -> float:
+            if value is None:
+                return 0.0
+            return float(np.nanmax(np.abs(np.asarray(value, dtype=float)), initial=0.0))
+
+        found = small_angle_warnings(
+            steer_angle=largest(steer_angle), lateral_acceleration=largest(lateral_acceleration)
+        )
+        _warn(found, stacklevel=4)
 
 
 def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
@@ -333,9 +380,10 @@ def _checked(config: KartConfig) -> Kart:
     return Kart(config)
 
 
-def _warn(messages: list[str]) -> None:
+def _warn(messages: list[str], stacklevel: int = 3) -> None:
+    """Each message as a :class:`ModelWarning`, pointing ``stacklevel`` frames up."""
     for message in messages:
-        warnings.warn(message, ModelWarning, stacklevel=3)
+        warnings.warn(message, ModelWarning, stacklevel=stacklevel)
 
 
 def _array_like(value: Any) -> ArrayLike:

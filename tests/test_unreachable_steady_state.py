@@ -5,8 +5,10 @@ oversteer: u_cr = 36.43 m/s for the kart and 29.94 m/s for the ordinary vehicle.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any
 
+import numpy as np
 import pytest
 
 import kartcli
@@ -150,3 +152,53 @@ def test_a_kart_of_arrays_at_one_speed_is_counted_element_by_element(kind: str) 
     tally.add("oversteer", kart, np.array([20.0, 40.0, 20.0]))
     (line,) = tally.warnings()
     assert line.startswith("oversteer: ") and "2 of 6" in line and "from 34 m/s, 122.4 km/h" in line
+
+
+@pytest.mark.parametrize(
+    ("call", "said"),
+    [
+        (lambda k: k.yaw_rate_gain(40.0), "yaw-rate gains"),
+        (lambda k: k.lateral_acceleration_gain([20.0, 40.0]), "lateral-acceleration gains"),
+        (lambda k: k.understeer_gradient("constant-speed", speed=40.0), "understeer gradients"),
+        # u = √(a_y R) = √(4 × 400) = 40 m/s
+        (
+            lambda k: k.understeer_gradient(
+                "constant-radius", radius=400.0, lateral_acceleration=4.0
+            ),
+            "understeer gradients",
+        ),
+        (lambda k: k.figure("yaw_rate_gain", speed=40.0), "values of yaw_rate_gain"),
+    ],
+    ids=["yaw-rate", "lateral-acceleration", "constant-speed", "constant-radius", "figure"],
+)
+def test_the_figures_of_a_library_kart_warn_beyond_the_critical_speed(call, said) -> None:
+    kart = kartcli.load("oversteer")
+    with pytest.warns(kartcli.ModelWarning) as caught:
+        call(kart)
+    assert [str(w.message) for w in caught] == [
+        "oversteer: points at or above the critical speed: 1 of "
+        f"{2 if 'lateral-acceleration' in said else 1} (from 40 m/s, 144 km/h); no steady "
+        f"turn can be held there, so the {said} there describe turns that cannot be reached"
+    ]
+    assert caught[0].filename == __file__  # pointing at the caller, not into kartcli
+
+
+def test_the_figures_of_a_library_kart_are_quiet_inside_the_linear_range() -> None:
+    kart = kartcli.load("oversteer")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        kart.yaw_rate_gain(np.array([10.0, 30.0]))
+        kart.understeer_gradient("constant-steer", steer_angle=0.05)
+        kart.figure("understeer_gradient", speed=20.0)
+
+
+def test_a_library_kart_warns_of_steer_and_lateral_acceleration_beyond_the_linear_range() -> None:
+    kart = kartcli.load("reference")
+    with pytest.warns(kartcli.ModelWarning) as caught:
+        kart.understeer_gradient("constant-steer", steer_angle=0.5)
+        kart.figure("understeer_gradient", "constant-radius", radius=10.0, lateral_acceleration=9.0)
+    assert [str(w.message) for w in caught] == [
+        "a steer angle of 28.6 deg is beyond the small-angle range of the linear model "
+        "(|δ| ≤ 10 deg)",
+        "lateral acceleration up to 0.92 g is beyond the linear range of the model (≤ 0.6 g)",
+    ]
