@@ -1,4 +1,4 @@
-# Handling requirements every shipped setup meets, checked on every change:
+# Handling requirements every shipped kart setup meets, checked on every change:
 #   kartcli check configs/requirements.yaml --junit kartcli-check.xml
 # (see the README, "check"). Config names, paths and globs are relative to
 # this file; bare numbers are SI, as everywhere in kartcli.

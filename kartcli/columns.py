@@ -254,7 +254,9 @@ COLUMNS: dict[str, Column] = {
     ),
     "tractive_force": Column("N", "N", 1.0, "Fx2 = Fy1 δ − m v r, to hold the speed"),
     "axle_scrub_power": Column("W", "W", 1.0, "−Mz2 r: lost in rear longitudinal slip"),
-    "differential_state": _text("locked, open, viscous or slipping (a clutch beyond R_lock)"),
+    "differential_state": _text(
+        "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
+    ),
     # Kart-file keys, as they appear in sweep columns.
     "mass": Column("kg", "kg", rank=2),
     "yaw_inertia": Column("kg m²", "kg m²", header="J", rank=2),

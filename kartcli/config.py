@@ -390,7 +390,8 @@ def implausible(config: KartConfig) -> list[str]:
         if low <= si <= high or si == 0:
             continue
         unit = DIMENSIONS[spec.dimension].si_unit
-        message = f"{where}: {_number(si)} {unit} is outside {plausible_range(key)}"
+        quantity = f"{_number(si)} {unit}" if unit else _number(si)  # a ratio has no unit
+        message = f"{where}: {quantity} is outside {plausible_range(key)}"
         number = _bare_number(raw)
         if number is not None:
             units = DIMENSIONS[spec.dimension].units.items()

@@ -250,6 +250,11 @@ def _of_manoeuvre(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
     return name, manoeuvre
 
 
+def written_variables(text: str, option: str) -> set[str]:
+    """The operating variables written into a figure's name (``speed`` of ``K@u=15``)."""
+    return set(_written_point([p.strip() for p in text.split("@")[1:]], text, option))
+
+
 def _written_point(parts: list[str], text: str, option: str) -> dict[str, float]:
     from kartcli.units import UnitError, parse_quantity
 

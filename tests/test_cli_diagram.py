@@ -261,3 +261,15 @@ def test_gradient_against_speed_of_a_clutch_needs_its_lateral_acceleration(cli) 
     kart_rows = [number(r["understeer_gradient"]) for r in rows if r["model"] == "kart"]
     assert kart_rows[0] == core.understeer_gradient_ordinary(kart)
     assert kart_rows[1] > kart_rows[0]
+
+
+@pytest.mark.parametrize("config", ["reference", "formula-viscous", "formula-clutch"])
+def test_a_constant_radius_line_reports_its_radius_and_ackermann_angle_exactly(cli, config) -> None:
+    run = cli("diagram", config, "-m", "constant-radius", "--radius", "10", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    _, rows = read_csv(run.stdout)
+    wheelbase = load_kart(config).kart.l
+    assert {row["model"] for row in rows} == {"kart", "ordinary"}
+    assert {(row["radius"], number(row["ackermann_angle"])) for row in rows} == {
+        ("10.0", wheelbase / 10.0)
+    }

@@ -503,9 +503,33 @@ def test_a_differential_varied_and_a_figure_at_a_point_on_its_line(cli) -> None:
         "3",
     )
     assert run.exit_code == 2
-    assert (
-        "the understeer gradient of constant-speed with a clutch differential needs" in run.stderr
+    assert run.stderr == (
+        "kartcli: error: formula-clutch: the understeer gradient of constant-speed with a "
+        "clutch differential needs lateral_acceleration or radius; write the point into "
+        "--figures, e.g. understeer_gradient@ay=4m/s2\n"
     )
+
+
+def test_a_figure_with_a_lateral_acceleration_written_in_takes_the_speeds_of_speed(cli) -> None:
+    args = ("formula-clutch", "--tolerance", "differential_preload=±50%", "--samples", "200")
+    common = ("--seed", "3", "--model", "kart", "-f", "csv")
+    run = cli(
+        "montecarlo", *args, *common, "--speed", "20,30", "--figures", "understeer_gradient@ay=3"
+    )
+    assert run.exit_code == 0, run.stderr
+    written = cli(
+        "montecarlo",
+        *args,
+        *common,
+        "--figures",
+        "understeer_gradient@u=20@ay=3,understeer_gradient@u=30@ay=3",
+    )
+    assert written.exit_code == 0, written.stderr
+    assert [r["figure"] for r in read_csv(run.stdout)[1]] == [
+        "understeer_gradient@u=20@ay=3",
+        "understeer_gradient@u=30@ay=3",
+    ]
+    assert run.stdout == written.stdout
 
 
 def test_speeds_whose_row_names_would_be_the_same_are_refused_naming_the_speed(cli) -> None:

@@ -40,6 +40,12 @@ def test_a_file_gets_one_line_per_value_in_file_order(cli, tmp_path) -> None:
     ]
 
 
+def test_a_ratio_is_warned_of_without_a_unit(cli) -> None:
+    run = cli("show", "reference", "--set", "steering_ratio=1e9", "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr == "kartcli: warning: --set steering_ratio: 1e+09 is outside 0.5 to 40\n"
+
+
 def test_the_same_file_twice_is_warned_of_once(cli, tmp_path) -> None:
     path = tmp_path / "wide.yaml"
     path.write_text(kart_yaml(rear_track="1200"))

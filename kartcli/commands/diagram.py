@@ -291,6 +291,11 @@ def handling_lines(
                 # l/R as l r / u: zero, not undefined, on the straight line at a_y = 0
                 with np.errstate(divide="ignore", invalid="ignore"):
                     ackermann = kart.l * np.asarray(turn.yaw_rate) / speed
+                radii = np.broadcast_to(np.asarray(turn.radius), a_y.shape)
+                if manoeuvre is Manoeuvre.CONSTANT_RADIUS:
+                    # the held radius as given, not u/r rounded on the way back
+                    radii = np.full_like(a_y, held_value)
+                    ackermann = np.full_like(a_y, kart.l / held_value)
                 # no steady turn there: past the constant-steer limit, or at rest
                 shown = np.isfinite(delta) & (speed > 0)
                 beyond.add(
@@ -311,7 +316,7 @@ def handling_lines(
                             "ackermann_angle": clean(ackermann[i]),
                             "steer_angle": clean(delta[i]),
                             "speed": clean(speed[i]),
-                            "radius": clean(np.asarray(turn.radius)[i]),
+                            "radius": clean(radii[i]),
                         }
                     )
                     if kink is not None and a_y[i] == kink and model == "kart":

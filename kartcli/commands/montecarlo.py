@@ -212,7 +212,7 @@ def plan(
 ) -> Study:
     """Parse and check the options before any config is read; draw a seed when none is given."""
     from kartcli import sampling
-    from kartcli.figure_specs import distinct, figure_at, label
+    from kartcli.figure_specs import distinct, figure_at, label, written_variables
     from kartcli.manoeuvre import Manoeuvre
 
     if not tolerances:
@@ -249,7 +249,10 @@ def plan(
 
         base = name.split("@")[0]
         needs_speed = base in FIGURES and "speed" in FIGURES[base].needs(constant_speed)
-        each: list[float | None] = list(speeds) if needs_speed and "@" not in name else [None]
+        # --speed applies unless a speed is written in (understeer_gradient@ay=4.9 takes it)
+        each: list[float | None] = [None]
+        if needs_speed and "speed" not in written_variables(name, "--figures"):
+            each = list(speeds)
         for at_speed in each:
             at = figure_at(name, constant_speed, {"speed": at_speed}, "--figures")
             if at.boolean:
@@ -282,16 +285,24 @@ def rows(
 ) -> tuple[Result, list[Summary]]:
     """The statistics of every figure for every config and model, and the summaries behind
     them (``plot`` adds the quantiles the histograms' range is taken from)."""
-    from kartcli import sampling
+    from kartcli import core, sampling
     from kartcli.validity import UnreachableTurns, values_of
 
     steady = [f.label for f in study.figures if f.steady]
     unreachable = UnreachableTurns(values_of(steady)) if steady else None
     quantiles = sampling.QUANTILES + (PLOT_RANGE if plot else ())
-    summaries = [
-        sampling.summarise(study, config, quantiles=quantiles, unreachable=unreachable)
-        for config in configs
-    ]
+    summaries = []
+    for config in configs:
+        try:
+            summary = sampling.summarise(
+                study, config, quantiles=quantiles, unreachable=unreachable
+            )
+        except core.OperatingPointError as error:
+            raise InputError(
+                f"{config.label}: {error}; write the point into --figures, e.g. "
+                "understeer_gradient@ay=4m/s2"
+            ) from None
+        summaries.append(summary)
     found: list[dict[str, Value]] = []
     for summary in summaries:
         label = summary.config.label
