@@ -74,7 +74,13 @@ class Kart:
         ------
         InputError
             A :class:`ValueError` naming the key and what was expected.
+        TypeError
+            When ``keys`` is not a mapping.
         """
+        if not isinstance(keys, Mapping):
+            raise TypeError(
+                f"from_dict: expected a mapping of kart-file keys, got {type(keys).__name__}"
+            )
         return _checked(from_mapping(keys, name, name))
 
     @property
@@ -152,7 +158,7 @@ class Kart:
         K = core.understeer_gradient(
             self.model,
             manoeuvre,
-            speed=speed,
+            speed=None if speed is None else _speed(speed),
             radius=radius,
             steer_angle=steer_angle,
             lateral_acceleration=lateral_acceleration,
@@ -184,7 +190,7 @@ class Kart:
         """
         return core.turn(
             self.model,
-            speed=speed,
+            speed=None if speed is None else _speed(speed),
             radius=radius,
             steer_angle=steer_angle,
             lateral_acceleration=lateral_acceleration,
@@ -207,19 +213,19 @@ class Kart:
 
     def yaw_rate_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state r/δ at ``speed`` (m/s), 1/s; nan at the critical speed."""
-        gain = core.yaw_rate_gain(self.model, speed)
+        gain = core.yaw_rate_gain(self.model, _speed(speed))
         self._warn_beyond("yaw-rate gains", speed)
         return _array_like(gain)
 
     def lateral_acceleration_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state a_y/δ at ``speed`` (m/s), m/s² per rad; nan at the critical speed."""
-        gain = core.lateral_acceleration_gain(self.model, speed)
+        gain = core.lateral_acceleration_gain(self.model, _speed(speed))
         self._warn_beyond("lateral-acceleration gains", speed)
         return _array_like(gain)
 
     def stability(self, speed: ArrayLike) -> Stability:
         """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s)."""
-        modes = core.modes(self.model, speed)
+        modes = core.modes(self.model, _speed(speed))
         stable = modes.stable
         return Stability(
             eigenvalues=np.stack([modes.eigenvalue_1, modes.eigenvalue_2], axis=-1),
@@ -246,6 +252,8 @@ class Kart:
         missing = [n for n in FIGURES[name].needs(held) if n not in at]
         if missing:
             raise ValueError(f"figure {name!r} needs {', '.join(missing)}")
+        if "speed" in at:
+            at = {**at, "speed": _speed(at["speed"])}
         found = _figure(evaluate(name, self.model, held, **at))
         if FIGURES[name].of_steady_turn(held):
             self._warn_beyond(f"values of {name}", at["speed"], at.get("radius"))
@@ -384,6 +392,14 @@ def _warn(messages: list[str], stacklevel: int = 3) -> None:
     """Each message as a :class:`ModelWarning`, pointing ``stacklevel`` frames up."""
     for message in messages:
         warnings.warn(message, ModelWarning, stacklevel=stacklevel)
+
+
+def _speed(value: ArrayLike) -> ArrayLike:
+    """A forward speed (m/s) checked as the command line checks ``--speed``."""
+    speed = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(speed) & (speed > 0)):
+        raise InputError(f"speed {value!r}: every value must be a finite number greater than zero")
+    return value
 
 
 def _array_like(value: Any) -> ArrayLike:

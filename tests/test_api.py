@@ -183,6 +183,31 @@ def test_bad_input_raises_input_error_with_the_cli_message(tmp_path) -> None:
         kartcli.load("reference").figure("damping_ratio")
 
 
+@pytest.mark.parametrize("speed", [0.0, -5.0, float("nan"), float("inf"), [10.0, 0.0]])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda k, u: k.stability(u),
+        lambda k, u: k.yaw_rate_gain(u),
+        lambda k, u: k.lateral_acceleration_gain(u),
+        lambda k, u: k.understeer_gradient("constant-speed", u),
+        lambda k, u: k.figure("damping_ratio", speed=u),
+        lambda k, u: k.turn(speed=u, radius=20.0),
+    ],
+    ids=["stability", "yaw_rate_gain", "lateral_acceleration_gain", "gradient", "figure", "turn"],
+)
+def test_a_speed_that_is_not_positive_is_refused_as_on_the_command_line(call, speed) -> None:
+    with pytest.raises(kartcli.InputError, match=r"^speed .*: every value must be a finite"):
+        call(kartcli.load("reference"), speed)
+
+
+def test_from_dict_of_something_else_is_a_type_error() -> None:
+    with pytest.raises(
+        TypeError, match=r"^from_dict: expected a mapping of kart-file keys, got list"
+    ):
+        kartcli.Kart.from_dict([1, 2])  # type: ignore[arg-type]
+
+
 def test_implausible_values_warn() -> None:
     with pytest.warns(kartcli.ModelWarning, match=r"override wheelbase: 1,045 m is outside"):
         kartcli.load("reference", wheelbase=1045)
