@@ -54,6 +54,10 @@ Array: TypeAlias = "npt.NDArray[Any]"
 
 #: How close a root must bring the figure to its target, relative to the target.
 TOLERANCE = 1e-10
+#: How near T a local extreme of |F − T| must come to be polished as a root where F
+#: only touches T, relative to the figure's scale: golden-section search brings such
+#: a root to within rounding, far below this.
+TOUCH = 1e-6
 #: Points at which the bracketing search evaluates the figure over the range.
 SCAN = 4097
 #: Points at which a closed form must reproduce the registry figure before it is used.
@@ -202,7 +206,7 @@ def solve_one(setup: Setup, goal: Goal, unknown: Unknown) -> Answer:
         candidates, degree = closed
         method = f"closed form (a polynomial of degree {degree} in {key})"
     else:
-        candidates = _bracketed(evaluate, scan, target)
+        candidates = _bracketed(evaluate, scan, target, scale)
         method = f"bracketing ({SCAN:,} points, bisection)"
     found: list[tuple[float, float]] = []  # (root, |F − T|)
     for candidate in candidates:
@@ -385,9 +389,12 @@ def real_roots(coefficients: Array) -> list[float]:
     return sorted(float(x) for x in real)
 
 
-def _bracketed(evaluate: Callable[[Array], Array], scan: Array, target: float) -> list[float]:
+def _bracketed(
+    evaluate: Callable[[Array], Array], scan: Array, target: float, scale: float
+) -> list[float]:
     """Candidate roots of ``F − T`` over ``scan``: its sign changes bisected, and its local
-    extremes in size refined by golden-section search (a root where F only touches T)."""
+    extremes in size refined by golden-section search (a root where F only touches T),
+    kept where ``|F − T|`` falls to within ``TOUCH × scale`` there."""
 
     def g(p: Array) -> Array:
         return evaluate(p) - target
@@ -419,24 +426,29 @@ def _bracketed(evaluate: Callable[[Array], Array], scan: Array, target: float) -
         & (size[inner] <= size[inner + 1])
         & (sign[inner - 1] == sign[inner + 1])
     ]
-    candidates += [_golden(g, float(scan[i - 1]), float(scan[i + 1])) for i in valleys]
+    if valleys.size:
+        # every point of a plateau (an overshoot that stays 0) is such an extreme: only
+        # those where F comes close to T can be roots, the rest are not polished
+        lowest = _golden(g, scan[valleys - 1], scan[valleys + 1])
+        candidates += [float(x) for x in lowest[np.abs(g(lowest)) <= TOUCH * scale]]
     return candidates
 
 
-def _golden(g: Callable[[Array], Array], low: float, high: float) -> float:
-    """The point of least ``|g|`` between ``low`` and ``high`` (golden-section search)."""
+def _golden(g: Callable[[Array], Array], low: Array, high: Array) -> Array:
+    """The points of least ``|g|`` between each ``low`` and ``high`` (golden-section
+    search), all intervals at once: one evaluation of ``g`` per step, not one per interval."""
     ratio = (math.sqrt(5) - 1) / 2
-    a, b = low, high
+    a, b = np.array(low, dtype=float), np.array(high, dtype=float)
     for _ in range(200):
         c = b - ratio * (b - a)
         d = a + ratio * (b - a)
-        if not a < c < d < b:
+        active = (a < c) & (c < d) & (d < b)
+        if not active.any():
             break
-        fc, fd = np.abs(g(np.array([c, d])))
-        if fc <= fd or np.isnan(fd):
-            b = d
-        else:
-            a = c
+        fc, fd = np.abs(g(np.concatenate([c, d]))).reshape(2, -1)
+        left = (fc <= fd) | np.isnan(fd)
+        b = np.where(active & left, d, b)
+        a = np.where(active & ~left, c, a)
     return (a + b) / 2
 
 
