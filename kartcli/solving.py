@@ -449,7 +449,8 @@ def _golden(g: Callable[[Array], Array], low: Array, high: Array) -> Array:
         left = (fc <= fd) | np.isnan(fd)
         b = np.where(active & left, d, b)
         a = np.where(active & ~left, c, a)
-    return (a + b) / 2
+    middle: Array = (a + b) / 2
+    return middle
 
 
 def _polish(
