@@ -105,7 +105,10 @@ def parse_tolerance(item: str) -> Tolerance:
     key = key.strip()
     option = f"--tolerance {printable(key)}"
     if not sep or not key:
-        raise InputError(f"--tolerance {item!r}: expected KEY=±SPEC, e.g. mass=±5kg or C1=±20%")
+        raise InputError(
+            f"--tolerance {item!r}: expected KEY=±SPEC, e.g. mass=±5kg or "
+            "front_cornering_stiffness=±20%"
+        )
     numeric = [k for k, s in KEYS.items() if s.dimension is not None]
     if key not in KEYS or KEYS[key].dimension is None:
         raise InputError(
@@ -329,12 +332,19 @@ def figure_values(figure: FigureAt, kart: core.Kart, n: int) -> Array:
 
 
 class Moments:
-    """Count, mean and sum of squared deviations of a stream, by Chan's pairwise update."""
+    """Count, mean and sum of squared deviations of a stream, by Chan's pairwise update.
+
+    The smallest and largest values are kept too, so that a figure the tolerances
+    do not move reports its value as the mean and a standard deviation of exactly
+    0, not the rounding of summing it many times.
+    """
 
     def __init__(self) -> None:
         self.count = 0
-        self.mean = 0.0
+        self._mean = 0.0
         self.m2 = 0.0
+        self.low = math.inf
+        self.high = -math.inf
 
     def add(self, values: Array) -> None:
         """Take in a block of values (every one defined)."""
@@ -344,15 +354,29 @@ class Moments:
         mean = float(values.mean())
         m2 = float(np.square(values - mean).sum())
         total = self.count + n
-        delta = mean - self.mean
-        self.mean += delta * n / total
+        delta = mean - self._mean
+        self._mean += delta * n / total
         self.m2 += m2 + delta * delta * self.count * n / total
         self.count = total
+        self.low = min(self.low, float(values.min()))
+        self.high = max(self.high, float(values.max()))
+
+    @property
+    def constant(self) -> bool:
+        """Whether every value taken in is the same."""
+        return self.count > 0 and self.low == self.high
+
+    @property
+    def mean(self) -> float:
+        """The mean of the values taken in (0.0 before any)."""
+        return self.low if self.constant else self._mean
 
     @property
     def std(self) -> float | None:
         """The sample standard deviation (ddof = 1); None for fewer than two values."""
-        return math.sqrt(self.m2 / (self.count - 1)) if self.count > 1 else None
+        if self.count < 2:
+            return None
+        return 0.0 if self.constant else math.sqrt(self.m2 / (self.count - 1))
 
 
 _SIGN = np.uint64(1 << 63)

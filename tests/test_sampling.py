@@ -3,6 +3,7 @@ estimates (analytic probabilities and means, numpy on the same samples)."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -106,6 +107,29 @@ def test_chan_moments_equal_numpys_over_chunks() -> None:
     assert moments.count == len(x)
     assert moments.mean == pytest.approx(np.mean(x), rel=1e-15)
     assert moments.std == pytest.approx(np.std(x, ddof=1), rel=1e-12)
+
+
+def test_a_constant_stream_has_its_value_as_mean_and_no_spread() -> None:
+    value = 0.1 + 0.2  # a value whose sums round
+    moments = Moments()
+    for _ in range(7):
+        moments.add(np.full(100_001, value))
+    summed = np.full(700_007, value)
+    assert np.std(summed, ddof=1) > 0  # what summing gives: rounding, not spread
+    assert (moments.mean, moments.std) == (value, 0.0)
+
+
+def test_a_figure_the_tolerances_do_not_move_reports_a_spread_of_zero(cli) -> None:
+    # rolling_radius plays no part in a locked axle's figures
+    run = cli(
+        "montecarlo", "reference", "--tolerance", "rolling_radius=±5mm", "--seed", "1",
+        "--samples", "20000", "--figures", "critical_speed,understeer_gradient", "-f", "json",
+    )  # fmt: skip
+    assert run.exit_code == 0, run.stderr
+    rows = json.loads(run.stdout)
+    gradient = [r for r in rows if r["figure"] == "understeer_gradient@u=15"]
+    assert [r["std"] for r in gradient] == [0.0, 0.0]
+    assert {r["undefined_fraction"] for r in rows} == {0.0, 1.0}
 
 
 @pytest.mark.slow

@@ -319,7 +319,7 @@ def rows(
                 "p05": clean(p05),
                 "p50": clean(p50),
                 "p95": clean(p95),
-                "undefined_fraction": 1 - moments.count / summary.samples,
+                "undefined_fraction": (summary.samples - moments.count) / summary.samples,
             }
             by_figure.setdefault(series.figure.label, []).append(row)
         for tally in summary.tallies:
@@ -476,7 +476,7 @@ def draw(
                 share, below, above = found
                 name = f"{config.label} {model}" if len(configs) > 1 else model
                 missing = [
-                    f"{100 * (1 - s.moments.count / study.samples):.2g} % undefined"
+                    f"{100 * (study.samples - s.moments.count) / study.samples:.2g} % undefined"
                     for s in summary.series
                     if s.model == model
                     and s.figure.label == label
