@@ -358,6 +358,12 @@ class _Reader:
         operating: dict[str, npt.NDArray[np.float64]] = {}
         if figure is not None and manoeuvre is not None:
             operating = self._operating(node, fields, figure, manoeuvre, where)
+        else:
+            # what the figure needs is unknown, but the values given can still be read,
+            # so that their problems are reported with the others
+            for name in OPERATING_DIMENSIONS:
+                if name in fields:
+                    self._values(fields[name][1], name, where)
         conditions = self._conditions(node, fields, figure, where)
         if len(self.problems) > before or figure is None or manoeuvre is None:
             return None

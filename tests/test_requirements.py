@@ -331,6 +331,31 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
             (22, "requirement 8 (critical_speed): max: no value given"),
         ],
     ),
+    "values beside an unknown manoeuvre or figure": (
+        "configs: [reference]\nrequirements:\n"
+        "  - figure: understeer_gradient\n    manoeuvre: constant-sped\n"
+        "    speed: 15:25:0 km/h\n    min: 0.1 kg\n"
+        "  - figure: nope\n    speed: -3\n    min: 1\n",
+        [
+            (
+                4,
+                "requirement 1 (understeer_gradient): unknown manoeuvre 'constant-sped'; "
+                "expected one of 'constant-speed', 'constant-radius', 'constant-steer'",
+            ),
+            (
+                5,
+                "requirement 1 (understeer_gradient): speed '15:25:0 km/h': the step must not be zero",
+            ),
+            (
+                6,
+                "requirement 1 (understeer_gradient): min: 'kg' is not a unit of "
+                "understeer_gradient; expected understeer_gradient in rad/(m/s²) (a bare number) "
+                "or deg/g, or any angle unit over any acceleration unit",
+            ),
+            (7, "requirement 2: unknown figure 'nope'; expected one of FIGURES"),
+            (8, "requirement 2: speed '-3': every value must be greater than zero"),
+        ],
+    ),
     "names alike": (
         "configs: [reference]\nrequirements:\n"
         "  - {figure: critical_speed, min: 1}\n"
