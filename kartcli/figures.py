@@ -247,6 +247,12 @@ FIGURES: dict[str, Figure] = {
         lambda e: core.steering_wheel_angle_gradient(e.kart, e.manoeuvre, **e.point),
         _needs_speed_at_constant_speed,
         steady=True,
+        absent=(
+            Absence(
+                "no steering_ratio in the kart file",
+                lambda e: np.isnan(np.asarray(e.kart.steering_ratio, dtype=float)),
+            ),
+        ),
     ),
     "locked_axle_coefficient": Figure(lambda e: core.locked_axle_coefficient(e.kart, **e.point)),
     "locking_factor": Figure(lambda e: core.locking_factor(e.kart, e.grid["speed"]), _needs_speed),

@@ -328,6 +328,15 @@ def test_a_vehicle_neutral_at_every_speed_has_no_neutral_steer_speed_to_count(
     assert run.exit_code == 4
 
 
+def test_a_steering_wheel_angle_gradient_without_a_steering_ratio_says_so(cli, tmp_path) -> None:
+    body = "  - figure: steering_wheel_angle_gradient\n    speed: 15\n    min: 1 deg/g\n"
+    run, rows = check_csv(cli, spec(tmp_path, body, "[reference]"))
+    assert [(r["passed"], r["note"]) for r in rows] == [
+        ("false", "none (no steering_ratio in the kart file)")
+    ]
+    assert run.exit_code == 4
+
+
 def test_a_figure_without_a_declared_absence_fails_where_it_does_not_exist(
     cli, tmp_path, monkeypatch
 ) -> None:

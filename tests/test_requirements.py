@@ -344,7 +344,8 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
             ),
             (
                 5,
-                "requirement 1 (understeer_gradient): speed '15:25:0 km/h': the step must not be zero",
+                "requirement 1 (understeer_gradient): speed '15:25:0 km/h': the step must not "
+                "be zero",
             ),
             (
                 6,
