@@ -45,6 +45,7 @@ COLUMNS = [
 def _not_on_github(monkeypatch) -> None:
     """The tests say when they run as in GitHub Actions; the machine they run on does not."""
     monkeypatch.delenv("GITHUB_ACTIONS", raising=False)
+    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
 
 
 def spec(directory: Path, body: str, configs: str = "[reference, oversteer]") -> str:
@@ -682,6 +683,25 @@ def test_github_annotations_point_at_the_failing_requirements(cli, monkeypatch) 
         "counts as 0 km/h (ordinary) (1 of 2 points of kart and ordinary)",
     ]
     assert lines == [5, 9, 11, 16]
+
+
+def test_annotations_name_the_file_relative_to_the_checkout(cli, monkeypatch, tmp_path) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    monkeypatch.setenv("GITHUB_WORKSPACE", str(ROOT))
+    monkeypatch.chdir(tmp_path)  # the job's working directory need not be the checkout's
+    inside = cli("check", TOP_SPEED, "-f", "csv")
+    outside = cli(
+        "check", spec(tmp_path, "  - figure: critical_speed\n    min: 1e6\n"), "-f", "csv"
+    )
+    assert (inside.exit_code, outside.exit_code) == (4, 4)
+    files = [
+        {line.split(",")[0] for line in run.stderr.splitlines() if line.startswith("::")}
+        for run in (inside, outside)
+    ]
+    assert files == [
+        {"::error file=docs/examples/top-speed.yaml"},
+        {f"::error file={tmp_path / 'spec.yaml'}"},
+    ]
 
 
 def test_no_annotations_outside_github_actions(cli) -> None:

@@ -575,9 +575,19 @@ def junit_report(spec: Spec, checked: Checked) -> str:
 
 def _annotate(spec: str | None, line: int | None, title: str, text: str) -> None:
     """A GitHub Actions ``::error`` workflow command on stderr, at ``line`` of ``spec``."""
-    place = f"file={_property(spec)}," if spec else ""
+    place = f"file={_property(_in_workspace(spec))}," if spec else ""
     place += f"line={line}," if spec and line else ""
     sys.stderr.write(f"::error {place}title={_property(title)}::{_data(text)}\n")
+
+
+def _in_workspace(spec: str) -> str:
+    """``spec`` relative to the checkout (``GITHUB_WORKSPACE``), where GitHub looks for an
+    annotation's file; as given when it lies outside it or the variable is unset."""
+    workspace = os.environ.get("GITHUB_WORKSPACE")
+    if not workspace:
+        return spec
+    path, top = Path(spec).resolve(), Path(workspace).resolve()
+    return path.relative_to(top).as_posix() if path.is_relative_to(top) else spec
 
 
 def _data(text: str) -> str:
