@@ -119,10 +119,24 @@ def test_a_constant_stream_has_its_value_as_mean_and_no_spread() -> None:
     assert (moments.mean, moments.std) == (value, 0.0)
 
 
+def test_a_tolerance_on_a_key_no_config_uses_is_refused(cli) -> None:
+    run = cli("montecarlo", "reference", "oversteer", "--tolerance", "rolling_radius=±5mm")
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert run.stderr == (
+        "kartcli: error: --tolerance rolling_radius: a locked differential does not use it; "
+        "varying it changes nothing\n"
+    )
+    used = cli(
+        "montecarlo", "reference", "formula-viscous", "--tolerance", "rolling_radius=±5mm",
+        "--samples", "100", "--seed", "1", "-f", "csv",
+    )  # fmt: skip
+    assert used.exit_code == 0, used.stderr
+
+
 def test_a_figure_the_tolerances_do_not_move_reports_a_spread_of_zero(cli) -> None:
-    # rolling_radius plays no part in a locked axle's figures
+    # the yaw inertia plays no part in a steady turn
     run = cli(
-        "montecarlo", "reference", "--tolerance", "rolling_radius=±5mm", "--seed", "1",
+        "montecarlo", "reference", "--tolerance", "yaw_inertia=±10%", "--seed", "1",
         "--samples", "20000", "--figures", "critical_speed,understeer_gradient", "-f", "json",
     )  # fmt: skip
     assert run.exit_code == 0, run.stderr

@@ -165,6 +165,14 @@ def command(
     precheck(output)
     precheck(samples_out, "--samples-out")
     karts = load(configs, sets)
+    for tolerance_ in study.tolerances:
+        # a differential's own keys (rolling_radius) are ignored by the other differentials
+        if all(config.unused(tolerance_.key) for config in karts):
+            kinds = ", ".join(sorted({config.differential for config in karts}))
+            raise InputError(
+                f"--tolerance {tolerance_.key}: a {kinds} differential does not use it; "
+                "varying it changes nothing"
+            )
     if seed is None:
         warn_seed(study.seed)
     result, summaries = rows(study, karts, plot=plot)
