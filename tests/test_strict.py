@@ -81,12 +81,12 @@ def test_a_streamed_sweep_to_stdout_writes_nothing(cli) -> None:
 
 def test_a_plot_with_warnings_is_not_written(cli, tmp_path) -> None:
     target = tmp_path / "k.png"
-    loose = cli("diagram", "oversteer", "--kind", "gradient-vs-speed", "-o", str(target))
+    # speeds given past the critical speed are warned of (the default range's are not)
+    args = ("diagram", "oversteer", "--kind", "gradient-vs-speed", "--speed", "5:45:5")
+    loose = cli(*args, "-o", str(target))
     assert loose.exit_code == 0 and "critical speed" in loose.stderr and target.exists()
     target.unlink()
-    strict = cli(
-        "diagram", "oversteer", "--kind", "gradient-vs-speed", "-o", str(target), "--strict"
-    )
+    strict = cli(*args, "-o", str(target), "--strict")
     assert strict.exit_code == 2 and not target.exists()
     assert strict.stderr == loose.stderr.replace("kartcli: warning: ", "kartcli: error: --strict: ")
 
