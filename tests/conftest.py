@@ -155,126 +155,29 @@ def maybe_number(cell: str) -> float | None:
 
 # fastest-lap vehicle files, in the layout of fastest-lap's database/vehicles/kart/*.xml
 # (element names and nesting from its chassis, axle, engine, brake and tyre classes),
-# with the numbers of Lot & Dal Bianco (2016); and Magic Formula forces written from the
-# MF 6.1 and MF 5.2 (PAC2002) equations, for the checks of the tyre linearisations.
+# with numbers of kartcli's own; and Magic Formula forces written from the MF 6.1 and
+# MF 5.2 (PAC2002) equations, for the checks of the tyre linearisations.
 
 G_FASTEST_LAP = 9.81  # lion/foundation/constants.h, g0: the gravity of fastest-lap's karts
 
-#: The Lot & Dal Bianco 2016 kart with driver, as fastest-lap keeps it.
-LOT_2016 = """\
-<!-- A go-kart with driver: R. Lot, N. Dal Bianco, Lap time optimisation of a racing go-kart,
-     Vehicle System Dynamics, 2016 -->
-<vehicle type="kart-6dof">
-    <front-axle model="axle-car">
-        <track units="m">1.055</track>
-        <stiffness>
-            <chassis>17.7e3</chassis>
-            <antiroll>0.0</antiroll>
-        </stiffness>
-        <beta-steering>
-            <left>-0.058</left>
-            <right>0.058</right>
-        </beta-steering>
-    </front-axle>
-    <rear-axle model="axle-car">
-        <track units="m">1.2</track>
-        <stiffness>
-            <chassis>60.0e3</chassis>
-            <antiroll>0.0</antiroll>
-        </stiffness>
-        <inertia>0.2</inertia>
-        <smooth_throttle_coeff>0.01</smooth_throttle_coeff>
-        <brakes>
-            <max_torque units="N.m">200.0</max_torque>
-        </brakes>
-        <engine>
-            <maximum-power units="kW">20.1</maximum-power>
-        </engine>
-    </rear-axle>
-    <chassis model="chassis-car">
-        <com>0.0 0.0 -0.25</com>
-        <front_axle>0.645 0.0 0.111</front_axle>
-        <rear_axle>-0.4 0.0 0.111</rear_axle>
-        <mass>165.0</mass>
-        <inertia>
-            <Ixx>20.0</Ixx> <Ixy>0.0</Ixy> <Ixz>5.0</Ixz>
-            <Iyx>0.0</Iyx> <Iyy>15.0</Iyy> <Iyz>0.0</Iyz>
-            <Izx>5.0</Izx> <Izy>0.0</Izy> <Izz>25.0</Izz>
-        </inertia>
-        <aerodynamics>
-            <rho>1.2</rho>
-            <cd>0.7</cd>
-            <cl>0.0</cl>
-            <area units="m2">1.0</area>
-        </aerodynamics>
-    </chassis>
-    <rear-tire model="tire-pacejka" type="normal">
-        <radius>0.139</radius>
-        <radial-stiffness>61.3e3</radial-stiffness>
-        <radial-damping>1.0e3</radial-damping>
-        <nominal-vertical-load>560</nominal-vertical-load>
-        <lambdaFz0>1.6</lambdaFz0>
-        <Fz-max-ref2>1.0</Fz-max-ref2>
-        <longitudinal>
-            <pure>
-                <pCx1>2.3</pCx1> <pDx1>0.9</pDx1> <pEx1>0.95</pEx1>
-                <pKx1>20.0</pKx1> <pKx2>1.0</pKx2> <pKx3>-0.5</pKx3>
-            </pure>
-            <combined>
-                <rBx1>14.0</rBx1> <rCx1>1.0</rCx1>
-            </combined>
-        </longitudinal>
-        <lateral>
-            <pure>
-                <pCy1>2.3</pCy1> <pDy1>1.5</pDy1> <pEy1>0.9</pEy1>
-                <pKy1>37.6</pKy1> <pKy2>1.6</pKy2> <pKy4>2.0</pKy4>
-            </pure>
-            <combined>
-                <rBy1>12.0</rBy1> <rCy1>0.6</rCy1>
-            </combined>
-        </lateral>
-    </rear-tire>
-    <front-tire model="tire-pacejka" type="only lateral">
-        <radius>0.139</radius>
-        <radial-stiffness>64.5e3</radial-stiffness>
-        <radial-damping>1.0e3</radial-damping>
-        <nominal-vertical-load>560</nominal-vertical-load>
-        <lambdaFz0>1.6</lambdaFz0>
-        <Fz-max-ref2>1.0</Fz-max-ref2>
-        <longitudinal>
-            <pure>
-                <pCx1>0.0</pCx1> <pDx1>0.0</pDx1> <pEx1>0.0</pEx1>
-                <pKx1>0.0</pKx1> <pKx2>0.0</pKx2> <pKx3>0.0</pKx3>
-            </pure>
-            <combined>
-                <rBx1>0.0</rBx1> <rCx1>0.0</rCx1>
-            </combined>
-        </longitudinal>
-        <lateral>
-            <pure>
-                <pCy1>2.13</pCy1> <pDy1>1.5</pDy1> <pEy1>0.8</pEy1>
-                <pKy1>34.1</pKy1> <pKy2>1.6</pKy2> <pKy4>2.0</pKy4>
-            </pure>
-            <combined>
-                <rBy1>0.0</rBy1> <rCy1>0.0</rCy1>
-            </combined>
-        </lateral>
-    </front-tire>
-</vehicle>
-"""
+#: The README's example vehicle file, kartcli's own fictional club kart with driver, in
+#: fastest-lap's kart layout: the file the vehicle-file tests change element by element.
+CLUB_KART = (Path(__file__).parent.parent / "docs" / "examples" / "club-kart.xml").read_text(
+    encoding="utf-8"
+)
 
 
 def vehicle_xml(
     changes: Mapping[str, str | None] | None = None,
     attributes: Mapping[str, Mapping[str, str | None]] | None = None,
 ) -> str:
-    """:data:`LOT_2016` with element texts changed, elements removed (None) or added.
+    """:data:`CLUB_KART` with element texts changed, elements removed (None) or added.
 
     Paths are relative to ``<vehicle>`` (``"chassis/mass"``); a path that does not
     exist is created. ``attributes`` sets (or, with None, removes) attributes by
     element path, ``"."`` being ``<vehicle>`` itself.
     """
-    root = ET.fromstring(LOT_2016)
+    root = ET.fromstring(CLUB_KART)
     for path, text in (changes or {}).items():
         parent_path, _, name = path.rpartition("/")
         parent = root.find(parent_path) if parent_path else root

@@ -244,7 +244,7 @@ def test_a_turn_equals_the_turn_command(cli, name: str) -> None:
 ORDINARY_FIGURES = ["yaw_rate_gain", "understeer_gradient", "critical_speed", "damping_ratio"]
 
 
-@pytest.mark.parametrize("name", [*SHIPPED, "docs/examples/lot-2016-tyres.yaml"])
+@pytest.mark.parametrize("name", [*SHIPPED, "docs/examples/club-kart-tyres.yaml"])
 def test_the_ordinary_counterpart_is_the_same_in_a_sweep_as_in_its_figures(name: str) -> None:
     # a tyre block that gives rear_slip_stiffness must not bring the locked axle back when
     # the sweep rebuilds the kart from the counterpart's keys

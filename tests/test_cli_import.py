@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from kartcli.config import KEYS, load_kart
-from tests.conftest import LOT_2016, expected_stiffnesses, read_csv, vehicle_xml, write_vehicle
+from tests.conftest import CLUB_KART, expected_stiffnesses, read_csv, vehicle_xml, write_vehicle
 
 STIFFNESS_LINE = re.compile(
     r"(?P<key>\w+_stiffness): (?P<value>[0-9.]+) (?P<unit>N/rad|N) +# (?P<comment>.*)"
@@ -18,18 +18,17 @@ STIFFNESS_LINE = re.compile(
 
 
 @pytest.fixture
-def lot(tmp_path: Path) -> str:
-    """Lot & Dal Bianco's kart as fastest-lap keeps it, under fastest-lap's file name."""
-    return write_vehicle(tmp_path, LOT_2016, "roberto-lot-kart-2016.xml")
+def club(tmp_path: Path) -> str:
+    """kartcli's own club kart in fastest-lap's layout, as the README imports it."""
+    return write_vehicle(tmp_path, CLUB_KART, "club-kart.xml")
 
 
-def test_import_writes_every_key_with_where_it_came_from(cli, lot: str) -> None:
-    run = cli("import", lot)
+def test_import_writes_every_key_with_where_it_came_from(cli, club: str) -> None:
+    run = cli("import", club)
     assert run.exit_code == 0 and run.stderr == ""
     lines = run.stdout.splitlines()
     assert lines[:4] == [
-        "# Kart file written by kartcli import from the fastest-lap vehicle "
-        "roberto-lot-kart-2016.xml.",
+        "# Kart file written by kartcli import from the fastest-lap vehicle club-kart.xml.",
         "# Values in SI, as fastest-lap keeps them; each comment says where a value came from.",
         "# Tyre stiffnesses: the Magic Formula slope at zero slip at each tyre's static load,",
         "# the axle's share of m g (g = 9.81 m/s², fastest-lap's) halved; an axle's is twice "
@@ -37,20 +36,20 @@ def test_import_writes_every_key_with_where_it_came_from(cli, lot: str) -> None:
     ]
     exact = [line for line in lines[4:] if not STIFFNESS_LINE.fullmatch(line)]
     assert exact == [
-        'name: "roberto-lot-kart-2016"                        # the file name',
-        'description: "fastest-lap vehicle roberto-lot-kart-2016.xml; tyre stiffnesses '
-        'linearised at the static loads"  # written by kartcli',
-        "mass: 165.0 kg                                       # vehicle/chassis/mass",
-        "yaw_inertia: 25.0 kg m²                              # vehicle/chassis/inertia/Izz",
-        "wheelbase: 1.045 m                                   # vehicle/chassis: front_axle x − "
-        "rear_axle x = 0.645 − (−0.4) m",
-        "cg_to_rear_axle: 0.4 m                               # −(vehicle/chassis/rear_axle x): "
+        'name: "club-kart"                                    # the file name',
+        'description: "fastest-lap vehicle club-kart.xml; tyre stiffnesses linearised at the '
+        'static loads"  # written by kartcli',
+        "mass: 172.0 kg                                       # vehicle/chassis/mass",
+        "yaw_inertia: 26.4 kg m²                              # vehicle/chassis/inertia/Izz",
+        "wheelbase: 1.04 m                                    # vehicle/chassis: front_axle x − "
+        "rear_axle x = 0.628 − (−0.412) m",
+        "cg_to_rear_axle: 0.412 m                             # −(vehicle/chassis/rear_axle x): "
         "x points forward from G",
-        "rear_track: 1.2 m                                    # vehicle/rear-axle/track",
-        "front_track: 1.055 m                                 # vehicle/front-axle/track",
-        "cg_height: 0.25 m                                    # −(vehicle/chassis/com z): z "
+        "rear_track: 1.18 m                                   # vehicle/rear-axle/track",
+        "front_track: 1.07 m                                  # vehicle/front-axle/track",
+        "cg_height: 0.27 m                                    # −(vehicle/chassis/com z): z "
         "points down",
-        "rolling_radius: 0.139 m                              # vehicle/rear-tire/radius (R0)",
+        "rolling_radius: 0.14 m                               # vehicle/rear-tire/radius (R0)",
     ]
     stiffness = {m["key"]: m for m in map(STIFFNESS_LINE.fullmatch, lines[4:]) if m}
     assert list(stiffness) == [
@@ -58,9 +57,9 @@ def test_import_writes_every_key_with_where_it_came_from(cli, lot: str) -> None:
         "rear_cornering_stiffness",
         "rear_slip_stiffness",
     ]
-    expected = expected_stiffnesses(LOT_2016)
-    front_load = 165 * 9.81 * 0.4 / 1.045 / 2
-    rear_load = 165 * 9.81 * 0.645 / 1.045 / 2
+    expected = expected_stiffnesses(CLUB_KART)
+    front_load = 172 * 9.81 * 0.412 / 1.04 / 2
+    rear_load = 172 * 9.81 * 0.628 / 1.04 / 2
     comments = {
         "front_cornering_stiffness": f"2 × {expected['front_cornering_stiffness'] / 2:,.0f} "
         f"N/rad: vehicle/front-tire lateral pKy1, pKy2, pKy4 at Fz = {front_load:.1f} N per "
@@ -77,21 +76,21 @@ def test_import_writes_every_key_with_where_it_came_from(cli, lot: str) -> None:
         assert line["comment"] == comments[key]
 
 
-def test_the_written_file_is_the_kart_of_the_vehicle_file(cli, lot: str, tmp_path: Path) -> None:
-    target = tmp_path / "roberto-lot-kart-2016.yaml"
-    run = cli("import", lot, "-o", str(target))
+def test_the_written_file_is_the_kart_of_the_vehicle_file(cli, club: str, tmp_path: Path) -> None:
+    target = tmp_path / "club-kart.yaml"
+    run = cli("import", club, "-o", str(target))
     assert run.exit_code == 0 and run.stdout == "" and run.stderr == ""
-    assert target.read_text() == cli("import", lot).stdout
+    assert target.read_text() == cli("import", club).stdout
     shown = cli("show", str(target), "-f", "json")
     assert shown.exit_code == 0 and shown.stderr == ""
     from_yaml = load_kart(str(target))
-    from_xml = load_kart(lot)
+    from_xml = load_kart(club)
     assert from_yaml.values == from_xml.values  # every float exactly
     assert from_yaml.kart == from_xml.kart
     values = {r["parameter"]: r["value"] for r in json.loads(shown.stdout)}
     assert values == {
         r["parameter"]: r["value"]
-        for r in json.loads(cli("show", lot, "-f", "json").stdout)
+        for r in json.loads(cli("show", club, "-f", "json").stdout)
         if r["parameter"] not in ("front_tyre_load", "rear_tyre_load")  # the file's loads
     }
 
@@ -99,7 +98,7 @@ def test_the_written_file_is_the_kart_of_the_vehicle_file(cli, lot: str, tmp_pat
 def test_a_file_name_cannot_write_keys_into_the_kart_file(cli, tmp_path: Path) -> None:
     # the header comment names the vehicle file; a line break in the name stays in it
     name = "kart\nsteering_ratio: 99\n\u2028mass: 1\n#.xml"
-    vehicle = write_vehicle(tmp_path, LOT_2016, name)
+    vehicle = write_vehicle(tmp_path, CLUB_KART, name)
     run = cli("import", vehicle)
     assert run.exit_code == 0, run.stderr
     header = [line for line in run.stdout.splitlines() if line.split(":")[0] not in KEYS]
@@ -107,16 +106,16 @@ def test_a_file_name_cannot_write_keys_into_the_kart_file(cli, tmp_path: Path) -
     assert "kart\\nsteering_ratio: 99\\n\\u2028mass: 1\\n#.xml" in run.stdout
     written = tmp_path / "kart.yaml"
     written.write_text(run.stdout)
-    plain = load_kart(write_vehicle(tmp_path, LOT_2016, "plain.xml"))
+    plain = load_kart(write_vehicle(tmp_path, CLUB_KART, "plain.xml"))
     imported = load_kart(str(written))
     assert "steering_ratio" not in imported.values
     assert imported.values == plain.values
 
 
-def test_every_command_reads_a_vehicle_file_as_its_import(cli, lot: str, tmp_path: Path) -> None:
+def test_every_command_reads_a_vehicle_file_as_its_import(cli, club: str, tmp_path: Path) -> None:
     (tmp_path / "yaml").mkdir()
-    imported = tmp_path / "yaml" / "roberto-lot-kart-2016.yaml"
-    cli("import", lot, "-o", str(imported))
+    imported = tmp_path / "yaml" / "club-kart.yaml"
+    cli("import", club, "-o", str(imported))
     for args in (
         ("critical-speed",),
         ("understeer", "--speed", "10:20:5"),
@@ -125,24 +124,41 @@ def test_every_command_reads_a_vehicle_file_as_its_import(cli, lot: str, tmp_pat
         ("sensitivity",),
         ("compare", "reference"),
     ):
-        xml = cli(*args, lot, "-f", "json")
+        xml = cli(*args, club, "-f", "json")
         assert xml.exit_code == 0 and xml.stderr == "", (args, xml.stderr)
         assert xml.stdout == cli(*args, str(imported), "-f", "json").stdout, args
 
 
-def test_compare_reference_with_the_vehicle_file(cli, lot: str) -> None:
-    """The shipped reference is this kart with its stiffnesses rounded to 1000."""
-    run = cli("compare", "reference", lot, "-f", "csv")
+def test_compare_reference_with_the_vehicle_file(cli, club: str) -> None:
+    """compare lists each parameter in which the imported kart differs from reference: the
+    file's values, G placed by its axles, and the stiffnesses of its tyres."""
+    run = cli("compare", "reference", club, "-f", "csv")
     assert run.exit_code == 0 and run.stderr == ""
     _, rows = read_csv(run.stdout)
-    imported = {r["figure"]: r for r in rows if r["setup"] == "roberto-lot-kart-2016"}
-    expected = expected_stiffnesses(LOT_2016)
-    reference = load_kart("reference").values
-    # compare lists the parameters that differ: only the three stiffnesses do
+    imported = {r["figure"]: r for r in rows if r["setup"] == "club-kart"}
+    a, b = 0.628, 0.412  # the file's chassis/front_axle x and −(chassis/rear_axle x)
+    expected = {
+        "mass": 172.0,
+        "yaw_inertia": 26.4,
+        "wheelbase": a + b,
+        "cg_to_front_axle": a,
+        "cg_to_rear_axle": b,
+        "rear_weight_fraction": a / (a + b),
+        "rear_track": 1.18,
+        **expected_stiffnesses(CLUB_KART),
+        "front_track": 1.07,
+        "cg_height": 0.27,
+        "rolling_radius": 0.14,
+    }
+    shipped = load_kart("reference")
+    l_ref = shipped.values["wheelbase"]
+    a_ref = l_ref - shipped.values["cg_to_rear_axle"]
+    reference = shipped.values | {"cg_to_front_axle": a_ref, "rear_weight_fraction": a_ref / l_ref}
     assert [f for f in imported if f in KEYS] == list(expected)
     for key, value in expected.items():
-        assert float(imported[key]["value"]) == pytest.approx(value, rel=1e-12)
-        assert float(imported[key]["delta"]) == pytest.approx(value - reference[key], rel=1e-9)
+        assert float(imported[key]["value"]) == pytest.approx(value, rel=1e-12), key
+        delta = float(imported[key]["delta"])
+        assert delta == pytest.approx(value - reference[key], rel=1e-9, abs=1e-15), key
 
 
 def test_import_errors_are_one_line_and_write_nothing(cli, tmp_path: Path) -> None:
@@ -175,18 +191,18 @@ def test_a_vehicle_file_that_is_not_a_kart_is_refused_by_every_command(cli, tmp_
         assert "type 'f1-3dof' is not a kart" in run.stderr and len(run.stderr.splitlines()) == 1
 
 
-def test_import_refuses_a_missing_file_and_a_bad_output(cli, lot: str, tmp_path: Path) -> None:
+def test_import_refuses_a_missing_file_and_a_bad_output(cli, club: str, tmp_path: Path) -> None:
     run = cli("import", str(tmp_path / "none.xml"))
     assert run.exit_code == 2 and run.stderr == (
         f"kartcli: error: {tmp_path / 'none.xml'}: no such file; expected a fastest-lap "
         "vehicle file (XML)\n"
     )
-    run = cli("import", lot, "-o", str(tmp_path / "missing" / "kart.yaml"))
+    run = cli("import", club, "-o", str(tmp_path / "missing" / "kart.yaml"))
     assert run.exit_code == 2 and "does not exist" in run.stderr
 
 
-def test_set_overrides_a_vehicle_files_value(cli, lot: str) -> None:
-    run = cli("show", lot, "--set", "rear_track=1.15m", "-f", "csv")
+def test_set_overrides_a_vehicle_files_value(cli, club: str) -> None:
+    run = cli("show", club, "--set", "rear_track=1.15m", "-f", "csv")
     _, rows = read_csv(run.stdout)
     by_key = {r["parameter"]: r for r in rows}
     assert by_key["rear_track"]["value"] == "1.15" and by_key["rear_track"]["source"] == "--set"

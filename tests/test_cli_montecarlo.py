@@ -411,7 +411,7 @@ def test_stiffnesses_from_tyre_blocks_move_with_each_samples_load(cli, tmp_path)
     import polars as pl
 
     path = tmp_path / "s.csv"
-    config = "docs/examples/lot-2016-tyres.yaml"
+    config = "docs/examples/club-kart-tyres.yaml"
     run = cli(
         "montecarlo", config, "--tolerance", "mass=±10%", "--samples", "50", "--seed", "6",
         "--samples-out", str(path), "--model", "kart", "-f", "csv",

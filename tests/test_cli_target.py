@@ -547,7 +547,7 @@ def test_steady_figures_at_a_solution_beyond_its_critical_speed_are_warned_of(cl
 def test_a_kart_whose_stiffnesses_come_from_tyre_blocks(cli) -> None:
     """The blocks' stiffnesses move with the mass (their loads), which no closed form here
     knows: the bracketing search solves it, and --set mass gives the target back."""
-    config = "docs/examples/lot-2016-tyres.yaml"
+    config = "docs/examples/club-kart-tyres.yaml"
     run = cli(
         "target", config, "--figure", "understeer_gradient_ordinary", "--value", "0.1deg/g",
         "--adjust", "mass",

@@ -1,5 +1,6 @@
-"""Reading fastest-lap vehicle files: the kart they give, where each value came from,
-the reference kart they reproduce, and every way a file can be refused."""
+"""Reading fastest-lap vehicle files: the kart they give, where each value came from, and
+every way a file can be refused. The files are kartcli's own club kart
+(docs/examples/club-kart.xml) changed element by element."""
 
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ from kartcli.errors import ExitStatus, InputError
 from kartcli.fastest_lap import KART_TYPE, is_vehicle_file, parse_vehicle, read_vehicle
 from kartcli.limits import MAX_FILE_BYTES
 from tests.conftest import (
+    CLUB_KART,
     G_FASTEST_LAP,
-    LOT_2016,
     expected_stiffnesses,
     vehicle_xml,
     write_vehicle,
@@ -48,24 +49,24 @@ def line_of(text: str, fragment: str) -> int:
 def test_geometry_is_read_in_fastest_laps_chassis_frame() -> None:
     """Origin at G, x forward: a is the front axle's x, b minus the rear axle's."""
     values = imported(
-        vehicle_xml({"chassis/front_axle": "0.7 0 0.1", "chassis/rear_axle": "-0.35 0 0.1"})
+        vehicle_xml({"chassis/front_axle": "0.66 0 0.13", "chassis/rear_axle": "-0.37 0 0.13"})
     )
-    assert values["wheelbase"] == pytest.approx(1.05, rel=1e-15)
-    assert values["cg_to_rear_axle"] == 0.35
-    assert values["cg_height"] == 0.25
+    assert values["wheelbase"] == pytest.approx(1.03, rel=1e-15)
+    assert values["cg_to_rear_axle"] == 0.37
+    assert values["cg_height"] == 0.27
 
 
 @pytest.mark.parametrize(
     "changes",
     [
         {},
-        {"chassis/mass": "300.0"},  # fastest-lap's rental kart: loads beyond the nominal
+        {"chassis/mass": "290.0"},  # a rental kart's weight: rear loads beyond the nominal
         {"chassis/front_axle": "0.55 0 0.1", "chassis/rear_axle": "-0.5 0 0.1"},
         {"rear-tire/lateral/pure/pKy4": "1.7", "front-tire/lambdaFz0": "1.0"},
         {"rear-tire/longitudinal/pure/pKx2": "-3.0", "rear-tire/longitudinal/pure/pKx3": "0.8"},
         {"front-tire/nominal-vertical-load": "250", "front-tire/lateral/pure/pKy2": "0.9"},
     ],
-    ids=["lot-2016", "heavy", "g-back", "pky4", "pkx", "light-nominal"],
+    ids=["club-kart", "heavy", "g-back", "pky4", "pkx", "light-nominal"],
 )
 def test_axle_stiffnesses_are_twice_the_tyre_slope_at_the_static_load(
     changes: dict[str, str],
@@ -77,43 +78,18 @@ def test_axle_stiffnesses_are_twice_the_tyre_slope_at_the_static_load(
         assert values[key] == pytest.approx(expected[key], rel=1e-12), key
 
 
-def test_reference_config_is_this_import_rounded() -> None:
-    """The shipped reference kart is Lot & Dal Bianco's: every value it shares with the
-    vehicle file is the file's, and its stiffnesses are the linearisation rounded to the
-    nearest 1000, which moves them by at most 1.6 %. Measured: C1 25,231 N/rad (reference
-    0.92 % lower), C2 41,872 N/rad (0.31 % higher), Cx2 24,378 N (1.55 % lower)."""
-    values = imported(LOT_2016)
-    reference = load_kart("reference").values
-    for key in (
-        "mass",
-        "yaw_inertia",
-        "wheelbase",
-        "cg_to_rear_axle",
-        "rear_track",
-        "front_track",
-        "cg_height",
-        "rolling_radius",
-    ):
-        assert values[key] == pytest.approx(reference[key], rel=1e-15), key
-    for key in STIFFNESSES:
-        stiffness = values[key]
-        assert isinstance(stiffness, float)
-        assert round(stiffness, -3) == reference[key], key
-        assert abs(reference[key] / stiffness - 1) < 0.016, key
-
-
 def test_every_key_says_where_it_came_from() -> None:
-    vehicle = parse_vehicle(LOT_2016.encode(), "roberto-lot-kart-2016.xml")
+    vehicle = parse_vehicle(CLUB_KART.encode(), "club-kart.xml")
     sources = {key: item.source for key, item in vehicle.keys.items()}
     assert sources["mass"] == "vehicle/chassis/mass"
     assert sources["yaw_inertia"] == "vehicle/chassis/inertia/Izz"
     assert sources["rear_track"] == "vehicle/rear-axle/track"
     assert sources["front_track"] == "vehicle/front-axle/track"
     assert sources["rolling_radius"].startswith("vehicle/rear-tire/radius")
-    assert "vehicle/chassis" in sources["wheelbase"] and "0.645" in sources["wheelbase"]
+    assert "vehicle/chassis" in sources["wheelbase"] and "0.628" in sources["wheelbase"]
     assert "rear_axle" in sources["cg_to_rear_axle"] and "com" in sources["cg_height"]
-    front_load = 165 * G_FASTEST_LAP * 0.4 / 1.045 / 2
-    rear_load = 165 * G_FASTEST_LAP * 0.645 / 1.045 / 2
+    front_load = 172 * G_FASTEST_LAP * 0.412 / 1.04 / 2
+    rear_load = 172 * G_FASTEST_LAP * 0.628 / 1.04 / 2
     assert "vehicle/front-tire lateral" in sources["front_cornering_stiffness"]
     assert f"at Fz = {front_load:.1f} N per tyre" in sources["front_cornering_stiffness"]
     assert f"at Fz = {rear_load:.1f} N per tyre" in sources["rear_cornering_stiffness"]
@@ -134,15 +110,15 @@ def test_every_key_says_where_it_came_from() -> None:
 
 
 def test_imported_keys_make_a_valid_kart() -> None:
-    vehicle = parse_vehicle(LOT_2016.encode(), "kart.xml")
+    vehicle = parse_vehicle(CLUB_KART.encode(), "kart.xml")
     config = build("kart.xml", "kart", vehicle.values(), vehicle.text(), {})
     assert vehicle.keys["front_cornering_stiffness"].value == config.kart.C1
-    assert config.kart.a == pytest.approx(0.645, rel=1e-15)
+    assert config.kart.a == pytest.approx(0.628, rel=1e-15)
     assert config.text["name"] == "kart"
 
 
 def test_the_ordinary_counterpart_of_a_vehicle_file_keeps_where_its_other_keys_came_from() -> None:
-    config = load_kart("docs/examples/lot-2016-kart.xml")
+    config = load_kart("docs/examples/club-kart.xml")
     ordinary = config.ordinary()
     assert ordinary.kart == config.kart.ordinary()
     assert ordinary.values["rear_slip_stiffness"] == 0.0 and ordinary.differential == "open"
@@ -166,26 +142,26 @@ def test_elements_kartcli_does_not_use_may_be_absent() -> None:
             "chassis/inertia/Ixx": None,
         }
     )
-    assert imported(xml) == imported(LOT_2016)
+    assert imported(xml) == imported(CLUB_KART)
 
 
 def test_fastest_laps_own_vector_format_comments_and_declared_encodings_are_read() -> None:
     """fastest-lap writes vectors comma-separated; comments may sit inside values."""
-    xml = vehicle_xml({"chassis/com": "0.0, 0.0, -0.25", "chassis/rear_axle": " -0.4,0.0,0.111 "})
-    assert imported(xml) == imported(LOT_2016)
-    commented = LOT_2016.replace("<mass>165.0</mass>", "<mass>165.0<!-- with driver --></mass>")
-    assert imported(commented) == imported(LOT_2016)
-    utf16 = ('<?xml version="1.0" encoding="UTF-16"?>\n' + LOT_2016).encode("utf-16")
+    xml = vehicle_xml({"chassis/com": "0.0, 0.0, -0.27", "chassis/rear_axle": " -0.412,0.0,0.13 "})
+    assert imported(xml) == imported(CLUB_KART)
+    commented = CLUB_KART.replace("<mass>172.0</mass>", "<mass>172.0<!-- with driver --></mass>")
+    assert imported(commented) == imported(CLUB_KART)
+    utf16 = ('<?xml version="1.0" encoding="UTF-16"?>\n' + CLUB_KART).encode("utf-16")
     assert {k: v.value for k, v in parse_vehicle(utf16, "kart.xml").keys.items()} == imported(
-        LOT_2016
+        CLUB_KART
     )
 
 
 def test_read_vehicle_reads_a_file(tmp_path: Path) -> None:
-    path = write_vehicle(tmp_path, LOT_2016, "roberto-lot-kart-2016.xml")
+    path = write_vehicle(tmp_path, CLUB_KART, "club-kart.xml")
     vehicle = read_vehicle(path)
     assert vehicle.source == path
-    assert vehicle.keys["name"].value == "roberto-lot-kart-2016"
+    assert vehicle.keys["name"].value == "club-kart"
     assert (
         is_vehicle_file(path) and is_vehicle_file("KART.XML") and not is_vehicle_file("kart.yaml")
     )
@@ -209,7 +185,7 @@ def test_a_vehicle_that_is_not_a_kart_is_refused_saying_what_kartcli_reads() -> 
 
 ELEMENT_CASES: dict[str, tuple[dict[str, str | None], str]] = {
     "unknown": (
-        {"chassis/masss": "165"},
+        {"chassis/masss": "172"},
         "vehicle/chassis/masss: unknown element; a fastest-lap kart-6dof vehicle has no such "
         "parameter (did you mean 'mass'?)",
     ),
@@ -227,8 +203,8 @@ ELEMENT_CASES: dict[str, tuple[dict[str, str | None], str]] = {
         "vehicle/rear-tire/longitudinal/pure: missing element <pKx3>",
     ),
     "not-a-number": (
-        {"chassis/mass": "165 kg"},
-        "vehicle/chassis/mass: expected a number, got '165 kg'",
+        {"chassis/mass": "172 kg"},
+        "vehicle/chassis/mass: expected a number, got '172 kg'",
     ),
     "nan": (
         {"chassis/inertia/Izz": "nan"},
@@ -238,33 +214,33 @@ ELEMENT_CASES: dict[str, tuple[dict[str, str | None], str]] = {
     "empty": ({"rear-axle/track": ""}, "vehicle/rear-axle/track: expected a number, got ''"),
     "zero-mass": ({"chassis/mass": "0"}, "vehicle/chassis/mass: is 0; must be greater than zero"),
     "negative-track": (
-        {"front-axle/track": "-1.055"},
-        "vehicle/front-axle/track: is -1.055; must be greater than zero",
+        {"front-axle/track": "-1.07"},
+        "vehicle/front-axle/track: is -1.07; must be greater than zero",
     ),
     "vector-length": (
-        {"chassis/com": "0 -0.25"},
-        "vehicle/chassis/com: expected three numbers x y z in m, got '0 -0.25'",
+        {"chassis/com": "0 -0.27"},
+        "vehicle/chassis/com: expected three numbers x y z in m, got '0 -0.27'",
     ),
     "g-off-road-origin": (
-        {"chassis/com": "0.1 0 -0.25"},
+        {"chassis/com": "0.1 0 -0.27"},
         "vehicle/chassis/com: x = 0.1 m; expected 0 (fastest-lap's road frame is under G)",
     ),
     "axle-off-centre": (
-        {"chassis/front_axle": "0.645 0.02 0.111"},
+        {"chassis/front_axle": "0.628 0.02 0.142"},
         "vehicle/chassis/front_axle: y = 0.02 m; expected 0",
     ),
     "front-axle-behind-g": (
-        {"chassis/front_axle": "-0.645 0 0.111"},
-        "vehicle/chassis/front_axle: x = -0.645 m; expected G behind the front axle, x > 0 "
+        {"chassis/front_axle": "-0.628 0 0.142"},
+        "vehicle/chassis/front_axle: x = -0.628 m; expected G behind the front axle, x > 0 "
         "(x points forward from G)",
     ),
     "rear-axle-ahead-of-g": (
-        {"chassis/rear_axle": "0.4 0 0.111"},
-        "vehicle/chassis/rear_axle: x = 0.4 m; expected G ahead of the rear axle, x < 0",
+        {"chassis/rear_axle": "0.412 0 0.13"},
+        "vehicle/chassis/rear_axle: x = 0.412 m; expected G ahead of the rear axle, x < 0",
     ),
     "g-below-road": (
-        {"chassis/com": "0 0 0.25"},
-        "vehicle/chassis/com: z = 0.25 m; expected G above the road, z < 0 (z points down)",
+        {"chassis/com": "0 0 0.27"},
+        "vehicle/chassis/com: z = 0.27 m; expected G above the road, z < 0 (z points down)",
     ),
     "no-lateral-peak": (
         {"front-tire/lateral/pure/pDy1": "0"},
@@ -276,9 +252,9 @@ ELEMENT_CASES: dict[str, tuple[dict[str, str | None], str]] = {
         "vehicle/rear-tire/longitudinal/pure/pDx1: is 0; must be greater than zero",
     ),
     "iso-signed-pky1": (
-        {"rear-tire/lateral/pure/pKy1": "-37.6"},
-        "vehicle/rear-tire/lateral/pure: pKy1 -37.6, pKy2 1.6, pKy4 2 give a cornering "
-        "stiffness of -20936.2 N/rad at Fz = 499.5 N; expected a positive one (fastest-lap's "
+        {"rear-tire/lateral/pure/pKy1": "-38.0"},
+        "vehicle/rear-tire/lateral/pure: pKy1 -38, pKy2 1.55, pKy4 1.9 give a cornering "
+        "stiffness of -20370.4 N/rad at Fz = 509.4 N; expected a positive one (fastest-lap's "
         "pKy1 is positive, unlike an ISO-signed MF-Tyre PKY1)",
     ),
     "pky2-zero": (
@@ -287,7 +263,8 @@ ELEMENT_CASES: dict[str, tuple[dict[str, str | None], str]] = {
     ),
     "negative-slip-stiffness": (
         {"rear-tire/longitudinal/pure/pKx1": "-20"},
-        "vehicle/rear-tire/longitudinal/pure: pKx1 -20, pKx2 1, pKx3 -0.5 give a slip stiffness of",
+        "vehicle/rear-tire/longitudinal/pure: pKx1 -20, pKx2 2.5, pKx3 -0.3 give a slip "
+        "stiffness of",
     ),
     "zero-nominal-load": (
         {"rear-tire/nominal-vertical-load": "0"},
@@ -305,12 +282,12 @@ def test_bad_elements_are_refused_naming_the_element(
 
 
 def test_the_line_of_the_element_is_given() -> None:
-    xml = LOT_2016.replace("<mass>165.0</mass>", "<mass>heavy</mass>")
+    xml = CLUB_KART.replace("<mass>172.0</mass>", "<mass>heavy</mass>")
     assert refusal(xml).startswith(f"kart.xml:{line_of(xml, '<mass>')}: vehicle/chassis/mass:")
 
 
 def test_a_repeated_element_is_refused() -> None:
-    xml = LOT_2016.replace("<mass>165.0</mass>", "<mass>165.0</mass>\n        <mass>170.0</mass>")
+    xml = CLUB_KART.replace("<mass>172.0</mass>", "<mass>172.0</mass>\n        <mass>180.0</mass>")
     first = line_of(xml, "<mass>")
     assert (
         refusal(xml)
@@ -319,15 +296,15 @@ def test_a_repeated_element_is_refused() -> None:
 
 
 def test_units_fastest_lap_would_ignore_are_refused() -> None:
-    track = LOT_2016.replace('<track units="m">1.2</track>', '<track units="mm">1200</track>')
+    track = CLUB_KART.replace('<track units="m">1.18</track>', '<track units="mm">1180</track>')
     line = line_of(track, 'units="mm"')
     assert refusal(track) == (
         f"kart.xml:{line}: vehicle/rear-axle/track: units 'mm' are "
         "ignored by fastest-lap, which reads the number in m; give it in m"
     )
-    mass = LOT_2016.replace("<mass>165.0</mass>", '<mass units="lb">363.8</mass>')
+    mass = CLUB_KART.replace("<mass>172.0</mass>", '<mass units="lb">379.2</mass>')
     assert refusal(mass).endswith("which reads the number in kg; give it in kg")
-    coefficient = LOT_2016.replace("<pKy1>37.6</pKy1>", '<pKy1 units="deg">37.6</pKy1>')
+    coefficient = CLUB_KART.replace("<pKy1>38.0</pKy1>", '<pKy1 units="deg">38.0</pKy1>')
     assert refusal(coefficient).endswith(
         "vehicle/rear-tire/lateral/pure/pKy1: units 'deg' are ignored by fastest-lap; "
         "the value is a dimensionless coefficient"
@@ -335,10 +312,10 @@ def test_units_fastest_lap_would_ignore_are_refused() -> None:
 
 
 def test_units_that_agree_with_fastest_lap_are_accepted() -> None:
-    xml = LOT_2016.replace("<mass>165.0</mass>", '<mass units="kg">165.0</mass>').replace(
-        "<Izz>25.0</Izz>", '<Izz units="kg.m2">25.0</Izz>'
+    xml = CLUB_KART.replace("<mass>172.0</mass>", '<mass units="kg">172.0</mass>').replace(
+        "<Izz>26.4</Izz>", '<Izz units="kg.m2">26.4</Izz>'
     )
-    assert imported(xml) == imported(LOT_2016)
+    assert imported(xml) == imported(CLUB_KART)
 
 
 def test_attributes_that_change_the_tyre_model_are_refused() -> None:
@@ -354,10 +331,10 @@ def test_attributes_that_change_the_tyre_model_are_refused() -> None:
 
 def test_text_and_elements_in_the_wrong_place_are_refused() -> None:
     assert "vehicle/chassis: holds elements, not a value; got '5'" in refusal(
-        LOT_2016.replace('<chassis model="chassis-car">', '<chassis model="chassis-car">5')
+        CLUB_KART.replace('<chassis model="chassis-car">', '<chassis model="chassis-car">5')
     )
     assert "vehicle/chassis/mass: holds a value, not elements; got <kg>" in refusal(
-        LOT_2016.replace("<mass>165.0</mass>", "<mass><kg>165</kg></mass>")
+        CLUB_KART.replace("<mass>172.0</mass>", "<mass><kg>172</kg></mass>")
     )
 
 
@@ -398,11 +375,11 @@ def test_document_type_declarations_are_refused_before_any_entity(text: str) -> 
     [
         (b"", "kart.xml:1:1: XML error: no element found; expected a fastest-lap vehicle file"),
         (
-            b"mass: 165 kg\n",
+            b"mass: 172 kg\n",
             "kart.xml:1:1: XML error: syntax error; expected a fastest-lap vehicle file",
         ),
         (b"\x89PNG\r\n\x1a\n\x00\x00", "kart.xml:1:1: XML error: not well-formed (invalid token)"),
-        (LOT_2016.encode() + b"<vehicle/>", "XML error: junk after document element"),
+        (CLUB_KART.encode() + b"<vehicle/>", "XML error: junk after document element"),
         (
             b'<vehicle type="kart-6dof"><chassis><mass>&x;</mass></chassis></vehicle>',
             "kart.xml:1:42: XML error: undefined entity",
@@ -416,7 +393,7 @@ def test_text_that_is_not_xml_is_refused(text: bytes, says: str) -> None:
 
 
 def test_files_are_refused_above_the_size_limit(tmp_path: Path) -> None:
-    path = write_vehicle(tmp_path, LOT_2016 + "<!--" + "x" * MAX_FILE_BYTES + "-->")
+    path = write_vehicle(tmp_path, CLUB_KART + "<!--" + "x" * MAX_FILE_BYTES + "-->")
     with pytest.raises(
         InputError,
         match=r"kart.xml: file is 1,00\d,\d+ bytes; a vehicle file is at most 1,000,000 bytes",
@@ -436,12 +413,12 @@ def test_paths_that_are_not_files_are_refused(tmp_path: Path) -> None:
 
 def test_every_refusal_names_the_file_first() -> None:
     for changes, _ in ELEMENT_CASES.values():
-        assert refusal(vehicle_xml(changes), "setups/lot.xml").startswith("setups/lot.xml:")
+        assert refusal(vehicle_xml(changes), "setups/club.xml").startswith("setups/club.xml:")
 
 
 def test_rounding_of_sources_matches_the_values() -> None:
     """The per-tyre figure in a stiffness's comment is the value halved, as printed."""
-    vehicle = parse_vehicle(LOT_2016.encode(), "kart.xml")
+    vehicle = parse_vehicle(CLUB_KART.encode(), "kart.xml")
     for stiffness in vehicle.stiffnesses:
         per_tyre = f"{float(vehicle.keys[stiffness.key].value) / 2:,.0f}"
         assert vehicle.keys[stiffness.key].source.startswith(f"2 × {per_tyre} ")
@@ -449,20 +426,13 @@ def test_rounding_of_sources_matches_the_values() -> None:
         assert np.isfinite(stiffness.load)
 
 
-def test_the_readmes_example_vehicle_file_is_this_kart() -> None:
-    example = Path(__file__).parent.parent / "docs" / "examples" / "lot-2016-kart.xml"
-    shipped = read_vehicle(str(example))
-    ours = parse_vehicle(LOT_2016.encode(), "kart.xml")
-    assert shipped.values() == ours.values()
-
-
 def test_the_python_api_loads_a_vehicle_file(tmp_path: Path) -> None:
     import kartcli
 
-    path = write_vehicle(tmp_path, LOT_2016, "lot.xml")
+    path = write_vehicle(tmp_path, CLUB_KART, "club.xml")
     kart = kartcli.load(path, rear_track="1.15 m")
-    assert kart.label == "lot" and kart.parameters["rear_track"] == 1.15
+    assert kart.label == "club" and kart.parameters["rear_track"] == 1.15
     assert (
-        parse_vehicle(LOT_2016.encode(), "lot.xml").values()["front_cornering_stiffness"]
+        parse_vehicle(CLUB_KART.encode(), "club.xml").values()["front_cornering_stiffness"]
         == kart.model.C1
     )
