@@ -140,7 +140,7 @@ class TyreBlock:
         return cornering_stiffness(load, pKy1=c["pKy1"], pKy2=c["pKy2"], pKy4=c["pKy4"], **nominal)
 
     def describe(self, key: str) -> str:
-        """``pKy1 37.6, pKy2 1.6, pKy4 2``: the coefficients of one stiffness, for messages."""
+        """``pKy1 38, pKy2 1.55, pKy4 1.9``: the coefficients of one stiffness, for messages."""
         return ", ".join(f"{p} {self.coefficients[p]:g}" for p in COEFFICIENTS[key])
 
 

@@ -18,21 +18,27 @@ from tests.conftest import (
     longitudinal_force_pac2002,
 )
 
-#: The two tyres of fastest-lap's Lot & Dal Bianco 2016 kart.
-FRONT = {"pCy1": 2.13, "pDy1": 1.5, "pEy1": 0.8, "pKy1": 34.1, "pKy2": 1.6, "pKy4": 2.0}
-REAR = {"pCy1": 2.3, "pDy1": 1.5, "pEy1": 0.9, "pKy1": 37.6, "pKy2": 1.6, "pKy4": 2.0}
-REAR_X = {"pCx1": 2.3, "pDx1": 0.9, "pEx1": 0.95, "pKx1": 20.0, "pKx2": 1.0, "pKx3": -0.5}
-NOMINAL = {"nominal_load": 560.0, "lambda_Fz0": 1.6}
+#: The two tyres of kartcli's club kart (docs/examples/club-kart.xml).
+FRONT = {"pCy1": 1.7, "pDy1": 1.4, "pEy1": 0.5, "pKy1": 31.8, "pKy2": 1.45, "pKy4": 1.85}
+FRONT_NOMINAL = {"nominal_load": 480.0, "lambda_Fz0": 1.5}
+REAR = {"pCy1": 1.8, "pDy1": 1.35, "pEy1": 0.6, "pKy1": 38.0, "pKy2": 1.55, "pKy4": 1.9}
+REAR_X = {"pCx1": 1.9, "pDx1": 1.05, "pEx1": 0.8, "pKx1": 22.5, "pKx2": 2.5, "pKx3": -0.3}
+REAR_NOMINAL = {"nominal_load": 520.0, "lambda_Fz0": 1.5}
 
-LOADS = np.array([50.0, 200.0, 309.8, 499.5, 896.0, 1500.0, 3000.0])
+#: Light to heavy: the club kart's static loads per tyre and both tyres' Fz0′ among them.
+LOADS = np.array([50.0, 200.0, 334.2, 509.4, 720.0, 780.0, 1500.0, 3000.0])
 
 
-@pytest.mark.parametrize("tyre", [FRONT, REAR], ids=["front", "rear"])
-def test_cornering_stiffness_is_the_slope_of_the_mf61_force(tyre: dict[str, float]) -> None:
-    K = cornering_stiffness(LOADS, **{k: tyre[k] for k in ("pKy1", "pKy2", "pKy4")}, **NOMINAL)
+@pytest.mark.parametrize(
+    "tyre, nominal", [(FRONT, FRONT_NOMINAL), (REAR, REAR_NOMINAL)], ids=["front", "rear"]
+)
+def test_cornering_stiffness_is_the_slope_of_the_mf61_force(
+    tyre: dict[str, float], nominal: dict[str, float]
+) -> None:
+    K = cornering_stiffness(LOADS, **{k: tyre[k] for k in ("pKy1", "pKy2", "pKy4")}, **nominal)
 
     def force(alpha):
-        return lateral_force_mf61(alpha, LOADS, **tyre, **NOMINAL)
+        return lateral_force_mf61(alpha, LOADS, **tyre, **nominal)
 
     assert np.shape(K) == LOADS.shape
     np.testing.assert_allclose(K, complex_step_slope(force), rtol=1e-13)
@@ -41,30 +47,30 @@ def test_cornering_stiffness_is_the_slope_of_the_mf61_force(tyre: dict[str, floa
 
 def test_cornering_stiffness_with_pky4_two_is_the_pac2002_slope() -> None:
     """λFz0 multiplies the nominal load inside and outside the sine, as PAC2002 has it."""
-    K = cornering_stiffness(LOADS, pKy1=37.6, pKy2=1.6, pKy4=2.0, nominal_load=560, lambda_Fz0=1.6)
+    K = cornering_stiffness(LOADS, pKy1=38.0, pKy2=1.55, pKy4=2.0, nominal_load=520, lambda_Fz0=1.5)
     slope = complex_step_slope(
         lambda alpha: lateral_force_pac2002(
-            alpha, LOADS, PCY1=2.3, PDY1=1.5, PEY1=0.9, PKY1=37.6, PKY2=1.6, FZ0=560, LFZO=1.6
+            alpha, LOADS, PCY1=1.8, PDY1=1.35, PEY1=0.6, PKY1=38.0, PKY2=1.55, FZ0=520, LFZO=1.5
         )
     )
     np.testing.assert_allclose(K, slope, rtol=1e-13)
 
 
 def test_slip_stiffness_is_the_slope_of_the_pac2002_force() -> None:
-    K = slip_stiffness(LOADS, pKx1=20.0, pKx2=1.0, pKx3=-0.5, **NOMINAL)
+    K = slip_stiffness(LOADS, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL)
 
     def force(kappa):
         return longitudinal_force_pac2002(
             kappa,
             LOADS,
-            PCX1=2.3,
-            PDX1=0.9,
-            PEX1=0.95,
-            PKX1=20.0,
-            PKX2=1.0,
-            PKX3=-0.5,
-            FZ0=560.0,
-            LFZO=1.6,
+            PCX1=1.9,
+            PDX1=1.05,
+            PEX1=0.8,
+            PKX1=22.5,
+            PKX2=2.5,
+            PKX3=-0.3,
+            FZ0=520.0,
+            LFZO=1.5,
         )
 
     np.testing.assert_allclose(K, complex_step_slope(force), rtol=1e-13)
@@ -74,31 +80,31 @@ def test_slip_stiffness_is_the_slope_of_the_pac2002_force() -> None:
 def test_fastest_lap_combined_slip_weights_leave_the_slopes_unchanged() -> None:
     """fastest-lap's combined forces are the pure ones times cos(rC atan(rB s)) of the other
     slip, which is 1 when that slip is zero: the slope at zero slip is K for both."""
-    Fz = 499.5
+    Fz = 509.4
 
     def combined_lateral(alpha):
         kappa = 0.0
-        G = np.cos(0.6 * np.arctan(12.0 * kappa))
-        return G * lateral_force_mf61(alpha, Fz, **REAR, **NOMINAL)
+        G = np.cos(0.9 * np.arctan(10.0 * kappa))
+        return G * lateral_force_mf61(alpha, Fz, **REAR, **REAR_NOMINAL)
 
     def combined_longitudinal(kappa):
         alpha = 0.0
-        G = np.cos(1.0 * np.arctan(14.0 * alpha))
+        G = np.cos(1.1 * np.arctan(12.0 * alpha))
         return G * longitudinal_force_pac2002(
             kappa,
             Fz,
-            PCX1=2.3,
-            PDX1=0.9,
-            PEX1=0.95,
-            PKX1=20.0,
-            PKX2=1.0,
-            PKX3=-0.5,
-            FZ0=560.0,
-            LFZO=1.6,
+            PCX1=1.9,
+            PDX1=1.05,
+            PEX1=0.8,
+            PKX1=22.5,
+            PKX2=2.5,
+            PKX3=-0.3,
+            FZ0=520.0,
+            LFZO=1.5,
         )
 
-    K_alpha = cornering_stiffness(Fz, pKy1=37.6, pKy2=1.6, pKy4=2.0, **NOMINAL)
-    K_kappa = slip_stiffness(Fz, pKx1=20.0, pKx2=1.0, pKx3=-0.5, **NOMINAL)
+    K_alpha = cornering_stiffness(Fz, pKy1=38.0, pKy2=1.55, pKy4=1.9, **REAR_NOMINAL)
+    K_kappa = slip_stiffness(Fz, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL)
     assert K_alpha == pytest.approx(float(complex_step_slope(combined_lateral)), rel=1e-13)
     assert K_kappa == pytest.approx(float(complex_step_slope(combined_longitudinal)), rel=1e-13)
 
@@ -169,24 +175,25 @@ def test_slip_stiffness_is_the_slope_for_any_tyre(
 
 def test_stiffness_at_the_scaled_nominal_load() -> None:
     """At Fz = Fz0′: Kyα = pKy1 Fz0′ sin(pKy4 atan(1/pKy2)) and Kxκ = pKx1 Fz0′ (dfz = 0)."""
-    Fz0p = 1.6 * 560.0
-    assert cornering_stiffness(Fz0p, pKy1=37.6, pKy2=1.6, pKy4=2.0, **NOMINAL) == pytest.approx(
-        37.6 * Fz0p * np.sin(2.0 * np.arctan(1 / 1.6)), rel=1e-15
-    )
-    assert slip_stiffness(Fz0p, pKx1=20.0, pKx2=1.0, pKx3=-0.5, **NOMINAL) == pytest.approx(
-        20.0 * Fz0p, rel=1e-15
+    Fz0p = 1.5 * 520.0
+    assert cornering_stiffness(
+        Fz0p, pKy1=38.0, pKy2=1.55, pKy4=1.9, **REAR_NOMINAL
+    ) == pytest.approx(38.0 * Fz0p * np.sin(1.9 * np.arctan(1 / 1.55)), rel=1e-15)
+    assert slip_stiffness(Fz0p, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL) == pytest.approx(
+        22.5 * Fz0p, rel=1e-15
     )
 
 
 def test_stiffnesses_broadcast_over_loads_and_coefficients() -> None:
     loads = np.array([[300.0], [500.0]])
     pKy1 = np.array([30.0, 35.0, 40.0])
-    K = cornering_stiffness(loads, pKy1=pKy1, pKy2=1.6, pKy4=2.0, **NOMINAL)
+    K = cornering_stiffness(loads, pKy1=pKy1, pKy2=1.55, pKy4=1.9, **REAR_NOMINAL)
     assert np.shape(K) == (2, 3)
     np.testing.assert_allclose(
-        np.asarray(K)[1, 2], cornering_stiffness(500.0, pKy1=40.0, pKy2=1.6, pKy4=2.0, **NOMINAL)
+        np.asarray(K)[1, 2],
+        cornering_stiffness(500.0, pKy1=40.0, pKy2=1.55, pKy4=1.9, **REAR_NOMINAL),
     )
-    assert isinstance(slip_stiffness(500.0, pKx1=20.0, pKx2=1.0, pKx3=-0.5, **NOMINAL), float)
+    assert isinstance(slip_stiffness(500.0, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL), float)
 
 
 @given(

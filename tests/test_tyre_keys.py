@@ -31,17 +31,20 @@ AXLES = {
     "rear_cornering_stiffness": "42000 N/rad",
     "rear_slip_stiffness": "24000 N",
 }
-FRONT_TYRE = {"pKy1": 34.1, "pKy2": 1.6, "pKy4": 2.0, "nominal_load": "560 N", "lambda_Fz0": 1.6}
+#: The tyres of kartcli's club kart (docs/examples/club-kart.xml).
+FRONT_TYRE = {"pKy1": 31.8, "pKy2": 1.45, "pKy4": 1.85, "nominal_load": "480 N", "lambda_Fz0": 1.5}
 REAR_TYRE = {
-    "pKy1": 37.6,
-    "pKy2": 1.6,
-    "pKy4": 2.0,
-    "pKx1": 20.0,
-    "pKx2": 1.0,
-    "pKx3": -0.5,
-    "nominal_load": "0.56 kN",
-    "lambda_Fz0": 1.6,
+    "pKy1": 38.0,
+    "pKy2": 1.55,
+    "pKy4": 1.9,
+    "pKx1": 22.5,
+    "pKx2": 2.5,
+    "pKx3": -0.3,
+    "nominal_load": "0.52 kN",
+    "lambda_Fz0": 1.5,
 }
+#: Their nominal loads Fz0, N, as numbers.
+NOMINAL_LOAD = {"front": 480.0, "rear": 520.0}
 BLOCKS = {"front_tyre": FRONT_TYRE, "rear_tyre": REAR_TYRE}
 
 
@@ -71,11 +74,11 @@ def static_tyre_loads(m: float, a: float, b: float) -> tuple[float, float]:
 def slopes_of_the_blocks(m: float, a: float, b: float) -> dict[str, float]:
     """Axle stiffnesses of BLOCKS' tyres at the static loads, as slopes of their forces."""
     front, rear = static_tyre_loads(m, a, b)
-    nominal = {"nominal_load": 560.0, "lambda_Fz0": 1.6}
     shape = {"pCy1": 1.5, "pDy1": 1.4, "pEy1": 0.3}
 
-    def lateral(tyre: dict[str, object], Fz: float) -> float:
+    def lateral(tyre: dict[str, object], Fz: float, Fz0: float) -> float:
         c = {p: float(tyre[p]) for p in ("pKy1", "pKy2", "pKy4")}  # type: ignore[arg-type]
+        nominal = {"nominal_load": Fz0, "lambda_Fz0": 1.5}
         force = lambda alpha: lateral_force_mf61(alpha, Fz, **c, **shape, **nominal)  # noqa: E731
         return float(complex_step_slope(force))
 
@@ -88,18 +91,18 @@ def slopes_of_the_blocks(m: float, a: float, b: float) -> dict[str, float]:
                     PCX1=1.6,
                     PDX1=1.2,
                     PEX1=0.4,
-                    PKX1=20.0,
-                    PKX2=1.0,
-                    PKX3=-0.5,
-                    FZ0=560.0,
-                    LFZO=1.6,
+                    PKX1=22.5,
+                    PKX2=2.5,
+                    PKX3=-0.3,
+                    FZ0=NOMINAL_LOAD["rear"],
+                    LFZO=1.5,
                 )
             )
         )
 
     return {
-        "front_cornering_stiffness": 2 * lateral(FRONT_TYRE, front),
-        "rear_cornering_stiffness": 2 * lateral(REAR_TYRE, rear),
+        "front_cornering_stiffness": 2 * lateral(FRONT_TYRE, front, NOMINAL_LOAD["front"]),
+        "rear_cornering_stiffness": 2 * lateral(REAR_TYRE, rear, NOMINAL_LOAD["rear"]),
         "rear_slip_stiffness": 2 * longitudinal(rear),
     }
 
@@ -240,7 +243,7 @@ def test_tyre_blocks_are_linearised_at_the_static_loads() -> None:
 
 def test_show_prints_the_coefficients_the_loads_and_the_stiffnesses(cli, tmp_path: Path) -> None:
     rear = {k: v for k, v in REAR_TYRE.items() if k != "lambda_Fz0"}
-    path = write(tmp_path, kart(front_tyre=FRONT_TYRE, rear_tyre={**rear, "lambda_Fz0": 1.6}))
+    path = write(tmp_path, kart(front_tyre=FRONT_TYRE, rear_tyre={**rear, "lambda_Fz0": 1.5}))
     run = cli("show", path, "-f", "csv")
     assert run.exit_code == 0 and run.stderr == ""
     _, rows = read_csv(run.stdout)
@@ -248,13 +251,13 @@ def test_show_prints_the_coefficients_the_loads_and_the_stiffnesses(cli, tmp_pat
     assert [
         (k, shown[k]["value"], shown[k]["unit"]) for k in shown if k.startswith("front_tyre.")
     ] == [
-        ("front_tyre.pKy1", "34.1", ""),
-        ("front_tyre.pKy2", "1.6", ""),
-        ("front_tyre.pKy4", "2.0", ""),
-        ("front_tyre.nominal_load", "560.0", "N"),
-        ("front_tyre.lambda_Fz0", "1.6", ""),
+        ("front_tyre.pKy1", "31.8", ""),
+        ("front_tyre.pKy2", "1.45", ""),
+        ("front_tyre.pKy4", "1.85", ""),
+        ("front_tyre.nominal_load", "480.0", "N"),
+        ("front_tyre.lambda_Fz0", "1.5", ""),
     ]
-    assert shown["rear_tyre.nominal_load"]["value"] == "560.0"  # given as 0.56 kN
+    assert shown["rear_tyre.nominal_load"]["value"] == "520.0"  # given as 0.52 kN
     front, rear_load = static_tyre_loads(165.0, 0.645, 0.4)
     assert float(shown["front_tyre_load"]["value"]) == pytest.approx(front, rel=1e-15)
     assert shown["front_tyre_load"]["source"] == "derived: m g b / 2l, g = 9.80665 m/s²"
@@ -387,7 +390,7 @@ def test_compare_shows_the_stiffnesses_a_block_gives(cli, tmp_path: Path) -> Non
 
 BLOCK_CASES = {
     "not a mapping": (
-        {"front_tyre": "34.1"},
+        {"front_tyre": "31.8"},
         "kart.yaml: front_tyre: expected a mapping of Magic Formula coefficients (pKy1, pKy2, "
         "pKy4, nominal_load, lambda_Fz0), got str",
     ),
@@ -397,12 +400,12 @@ BLOCK_CASES = {
         "block takes pKy1, pKy2, pKy4, nominal_load, lambda_Fz0",
     ),
     "longitudinal at the front": (
-        {"front_tyre": {**FRONT_TYRE, "pKx1": 20.0}},
+        {"front_tyre": {**FRONT_TYRE, "pKx1": 22.5}},
         "kart.yaml: front_tyre: unknown coefficient 'pKx1'",
     ),
     "text coefficient": (
-        {"front_tyre": {**FRONT_TYRE, "pKy1": "34.1"}},
-        "kart.yaml: front_tyre: pKy1: expected a number, got '34.1'",
+        {"front_tyre": {**FRONT_TYRE, "pKy1": "31.8"}},
+        "kart.yaml: front_tyre: pKy1: expected a number, got '31.8'",
     ),
     "boolean coefficient": (
         {"front_tyre": {**FRONT_TYRE, "pKy4": True}},
@@ -413,7 +416,7 @@ BLOCK_CASES = {
         "kart.yaml: front_tyre: missing nominal_load, the tyre's nominal vertical load Fz0 (N)",
     ),
     "load in kg": (
-        {"front_tyre": {**FRONT_TYRE, "nominal_load": "57 kg"}},
+        {"front_tyre": {**FRONT_TYRE, "nominal_load": "49 kg"}},
         "kart.yaml: front_tyre: nominal_load: 'kg' is a unit of mass, not of force",
     ),
     "zero load": (
@@ -430,7 +433,7 @@ BLOCK_CASES = {
         "pKy1, pKy2, pKy4",
     ),
     "no stiffness": (
-        {"front_tyre": {"nominal_load": 560}},
+        {"front_tyre": {"nominal_load": 480}},
         "kart.yaml: front_tyre: gives no stiffness; expected pKy1, pKy2, pKy4",
     ),
     "pky2 zero": (
@@ -438,9 +441,9 @@ BLOCK_CASES = {
         "kart.yaml: front_tyre: pKy2: must not be zero; it divides the load in Kyα",
     ),
     "iso-signed pky1": (
-        {"front_tyre": {**FRONT_TYRE, "pKy1": -34.1}},
-        "kart.yaml: front_tyre: pKy1 -34.1, pKy2 1.6, pKy4 2 give a cornering stiffness of "
-        "-12611.8 N/rad per tyre at Fz = 309.7 N; expected a positive one",
+        {"front_tyre": {**FRONT_TYRE, "pKy1": -31.8}},
+        "kart.yaml: front_tyre: pKy1 -31.8, pKy2 1.45, pKy4 1.85 give a cornering stiffness of "
+        "-11643.2 N/rad per tyre at Fz = 309.7 N; expected a positive one",
     ),
 }
 
@@ -458,6 +461,6 @@ def test_a_block_stiffness_outside_the_plausible_range_is_warned_of(cli, tmp_pat
     run = cli("critical-speed", path, "-f", "csv")
     assert run.exit_code == 0
     assert run.stderr.startswith(
-        f"kartcli: warning: {path}: front_tyre: gives front_cornering_stiffness 0.739"
+        f"kartcli: warning: {path}: front_tyre: gives front_cornering_stiffness 0.732"
     )
     assert run.stderr.endswith("N/rad, outside 1,000 to 10,000,000 N/rad (at 309.7 N per tyre)\n")
