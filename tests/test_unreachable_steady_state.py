@@ -168,8 +168,21 @@ def test_a_kart_of_arrays_at_one_speed_is_counted_element_by_element(kind: str) 
             "understeer gradients",
         ),
         (lambda k: k.figure("yaw_rate_gain", speed=40.0), "values of yaw_rate_gain"),
+        (
+            lambda k: k.figure(
+                "understeer_gradient", "constant-radius", radius=400.0, lateral_acceleration=4.0
+            ),
+            "values of understeer_gradient",
+        ),
     ],
-    ids=["yaw-rate", "lateral-acceleration", "constant-speed", "constant-radius", "figure"],
+    ids=[
+        "yaw-rate",
+        "lateral-acceleration",
+        "constant-speed",
+        "constant-radius",
+        "figure",
+        "figure-constant-radius",
+    ],
 )
 def test_the_figures_of_a_library_kart_warn_beyond_the_critical_speed(call, said) -> None:
     kart = kartcli.load("oversteer")
@@ -188,6 +201,11 @@ def test_the_figures_of_a_library_kart_are_quiet_inside_the_linear_range() -> No
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         kart.yaw_rate_gain(np.array([10.0, 30.0]))
+        # a scalar speed with an array of radii broadcasts as the figure does
+        viscous = kartcli.load("formula-viscous")
+        K = viscous.understeer_gradient("constant-speed", 20.0, radius=np.array([10.0, 20.0]))
+        assert np.shape(K) == (2,)
+        kart.understeer_gradient("constant-steer", steer_angle=np.array([0.05, np.inf]))
         kart.understeer_gradient("constant-steer", steer_angle=0.05)
         kart.figure("understeer_gradient", speed=20.0)
 
@@ -202,3 +220,19 @@ def test_a_library_kart_warns_of_steer_and_lateral_acceleration_beyond_the_linea
         "(|δ| ≤ 10 deg)",
         "lateral acceleration up to 0.92 g is beyond the linear range of the model (≤ 0.6 g)",
     ]
+
+
+def test_the_rounded_critical_speed_itself_is_beyond_whatever_the_sign_of_det_a() -> None:
+    # at the float u_cr, det A rounds positive about as often as negative
+    from kartcli import core
+    from kartcli.config import load_kart
+
+    positive = 0
+    for rear_track in np.linspace(1.0, 1.3, 31):
+        for mass in (150.0, 165.0, 180.0):
+            kart = load_kart("oversteer", {"rear_track": rear_track, "mass": mass}).kart
+            u_cr = float(core.critical_speed(kart))
+            positive += bool(core.determinant(kart, u_cr) > 0)
+            assert not core.steady_state_exists(kart, u_cr)
+            assert core.steady_state_exists(kart, np.nextafter(u_cr, 0) * (1 - 1e-12))
+    assert positive > 0  # the case the sign alone gets wrong is among them

@@ -130,13 +130,21 @@ def steady_state_exists(
     so no real turn settles there; at it the gains diverge. A clutch
     differential slipping in a turn tighter than its lock radius has no yaw
     damping from the axle: with ``radius`` (m) given, such a turn is held only
-    below the ordinary vehicle's critical speed.
+    below the ordinary vehicle's critical speed. At the rounded ``u_cr`` that
+    :func:`critical_speed` returns, ``det A`` is a rounding error of either sign,
+    so a speed at or above that ``u_cr`` counts as beyond whatever its sign.
     """
-    exists = np.asarray(determinant(kart, speed)) > 0
+    u = np.asarray(speed, dtype=float)
+
+    def below(vehicle: Kart) -> npt.NDArray[np.bool_]:
+        return (np.asarray(determinant(vehicle, u)) > 0) & ~(
+            u >= np.asarray(critical_speed(vehicle))
+        )
+
+    exists = below(kart)
     if kart.differential is Differential.CLUTCH and radius is not None:
         slipping = np.abs(np.asarray(radius, dtype=float)) < np.asarray(lock_radius(kart))
-        ordinary = np.asarray(determinant(kart.ordinary(), speed)) > 0
-        exists = np.where(slipping, ordinary, exists)
+        exists = np.where(slipping, below(kart.ordinary()), exists)
     return np.asarray(exists)
 
 
