@@ -10,8 +10,9 @@ docs/model.md.
 Warnings the command line prints on stderr are issued here as
 :class:`kartcli.errors.ModelWarning`: implausible values by :func:`load`,
 everything ``kartcli sweep`` warns of by :func:`sweep`, and by the figure
-methods of :class:`Kart` steady turns at or above the critical speed and
-steer angles or lateral accelerations beyond the linear range. Errors are
+methods of :class:`Kart` (``turn`` aside) a speed given, or placed by a radius
+and a lateral acceleration, at or above the critical speed, and steer angles or
+lateral accelerations given beyond the linear range. Errors are
 :class:`kartcli.errors.InputError`, a :class:`ValueError`.
 """
 
@@ -27,7 +28,7 @@ import numpy as np
 from kartcli import core
 from kartcli.config import KartConfig, distinct_labels, from_mapping, implausible, load_kart
 from kartcli.core import ArrayLike
-from kartcli.errors import InputError, ModelWarning
+from kartcli.errors import InputError, ModelWarning, printable
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
@@ -164,9 +165,7 @@ class Kart:
             lateral_acceleration=lateral_acceleration,
         )
         if speed is None and radius is not None and lateral_acceleration is not None:
-            # a point on a constant-radius line has the speed u = √(a_y R)
-            with np.errstate(invalid="ignore"):
-                speed = np.sqrt(np.multiply(lateral_acceleration, radius))
+            speed = _placed_speed({"radius": radius, "lateral_acceleration": lateral_acceleration})
         self._warn_beyond("understeer gradients", speed, radius)
         self._warn_nonlinear(steer_angle, lateral_acceleration)
         return _array_like(K)
@@ -245,6 +244,7 @@ class Kart:
             For an unknown figure or manoeuvre, or an operating value it needs.
         """
         from kartcli.figures import FIGURES, evaluate
+        from kartcli.validity import values_of
 
         if name not in FIGURES:
             raise ValueError(f"unknown figure {name!r}; expected one of {', '.join(FIGURES)}")
@@ -256,7 +256,9 @@ class Kart:
             at = {**at, "speed": _speed(at["speed"])}
         found = _figure(evaluate(name, self.model, held, **at))
         if FIGURES[name].of_steady_turn(held):
-            self._warn_beyond(f"values of {name}", at["speed"], at.get("radius"))
+            self._warn_beyond(values_of([name]), at["speed"], at.get("radius"))
+        elif FIGURES[name].steady and {"radius", "lateral_acceleration"} <= at.keys():
+            self._warn_beyond(values_of([name]), _placed_speed(at), at["radius"])
         self._warn_nonlinear(at.get("steer_angle"), at.get("lateral_acceleration"))
         return found
 
@@ -272,10 +274,12 @@ class Kart:
         if speed is None:
             return
         u = np.asarray(speed, dtype=float)
+        r = None
+        if radius is not None:
+            u, r = np.broadcast_arrays(u, np.asarray(radius, dtype=float))
         placed = np.isfinite(u)
         beyond = UnreachableTurns(said)
-        r = None if radius is None else np.broadcast_to(np.asarray(radius, float), u.shape)[placed]
-        beyond.add(self.label, self.model, u[placed], radius=r)
+        beyond.add(self.label, self.model, u[placed], radius=None if r is None else r[placed])
         _warn(beyond.warnings(), stacklevel=4)
 
     def _warn_nonlinear(
@@ -285,9 +289,11 @@ class Kart:
         from kartcli.validity import small_angle_warnings
 
         def largest(value: ArrayLike | None) -> float:
+            """The largest finite magnitude, as the command line takes it from its rows."""
             if value is None:
                 return 0.0
-            return float(np.nanmax(np.abs(np.asarray(value, dtype=float)), initial=0.0))
+            magnitude = np.abs(np.asarray(value, dtype=float))
+            return float(np.max(magnitude[np.isfinite(magnitude)], initial=0.0))
 
         found = small_angle_warnings(
             steer_angle=largest(steer_angle), lateral_acceleration=largest(lateral_acceleration)
@@ -394,12 +400,27 @@ def _warn(messages: list[str], stacklevel: int = 3) -> None:
         warnings.warn(message, ModelWarning, stacklevel=stacklevel)
 
 
-def _speed(value: ArrayLike) -> ArrayLike:
-    """A forward speed (m/s) checked as the command line checks ``--speed``."""
-    speed = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(speed) & (speed > 0)):
-        raise InputError(f"speed {value!r}: every value must be a finite number greater than zero")
-    return value
+def _speed(value: object) -> ArrayLike:
+    """A forward speed (m/s) checked as the command line checks ``--speed``, as floats."""
+    try:
+        if isinstance(value, str | bytes):
+            raise TypeError  # a number in SI, not text with units as overrides take
+        speed = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"speed {printable(repr(value))}: expected a number or an array of numbers, m/s"
+        ) from None
+    bad = ~(np.isfinite(speed) & (speed > 0))
+    if bad.any():
+        first = float(speed[bad].flat[0])
+        raise InputError(f"speed {first!r}: every value must be a finite number greater than zero")
+    return float(speed) if speed.ndim == 0 else speed
+
+
+def _placed_speed(at: Mapping[str, ArrayLike]) -> ArrayLike:
+    """The speed ``u = √(a_y R)`` of a point on a constant-radius line, m/s."""
+    with np.errstate(invalid="ignore"):
+        return np.sqrt(np.multiply(at["lateral_acceleration"], at["radius"]))
 
 
 def _array_like(value: Any) -> ArrayLike:

@@ -201,6 +201,19 @@ def test_a_speed_that_is_not_positive_is_refused_as_on_the_command_line(call, sp
         call(kartcli.load("reference"), speed)
 
 
+@pytest.mark.parametrize("speed", ["20", "20 km/h", b"20"])
+def test_a_speed_that_is_not_a_number_is_refused_in_one_line(speed) -> None:
+    with pytest.raises(kartcli.InputError, match=r"^speed .*: expected a number or an array"):
+        kartcli.load("reference").yaw_rate_gain(speed)
+
+
+def test_a_long_array_of_speeds_is_named_by_its_first_bad_value() -> None:
+    speeds = np.linspace(-1.0, 40.0, 2000)
+    with pytest.raises(kartcli.InputError) as raised:
+        kartcli.load("reference").yaw_rate_gain(speeds)
+    assert str(raised.value) == "speed -1.0: every value must be a finite number greater than zero"
+
+
 def test_from_dict_of_something_else_is_a_type_error() -> None:
     with pytest.raises(
         TypeError, match=r"^from_dict: expected a mapping of kart-file keys, got list"
