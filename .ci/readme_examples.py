@@ -66,7 +66,7 @@ def check_plots(readme_path: str) -> int:
                 print(f"README plot example failed: $ {line} (exit {run.returncode})")
                 print(run.stderr, end="")
     print(f"{len(found) - failed} of {len(found)} README plot examples draw their plots")
-    return 1 if failed else 0
+    return 1 if failed or not found else 0  # none found: the README's blocks have moved
 
 
 def main(readme_path: str) -> int:

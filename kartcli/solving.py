@@ -55,8 +55,8 @@ Array: TypeAlias = "npt.NDArray[Any]"
 #: How close a root must bring the figure to its target, relative to the target.
 TOLERANCE = 1e-10
 #: How near T a local extreme of |F − T| must come to be polished as a root where F
-#: only touches T, relative to the figure's scale: golden-section search brings such
-#: a root to within rounding, far below this.
+#: only touches T, relative to the scale of :func:`_scale` (|T|, or the figure's size
+#: for T = 0): golden-section search brings such a root to within rounding, far below.
 TOUCH = 1e-6
 #: Points at which the bracketing search evaluates the figure over the range.
 SCAN = 4097

@@ -505,8 +505,8 @@ def test_a_differential_varied_and_a_figure_at_a_point_on_its_line(cli) -> None:
     assert run.exit_code == 2
     assert run.stderr == (
         "kartcli: error: formula-clutch: the understeer gradient of constant-speed with a "
-        "clutch differential needs lateral_acceleration or radius; write the point into "
-        "--figures, e.g. understeer_gradient@ay=4m/s2\n"
+        "clutch differential needs lateral_acceleration or radius; write it into the "
+        "figure's name in --figures (@ay=VALUE or @R=VALUE)\n"
     )
 
 
@@ -530,6 +530,11 @@ def test_a_figure_with_a_lateral_acceleration_written_in_takes_the_speeds_of_spe
         "understeer_gradient@u=30@ay=3",
     ]
     assert run.stdout == written.stdout
+    # a radius written in with the lateral acceleration is not replaced by --speed's values
+    radius = "understeer_gradient@R=30@ay=3"
+    whole = cli("montecarlo", *args, *common, "--speed", "20,30", "--figures", radius)
+    assert (whole.exit_code, whole.stdout) == (1, "")
+    assert whole.stderr.startswith("kartcli: error: --figures understeer_gradient: needs speed")
 
 
 def test_speeds_whose_row_names_would_be_the_same_are_refused_naming_the_speed(cli) -> None:

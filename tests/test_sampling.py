@@ -123,8 +123,8 @@ def test_a_tolerance_on_a_key_no_config_uses_is_refused(cli) -> None:
     run = cli("montecarlo", "reference", "oversteer", "--tolerance", "rolling_radius=±5mm")
     assert (run.exit_code, run.stdout) == (2, "")
     assert run.stderr == (
-        "kartcli: error: --tolerance rolling_radius: a locked differential does not use it; "
-        "varying it changes nothing\n"
+        "kartcli: error: --tolerance rolling_radius: no config's differential (locked) uses "
+        "it; varying it changes nothing\n"
     )
     used = cli(
         "montecarlo", "reference", "formula-viscous", "--tolerance", "rolling_radius=±5mm",

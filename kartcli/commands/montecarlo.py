@@ -157,10 +157,6 @@ def command(
     written = output.suffix.lower()[1:] if plot and output is not None else fmt.value
     panels = len(study.figures) + (1 if study.events else 0)
     inches, plot_warnings = settings(written, output, dpi, size, histogram_size(panels))
-    if plot:
-        from kartcli.plotting import pyplot
-
-        pyplot()  # refuse before the work when matplotlib is missing
     out_format = _samples_format(samples_out, output)
     precheck(output)
     precheck(samples_out, "--samples-out")
@@ -170,7 +166,7 @@ def command(
         if all(config.unused(tolerance_.key) for config in karts):
             kinds = ", ".join(sorted({config.differential for config in karts}))
             raise InputError(
-                f"--tolerance {tolerance_.key}: a {kinds} differential does not use it; "
+                f"--tolerance {tolerance_.key}: no config's differential ({kinds}) uses it; "
                 "varying it changes nothing"
             )
     if seed is None:
@@ -257,9 +253,12 @@ def plan(
 
         base = name.split("@")[0]
         needs_speed = base in FIGURES and "speed" in FIGURES[base].needs(constant_speed)
-        # --speed applies unless a speed is written in (understeer_gradient@ay=4.9 takes it)
+        # --speed applies unless the point is written in: a speed, or a lateral acceleration
+        # with a radius or steer angle (understeer_gradient@ay=4.9 alone takes --speed)
+        written = written_variables(name, "--figures")
+        placed = "lateral_acceleration" in written and bool(written & {"radius", "steer_angle"})
         each: list[float | None] = [None]
-        if needs_speed and "speed" not in written_variables(name, "--figures"):
+        if needs_speed and "speed" not in written and not placed:
             each = list(speeds)
         for at_speed in each:
             at = figure_at(name, constant_speed, {"speed": at_speed}, "--figures")
@@ -306,9 +305,11 @@ def rows(
                 study, config, quantiles=quantiles, unreachable=unreachable
             )
         except core.OperatingPointError as error:
+            from kartcli.figure_specs import SUFFIXES
+
+            written = " or ".join(f"@{SUFFIXES[n]}=VALUE" for n in error.needs)
             raise InputError(
-                f"{config.label}: {error}; write the point into --figures, e.g. "
-                "understeer_gradient@ay=4m/s2"
+                f"{config.label}: {error}; write it into the figure's name in --figures ({written})"
             ) from None
         summaries.append(summary)
     found: list[dict[str, Value]] = []
