@@ -192,6 +192,19 @@ class Study:
         return min(BLOCK, self.samples - index * BLOCK)
 
 
+def check_used(tolerances: tuple[Tolerance, ...], configs: list[KartConfig]) -> None:
+    """Refuse a tolerance on a key no config's model uses: a differential's own key
+    (``rolling_radius``) is ignored by the other differentials, so varying it there
+    changes nothing, as for the keys the model never uses (:func:`parse_tolerance`)."""
+    for tolerance in tolerances:
+        if all(config.unused(tolerance.key) for config in configs):
+            kinds = ", ".join(sorted({config.differential for config in configs}))
+            raise InputError(
+                f"--tolerance {tolerance.key}: no config's differential ({kinds}) uses it; "
+                "varying it changes nothing"
+            )
+
+
 def check_tolerances(tolerances: list[Tolerance]) -> tuple[Tolerance, ...]:
     """Each key once, at most one way of placing G and one of giving each stiffness."""
     keys = [t.key for t in tolerances]

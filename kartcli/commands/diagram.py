@@ -288,14 +288,15 @@ def handling_lines(
                     delta = np.broadcast_to(np.asarray(turn.steer_angle), a_y.shape)
                     radius = np.asarray(turn.radius)
                 difference = np.asarray(turn.front_slip_angle) - np.asarray(turn.rear_slip_angle)
-                # l/R as l r / u: zero, not undefined, on the straight line at a_y = 0
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    ackermann = kart.l * np.asarray(turn.yaw_rate) / speed
-                radii = np.broadcast_to(np.asarray(turn.radius), a_y.shape)
                 if manoeuvre is Manoeuvre.CONSTANT_RADIUS:
                     # the held radius as given, not u/r rounded on the way back
                     radii = np.full_like(a_y, held_value)
                     ackermann = np.full_like(a_y, kart.l / held_value)
+                else:
+                    radii = np.broadcast_to(np.asarray(turn.radius), a_y.shape)
+                    # l/R as l r / u: zero, not undefined, on the straight line at a_y = 0
+                    with np.errstate(divide="ignore", invalid="ignore"):
+                        ackermann = kart.l * np.asarray(turn.yaw_rate) / speed
                 # no steady turn there: past the constant-steer limit, or at rest
                 shown = np.isfinite(delta) & (speed > 0)
                 beyond.add(

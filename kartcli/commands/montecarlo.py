@@ -142,6 +142,7 @@ def command(
     size: Size = None,
 ) -> None:
     """Statistics of the figures when kart values have tolerances (Monte Carlo)."""
+    from kartcli import sampling
     from kartcli.plotting import FORMATS, settings
 
     study = plan(
@@ -161,22 +162,13 @@ def command(
     precheck(output)
     precheck(samples_out, "--samples-out")
     karts = load(configs, sets)
-    for tolerance_ in study.tolerances:
-        # a differential's own keys (rolling_radius) are ignored by the other differentials
-        if all(config.unused(tolerance_.key) for config in karts):
-            kinds = ", ".join(sorted({config.differential for config in karts}))
-            raise InputError(
-                f"--tolerance {tolerance_.key}: no config's differential ({kinds}) uses it; "
-                "varying it changes nothing"
-            )
+    sampling.check_used(study.tolerances, karts)
     if seed is None:
         warn_seed(study.seed)
     result, summaries = rows(study, karts, plot=plot)
     result.warnings[:0] = plot_warnings
     refuse_if_strict(result.warnings)  # before the samples file, the plot and the rows
     if samples_out is not None:
-        from kartcli import sampling
-
         sampling.write_samples(study, karts, samples_out, out_format)
     if plot:
         assert output is not None
