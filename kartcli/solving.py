@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
@@ -96,10 +96,15 @@ class Solution:
 
 @dataclass(frozen=True)
 class Answer:
-    """Every solution in the range, nearest the current values first, and how found."""
+    """Every solution in the range, nearest the current values first, and how found.
+
+    ``warnings`` say where every value of a stretch of the range gives the target
+    (the figure flat at it), whose ends then stand among the solutions.
+    """
 
     solutions: list[Solution]
     method: str
+    warnings: list[str] = field(default_factory=list)
 
 
 class Setup:
@@ -202,12 +207,18 @@ def solve_one(setup: Setup, goal: Goal, unknown: Unknown) -> Answer:
         )
     scale = _scale(target, evaluate(np.array([unknown.current]))[0], F)
     closed = _closed_form(setup, goal, unknown)
+    warnings: list[str] = []
     if closed is not None:
         candidates, degree = closed
         method = f"closed form (a polynomial of degree {degree} in {key})"
     else:
-        candidates = _bracketed(evaluate, scan, target, scale)
+        candidates, flats = _bracketed(evaluate, scan, target, scale)
         method = f"bracketing ({SCAN:,} points, bisection)"
+        warnings = [
+            f"{figure.label} is {_shown(figure, target)} for every {key} from "
+            f"{_key_shown(key, low)} to {_key_shown(key, high)}; the solutions are its ends"
+            for low, high in flats
+        ]
     found: list[tuple[float, float]] = []  # (root, |F − T|)
     for candidate in candidates:
         root = _polish(evaluate, candidate, target, unknown)
@@ -219,7 +230,7 @@ def solve_one(setup: Setup, goal: Goal, unknown: Unknown) -> Answer:
         raise NotComputableError(_unreachable(figure, target, unknown, scan, F))
     roots.sort(key=lambda r: (abs(r - unknown.current), r))
     solutions = [Solution((r,), (float(evaluate(np.array([r]))[0]),)) for r in roots]
-    return Answer(solutions, method)
+    return Answer(solutions, method, warnings)
 
 
 def _distinct(
@@ -391,10 +402,15 @@ def real_roots(coefficients: Array) -> list[float]:
 
 def _bracketed(
     evaluate: Callable[[Array], Array], scan: Array, target: float, scale: float
-) -> list[float]:
-    """Candidate roots of ``F − T`` over ``scan``: its sign changes bisected, and its local
-    extremes in size refined by golden-section search (a root where F only touches T),
-    kept where ``|F − T|`` falls to within ``TOUCH × scale`` there."""
+) -> tuple[list[float], list[tuple[float, float]]]:
+    """Candidate roots of ``F − T`` over ``scan``, and the stretches where F equals T.
+
+    Its sign changes are bisected, and its local extremes in size refined by
+    golden-section search (a root where F only touches T), kept where ``|F − T|``
+    falls to within ``TOUCH × scale`` there. Scanned points where F is exactly T
+    are roots; a run of them is a stretch where F stays at T (an overshoot that
+    stays 0), whose ends, found by bisection, stand for it.
+    """
 
     def g(p: Array) -> Array:
         return evaluate(p) - target
@@ -402,7 +418,19 @@ def _bracketed(
     values = g(scan)
     defined = ~np.isnan(values)
     sign = np.sign(values)
-    candidates = [float(scan[i]) for i in np.flatnonzero(defined & (values == 0))]
+    exact = (defined & (values == 0)).astype(np.int8)
+    edges = np.diff(np.concatenate([[0], exact, [0]]))
+    candidates: list[float] = []
+    flats: list[tuple[float, float]] = []
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    for first, last in zip(starts, ends, strict=True):
+        if first == last:
+            candidates.append(float(scan[first]))
+            continue
+        begins = float(scan[first]) if first == 0 else _edge(g, scan[first - 1], scan[first])
+        stops = float(scan[last]) if last == len(scan) - 1 else _edge(g, scan[last + 1], scan[last])
+        candidates += [begins, stops]
+        flats.append((begins, stops))
     pairs = np.flatnonzero(defined[:-1] & defined[1:] & (sign[:-1] * sign[1:] < 0))
     if pairs.size:
         low, high = scan[pairs].copy(), scan[pairs + 1].copy()
@@ -425,13 +453,28 @@ def _bracketed(
         & (size[inner] <= size[inner - 1])
         & (size[inner] <= size[inner + 1])
         & (sign[inner - 1] == sign[inner + 1])
+        & (size[inner] > 0)  # an exact root already, taken above
     ]
     if valleys.size:
         # every point of a plateau (an overshoot that stays 0) is such an extreme: only
         # those where F comes close to T can be roots, the rest are not polished
         lowest = _golden(g, scan[valleys - 1], scan[valleys + 1])
         candidates += [float(x) for x in lowest[np.abs(g(lowest)) <= TOUCH * scale]]
-    return candidates
+    return candidates, flats
+
+
+def _edge(g: Callable[[Array], Array], outside: float, inside: float) -> float:
+    """Where ``g`` stops being exactly 0, between ``outside`` (not 0) and ``inside`` (0),
+    by bisection: the last value at which it is 0."""
+    for _ in range(200):
+        middle = (outside + inside) / 2
+        if middle in (outside, inside):
+            break
+        if g(np.array([middle]))[0] == 0:
+            inside = middle
+        else:
+            outside = middle
+    return float(inside)
 
 
 def _golden(g: Callable[[Array], Array], low: Array, high: Array) -> Array:

@@ -589,3 +589,26 @@ def test_the_coefficient_of_a_viscous_coupling_for_a_gradient(cli) -> None:
     assert core.understeer_gradient(kart, "constant-speed", speed=20.0) == pytest.approx(
         math.radians(0.5) / 9.80665, rel=1e-9
     )
+
+
+def test_a_figure_that_stays_at_its_target_gives_the_ends_of_the_stretch(cli) -> None:
+    args = ("--figure", "yaw_rate_overshoot@u=20", "--value", "0", "--adjust", "yaw_inertia")
+    run = cli("target", "reference", *args, "--within", "10:100", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    _, rows = read_csv(run.stdout)
+    low, high = sorted(number(r["value"]) for r in rows)
+    assert high == 100.0  # the stretch runs on to the end of the range
+    assert run.stderr == (
+        f"kartcli: warning: yaw_rate_overshoot@u=20 is 0 % for every yaw_inertia from "
+        f"{low:.4g} kg m² to 100 kg m²; the solutions are its ends\n"
+    )
+
+    def overshoot(yaw_inertia: float) -> float:
+        sweep = cli(
+            "sweep", "reference", "--set", f"yaw_inertia={yaw_inertia!r}", "--vary", "speed=20",
+            "--figures", "yaw_rate_overshoot", "--model", "kart", "-f", "csv",
+        )  # fmt: skip
+        return number(read_csv(sweep.stdout)[1][0]["yaw_rate_overshoot"])
+
+    # the lower end is where the overshoot leaves 0: none there, some just below
+    assert overshoot(low) == 0.0 < overshoot(low * (1 - 1e-9))

@@ -153,7 +153,19 @@ def test_golden_section_search_finds_each_intervals_minimum_at_once() -> None:
 def test_a_flat_figure_away_from_its_target_gives_no_candidate_roots() -> None:
     scan = np.linspace(1.0, 100.0, 4097)
     flat = solving._bracketed(lambda p: np.zeros_like(p), scan, target=0.05, scale=0.05)
-    assert flat == []
+    assert flat == ([], [])
     # one that only touches its target, at 50, is found there
-    touching = solving._bracketed(lambda p: 0.05 - (p - 50.0) ** 2, scan, target=0.05, scale=0.05)
-    assert len(touching) == 1 and touching[0] == pytest.approx(50.0, abs=1e-6)
+    touching, flats = solving._bracketed(
+        lambda p: 0.05 - (p - 50.0) ** 2, scan, target=0.05, scale=0.05
+    )
+    assert len(touching) == 1 and touching[0] == pytest.approx(50.0, abs=1e-6) and flats == []
+
+
+def test_a_figure_that_stays_at_its_target_gives_the_ends_of_that_stretch() -> None:
+    scan = np.linspace(1.0, 100.0, 4097)
+
+    def figure(p: np.ndarray) -> np.ndarray:  # 0 from 20 to 70, as an overshoot that stays 0
+        return np.where(p < 20.0, 20.0 - p, np.where(p > 70.0, p - 70.0, 0.0))
+
+    candidates, flats = solving._bracketed(figure, scan, target=0.0, scale=1.0)
+    assert (candidates, flats) == ([20.0, 70.0], [(20.0, 70.0)])

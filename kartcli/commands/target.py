@@ -268,7 +268,7 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
         f"figure{'s' if len(goals) > 1 else ''} to 1e-10 relative"
     ]
     title = f"Target for {config.label}"
-    warnings = beyond.warnings() if beyond is not None else []
+    warnings = answer.warnings + (beyond.warnings() if beyond is not None else [])
     result = Result(title, TARGET_COLUMNS, found, notes, warnings)
     result.layout = lambda colour: to_table(result, colour=colour)
     return result
