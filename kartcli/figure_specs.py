@@ -236,6 +236,11 @@ def _shown(name: str, manoeuvre: Manoeuvre) -> str:
     return f"{name}_{manoeuvre.value.replace('-', '_')}"
 
 
+def registry_name(text: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
+    """The registry name and manoeuvre of a figure as written (``K_constant_steer@u=15``)."""
+    return _of_manoeuvre(text.split("@")[0].strip(), manoeuvre)
+
+
 def _of_manoeuvre(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
     """``understeer_gradient_constant_steer`` → the registry's name and its manoeuvre."""
     from kartcli.figures import FIGURES

@@ -99,6 +99,20 @@ def test_a_figure_named_with_its_manoeuvre_is_shown_in_its_columns_unit(cli) -> 
     assert "deg/g" in line and f"{record['p50'] * deg_per_g:.4g}" in line
 
 
+def test_a_figure_named_with_a_manoeuvre_that_needs_a_speed_takes_speed(cli) -> None:
+    common = ("--tolerance", "mass=±1kg", "--samples", "100", "--seed", "1", "-f", "csv")
+    named = cli("montecarlo", "reference", *common, "--speed", "10,20",
+                "--figures", "understeer_gradient_constant_speed")  # fmt: skip
+    plain = cli("montecarlo", "reference", *common, "--speed", "10,20",
+                "--figures", "understeer_gradient")  # fmt: skip
+    assert (named.exit_code, plain.exit_code) == (0, 0), named.stderr
+    assert named.stdout == plain.stdout
+    assert [r["figure"] for r in read_csv(named.stdout)[1]] == [
+        "understeer_gradient@u=10", "understeer_gradient@u=10",
+        "understeer_gradient@u=20", "understeer_gradient@u=20",
+    ]  # fmt: skip
+
+
 def test_the_same_seed_gives_the_same_output_and_another_does_not(cli) -> None:
     args = ("montecarlo", "oversteer", *STIFFNESSES, "--samples", "70000", "-f", "csv")
     first = cli(*args, "--seed", "123")

@@ -208,7 +208,13 @@ def plan(
 ) -> Study:
     """Parse and check the options before any config is read; draw a seed when none is given."""
     from kartcli import sampling
-    from kartcli.figure_specs import distinct, figure_at, label, written_variables
+    from kartcli.figure_specs import (
+        distinct,
+        figure_at,
+        label,
+        registry_name,
+        written_variables,
+    )
     from kartcli.manoeuvre import Manoeuvre
 
     if not tolerances:
@@ -243,8 +249,8 @@ def plan(
             continue
         from kartcli.figures import FIGURES
 
-        base = name.split("@")[0]
-        needs_speed = base in FIGURES and "speed" in FIGURES[base].needs(constant_speed)
+        base, held = registry_name(name, constant_speed)
+        needs_speed = base in FIGURES and "speed" in FIGURES[base].needs(held)
         # --speed applies unless the point is written in: a speed, or a lateral acceleration
         # with a radius or steer angle (understeer_gradient@ay=4.9 alone takes --speed)
         written = written_variables(name, "--figures")
