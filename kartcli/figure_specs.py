@@ -19,6 +19,7 @@ from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
     from kartcli import core
+    from kartcli.core import OperatingPointError
 
 #: Row names of the operating variables, as ``compare`` writes them (SI values); the
 #: lateral acceleration places a point along a line that a differential bends.
@@ -234,6 +235,13 @@ def _shown(name: str, manoeuvre: Manoeuvre) -> str:
     if name == "understeer_gradient" and manoeuvre is Manoeuvre.CONSTANT_RADIUS:
         return ORDINARY_GRADIENT
     return f"{name}_{manoeuvre.value.replace('-', '_')}"
+
+
+def missing_point(label: str, error: OperatingPointError, option: str) -> InputError:
+    """The error for a figure whose point on a curved handling line is not placed, saying
+    how to write it into the figure's name (``@ay=VALUE``) in ``option``."""
+    written = " or ".join(f"@{SUFFIXES[n]}=VALUE" for n in error.needs)
+    return InputError(f"{label}: {error}; write it into the figure's name in {option} ({written})")
 
 
 def registry_name(text: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:

@@ -612,3 +612,22 @@ def test_a_figure_that_stays_at_its_target_gives_the_ends_of_the_stretch(cli) ->
 
     # the lower end is where the overshoot leaves 0: none there, some just below
     assert overshoot(low) == 0.0 < overshoot(low * (1 - 1e-9))
+
+
+def test_a_point_a_clutch_needs_is_asked_for_naming_the_config(cli) -> None:
+    args = ("--value", "0.1deg/g", "--adjust", "differential_preload")
+    run = cli("target", "formula-clutch", "--figure", "understeer_gradient@u=20", *args)
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert run.stderr == (
+        "kartcli: error: formula-clutch: the understeer gradient of constant-speed with a "
+        "clutch differential needs lateral_acceleration or radius; write it into the "
+        "figure's name in --figure (@ay=VALUE or @R=VALUE)\n"
+    )
+    # placed, the point is searched: K is K0 while the clutch slips and the locked K once
+    # the preload holds it, so 0.1 deg/g (below K0) is out of reach
+    placed = cli("target", "formula-clutch", "--figure", "understeer_gradient@u=20@ay=3", *args)
+    assert placed.exit_code == 1
+    assert placed.stderr.startswith(
+        "kartcli: error: no differential_preload from 1 N m to 20000 N m gives "
+        "understeer_gradient@u=20@ay=3 = 0.1 deg/g; it reaches 0.1592 deg/g"
+    )

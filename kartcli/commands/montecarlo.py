@@ -303,12 +303,9 @@ def rows(
                 study, config, quantiles=quantiles, unreachable=unreachable
             )
         except core.OperatingPointError as error:
-            from kartcli.figure_specs import SUFFIXES
+            from kartcli.figure_specs import missing_point
 
-            written = " or ".join(f"@{SUFFIXES[n]}=VALUE" for n in error.needs)
-            raise InputError(
-                f"{config.label}: {error}; write it into the figure's name in --figures ({written})"
-            ) from None
+            raise missing_point(config.label, error, "--figures") from None
         summaries.append(summary)
     found: list[dict[str, Value]] = []
     for summary in summaries:

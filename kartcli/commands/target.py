@@ -216,7 +216,7 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
     """Every solution, nearest the current values first: a row per key of each solution."""
     import numpy as np
 
-    from kartcli import solving
+    from kartcli import core, solving
     from kartcli.columns import engineering
     from kartcli.validity import UnreachableTurns, values_of
 
@@ -230,10 +230,15 @@ def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[st
         else:
             low, high = solving.default_range(setup, key, keys)
         unknowns.append(solving.Unknown(key, setup.current(key), low, high))
-    if len(keys) == 1:
-        answer = solving.solve_one(setup, goals[0], unknowns[0])
-    else:
-        answer = solving.solve_many(setup, goals, unknowns)
+    try:
+        if len(keys) == 1:
+            answer = solving.solve_one(setup, goals[0], unknowns[0])
+        else:
+            answer = solving.solve_many(setup, goals, unknowns)
+    except core.OperatingPointError as error:
+        from kartcli.figure_specs import missing_point
+
+        raise missing_point(config.label, error, "--figure") from None
     found: list[dict[str, Value]] = []
     steady = [g for g in goals if g.figure.steady]
     beyond = UnreachableTurns(values_of(g.figure.label for g in steady)) if steady else None
