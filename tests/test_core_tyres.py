@@ -24,6 +24,11 @@ FRONT_NOMINAL = {"nominal_load": 480.0, "lambda_Fz0": 1.5}
 REAR = {"pCy1": 1.8, "pDy1": 1.35, "pEy1": 0.6, "pKy1": 38.0, "pKy2": 1.55, "pKy4": 1.9}
 REAR_X = {"pCx1": 1.9, "pDx1": 1.05, "pEx1": 0.8, "pKx1": 22.5, "pKx2": 2.5, "pKx3": -0.3}
 REAR_NOMINAL = {"nominal_load": 520.0, "lambda_Fz0": 1.5}
+#: The club kart's rear tyre, longitudinally, in PAC2002's own names.
+REAR_PAC2002 = {
+    "PCX1": 1.9, "PDX1": 1.05, "PEX1": 0.8, "PKX1": 22.5, "PKX2": 2.5, "PKX3": -0.3,
+    "FZ0": 520.0, "LFZO": 1.5,
+}  # fmt: skip
 
 #: Light to heavy: the club kart's static loads per tyre and both tyres' Fz0′ among them.
 LOADS = np.array([50.0, 200.0, 334.2, 509.4, 720.0, 780.0, 1500.0, 3000.0])
@@ -60,18 +65,7 @@ def test_slip_stiffness_is_the_slope_of_the_pac2002_force() -> None:
     K = slip_stiffness(LOADS, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL)
 
     def force(kappa):
-        return longitudinal_force_pac2002(
-            kappa,
-            LOADS,
-            PCX1=1.9,
-            PDX1=1.05,
-            PEX1=0.8,
-            PKX1=22.5,
-            PKX2=2.5,
-            PKX3=-0.3,
-            FZ0=520.0,
-            LFZO=1.5,
-        )
+        return longitudinal_force_pac2002(kappa, LOADS, **REAR_PAC2002)
 
     np.testing.assert_allclose(K, complex_step_slope(force), rtol=1e-13)
     np.testing.assert_allclose(K, central_difference_slope(force), rtol=1e-8)
@@ -90,18 +84,7 @@ def test_fastest_lap_combined_slip_weights_leave_the_slopes_unchanged() -> None:
     def combined_longitudinal(kappa):
         alpha = 0.0
         G = np.cos(1.1 * np.arctan(12.0 * alpha))
-        return G * longitudinal_force_pac2002(
-            kappa,
-            Fz,
-            PCX1=1.9,
-            PDX1=1.05,
-            PEX1=0.8,
-            PKX1=22.5,
-            PKX2=2.5,
-            PKX3=-0.3,
-            FZ0=520.0,
-            LFZO=1.5,
-        )
+        return G * longitudinal_force_pac2002(kappa, Fz, **REAR_PAC2002)
 
     K_alpha = cornering_stiffness(Fz, pKy1=38.0, pKy2=1.55, pKy4=1.9, **REAR_NOMINAL)
     K_kappa = slip_stiffness(Fz, pKx1=22.5, pKx2=2.5, pKx3=-0.3, **REAR_NOMINAL)
