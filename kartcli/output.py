@@ -390,6 +390,11 @@ def request_stop(exception: type[BaseException]) -> None:
     raise exception
 
 
+def stop_requested() -> bool:
+    """Whether a signal has asked to stop (see :func:`request_stop`)."""
+    return bool(_stop)
+
+
 def raise_if_stopped() -> None:
     """Raise the stop a signal asked for, if one has (see :func:`request_stop`)."""
     if _stop:

@@ -173,6 +173,15 @@ class KartcliGroup(TyperGroup):
 
             failure = stdout_failed(error)
             fail(str(failure), failure.status)
+        except BaseException:
+            # A signal's exception can come back as another: polars, imported while a
+            # Ctrl-C lands, panics on it (pyo3's PanicException, a BaseException). The
+            # output has been cleaned up on the way; the status is the signal's.
+            from kartcli.output import stop_requested
+
+            if not stop_requested():
+                raise
+            sys.exit(_stopped_status())
         sys.exit(status if isinstance(status, int) else ExitStatus.OK)
 
 

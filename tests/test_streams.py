@@ -371,6 +371,31 @@ def test_a_stop_swallowed_by_a_callback_still_leaves_no_file(tmp_path: Path, mon
     assert _files(tmp_path) == []
 
 
+def test_a_stop_that_comes_back_as_another_exception_exits_as_the_signal(
+    cli, tmp_path: Path, monkeypatch
+) -> None:
+    """polars, imported while a Ctrl-C lands, panics on the KeyboardInterrupt raised in its
+    startup hook: a PanicException (a BaseException) comes out instead. Seen once in ten
+    suites run with both cores busy."""
+    from kartcli import grid
+
+    class PanicException(BaseException):  # as pyo3 defines it
+        pass
+
+    def interrupted_import(*_args: object, **_kwargs: object) -> None:
+        try:
+            output.request_stop(KeyboardInterrupt)
+        except KeyboardInterrupt as error:
+            raise PanicException("called `Result::unwrap()` on an `Err` value") from error
+
+    monkeypatch.setattr(output, "_stop", [])
+    monkeypatch.setattr(grid, "_finish", interrupted_import)
+    target = tmp_path / "sweep.parquet"
+    run = cli("sweep", "reference", "--vary", "speed=5:40:1", "-o", str(target))
+    assert (run.exit_code, run.stderr) == (130, "kartcli: error: aborted\n")
+    assert _files(tmp_path) == []
+
+
 def test_a_run_whose_stop_was_swallowed_is_not_a_success(monkeypatch) -> None:
     from kartcli import process
 
