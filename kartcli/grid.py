@@ -37,7 +37,7 @@ from kartcli.config import (
 from kartcli.errors import InputError, NotComputableError, printable
 from kartcli.figures import DEFAULT_TEST, FIGURES, Evaluation, Transient
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
-from kartcli.output import Stream, open_output, raise_if_stopped, system_error
+from kartcli.output import Stream, open_output, raise_if_stopped, stops_deferred, system_error
 from kartcli.ranges import Values, implausible, parse_spec
 from kartcli.result import Result, Value, clean
 from kartcli.tyre_keys import TYRE_KEY
@@ -392,7 +392,8 @@ def run(
 
 def frame(plan: Plan, configs: list[KartConfig]) -> tuple[Any, list[str]]:
     """The whole sweep as one polars DataFrame (names as text, NaN as null), and its warnings."""
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     for config in configs:
         validate(plan, config)
@@ -413,7 +414,8 @@ def _frames(
 
     ``tally`` as for :func:`chunks`.
     """
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     n_models = len(plan.models)
     for index, config in enumerate(configs):
@@ -458,7 +460,8 @@ def finish(
     column, whose text polars writes faster than a String column's (a 10^6-point CSV
     sweep: 4-8 % less CPU); Parquet keeps plain strings for its readers.
     """
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     finished = []
     for name in columns:
@@ -522,7 +525,8 @@ def _write_json(rows: Iterator[Any], stream: Stream, _to_file: bool) -> None:
 
 def _parquet(plan: Plan, frames: Iterator[Any], finish: list[Any], stream: Stream) -> None:
     """The sweep's frames as Parquet, through :func:`sink_parquet`."""
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     types: dict[str, Any] = {"config": pl.UInt32, "model": pl.UInt8, "stable": pl.Boolean}
     schema = {name: types.get(name, pl.Float64) for name in plan.columns}
@@ -537,8 +541,9 @@ def sink_parquet(
     ``frames`` are polars frames of ``schema``; ``finish`` the expressions
     selected from them for the file.
     """
-    import polars as pl
-    from polars.io.plugins import register_io_source
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
+        from polars.io.plugins import register_io_source
 
     source = _PolarsSource(frames)
     with _recorded_signals() as raised:

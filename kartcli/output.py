@@ -375,6 +375,8 @@ def check_distinct(*outputs: tuple[str, Path | None]) -> None:
 #: The exception a signal asked kartcli to stop with (KeyboardInterrupt for SIGINT,
 #: Terminated for SIGTERM), once one has arrived; see :func:`request_stop`.
 _stop: list[type[BaseException]] = []
+#: How many :func:`stops_deferred` regions are open: within one, a stop is only recorded.
+_deferring = [0]
 
 
 def request_stop(exception: type[BaseException]) -> None:
@@ -387,7 +389,24 @@ def request_stop(exception: type[BaseException]) -> None:
     is completed, so an interrupted output is never left whole.
     """
     _stop.append(exception)
-    raise exception
+    if not _deferring[0]:
+        raise exception
+
+
+@contextlib.contextmanager
+def stops_deferred() -> Iterator[None]:
+    """A region in which a signal's stop is recorded but raised only at its end.
+
+    For importing polars: an exception raised in the Python code its start-up
+    calls makes it panic, which prints a Rust backtrace on stderr (a Ctrl-C or
+    SIGTERM in the first fraction of a second of a sweep's output).
+    """
+    _deferring[0] += 1
+    try:
+        yield
+    finally:
+        _deferring[0] -= 1
+    raise_if_stopped()
 
 
 def stop_requested() -> bool:

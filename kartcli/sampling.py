@@ -39,6 +39,7 @@ from kartcli import core
 from kartcli.config import KEYS, KartConfig, assembled, check_alternatives, freed
 from kartcli.errors import InputError, printable
 from kartcli.figure_specs import FigureAt
+from kartcli.output import stops_deferred
 from kartcli.validity import UnreachableTurns
 
 if TYPE_CHECKING:
@@ -821,7 +822,8 @@ def write_samples(study: Study, configs: list[KartConfig], path: Path, fmt: str)
 
     The samples are drawn again, as for another pass of :func:`summarise`.
     """
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     from kartcli.grid import finish, sink_parquet, write_csv
     from kartcli.output import open_output
@@ -842,7 +844,8 @@ def write_samples(study: Study, configs: list[KartConfig], path: Path, fmt: str)
 
 
 def _sample_frames(study: Study, configs: list[KartConfig]) -> Iterator[Any]:
-    import polars as pl
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     series = [Series(m, f) for f in study.figures for m in study.models]
     tallies = [Tally(m, e) for e in study.events for m in study.models]

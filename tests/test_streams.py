@@ -403,3 +403,51 @@ def test_a_run_whose_stop_was_swallowed_is_not_a_success(monkeypatch) -> None:
     assert process._stopped_status() == 130
     monkeypatch.setattr(output, "_stop", [])
     assert process._stopped_status() == 0
+
+
+def test_a_stop_in_a_deferred_region_is_raised_at_its_end(monkeypatch) -> None:
+    monkeypatch.setattr(output, "_stop", [])
+    reached = []
+    with pytest.raises(KeyboardInterrupt), output.stops_deferred():
+        output.request_stop(KeyboardInterrupt)  # as the signal handler does
+        reached.append("the rest of the region")
+    assert reached == ["the rest of the region"]
+    monkeypatch.setattr(output, "_stop", [])
+    with output.stops_deferred():  # nothing asked to stop: nothing raised
+        pass
+    with pytest.raises(KeyboardInterrupt):
+        output.request_stop(KeyboardInterrupt)  # outside a region: raised at once
+
+
+def test_every_import_of_polars_defers_stops() -> None:
+    """polars panics, with a Rust backtrace on stderr, on an exception raised in the
+    Python code its start-up calls: seen with a SIGTERM once in ten suites."""
+    import ast
+
+    unguarded = []
+    for path in sorted(Path(output.__file__).parent.rglob("*.py")):
+        tree = ast.parse(path.read_text())
+        guarded = {
+            id(node)
+            for block in ast.walk(tree)
+            if isinstance(block, ast.With)
+            and any("stops_deferred" in ast.unparse(item.context_expr) for item in block.items)
+            for node in ast.walk(block)
+        }
+        typing_only = {
+            id(node)
+            for block in ast.walk(tree)
+            if isinstance(block, ast.If) and ast.unparse(block.test) == "TYPE_CHECKING"
+            for node in ast.walk(block)
+        }
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom):
+                names = [node.module or ""]
+            else:
+                continue
+            polars = any(n == "polars" or n.startswith("polars.") for n in names)
+            if polars and id(node) not in guarded | typing_only:
+                unguarded.append(f"{path.name}:{node.lineno}")
+    assert unguarded == []
