@@ -21,6 +21,9 @@ from kartcli.tyre_keys import BLOCKS
 from kartcli.units import DIMENSIONS
 
 README = Path(__file__).parent.parent / "README.md"
+#: The model document and folder outside the repository, which nothing may name: the
+#: names are spelt in parts so that this file does not name them either.
+OUTSIDE_MODEL, OUTSIDE_DIR = "MODEL" + ".md", "../" + "shared"
 CONSOLE = re.compile(r"```console\n(.*?)```", re.S)
 
 
@@ -179,7 +182,7 @@ def test_citations_of_the_model_document_name_its_sections() -> None:
     cited: set[str] = set()
     for path in (f for f in files if f.name != "test_readme.py"):  # this file names them
         text = path.read_text()
-        assert "MODEL.md" not in text and "../shared" not in text, path
+        assert OUTSIDE_MODEL not in text and OUTSIDE_DIR not in text, path
         found = re.findall(r'docs/model\.md,?\s*\(?"([^"]+)"', text)
         cited |= {" ".join(name.split()) for name in found}  # wrapped across lines
     assert cited and cited <= headings, sorted(cited - headings)

@@ -72,7 +72,14 @@ def test_shell_pipe_into_head() -> None:
 
 @pytest.mark.slow  # a sweep of 10^7 points in a real process
 @pytest.mark.parametrize("fmt", ["csv", "json", "parquet"])
-def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path: Path, fmt: str) -> None:
+@pytest.mark.parametrize(
+    ("sent", "status"),
+    [(signal.SIGINT, 130), (signal.SIGTERM, 143)],  # SIGTERM: as `timeout` and a cancelled CI job
+    ids=["ctrl-c", "sigterm"],
+)
+def test_a_signal_exits_with_its_status_and_leaves_no_file(
+    tmp_path: Path, fmt: str, sent: signal.Signals, status: int
+) -> None:
     target = tmp_path / f"sweep.{fmt}"
     with subprocess.Popen(
         [*KARTCLI, *LONG_SWEEP, "-f", fmt, "-o", str(target)],
@@ -83,33 +90,13 @@ def test_ctrl_c_exits_130_and_leaves_no_file(tmp_path: Path, fmt: str) -> None:
         while not any(n.endswith(".part") for n in _files(tmp_path)):  # writing has started
             assert time.monotonic() < deadline and process.poll() is None
             time.sleep(0.02)  # polls the state; the sweep takes seconds to write
-        process.send_signal(signal.SIGINT)
+        process.send_signal(sent)
         stdout, stderr = process.communicate(timeout=30)
-    assert process.returncode == 130, stderr.decode()
+    assert process.returncode == status, stderr.decode()
     assert stdout == b""
     assert b"Traceback" not in stderr
-    assert _files(tmp_path) == []
-
-
-@pytest.mark.slow  # a sweep of 10^7 points in a real process
-@pytest.mark.parametrize("fmt", ["csv", "json", "parquet"])
-def test_sigterm_exits_143_and_leaves_no_file(tmp_path: Path, fmt: str) -> None:
-    """As `timeout` and a cancelled CI job stop a process."""
-    target = tmp_path / f"sweep.{fmt}"
-    with subprocess.Popen(
-        [*KARTCLI, *LONG_SWEEP, "-f", fmt, "-o", str(target)],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    ) as process:
-        deadline = time.monotonic() + 60
-        while not any(n.endswith(".part") for n in _files(tmp_path)):  # writing has started
-            assert time.monotonic() < deadline and process.poll() is None
-            time.sleep(0.02)  # polls the state; the sweep takes seconds to write
-        process.send_signal(signal.SIGTERM)
-        stdout, stderr = process.communicate(timeout=30)
-    assert process.returncode == 143, stderr.decode()
-    assert stdout == b""
-    assert stderr == b"kartcli: error: terminated\n"
+    if sent is signal.SIGTERM:
+        assert stderr == b"kartcli: error: terminated\n"
     assert _files(tmp_path) == []
 
 
