@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 Value = str | int | float | bool | None
 
@@ -25,6 +26,23 @@ class Result:
     warnings: list[str] = field(default_factory=list)
     #: A table of another shape than a row per row (compare's pivot), given colour or not.
     layout: Callable[[bool], str] | None = None
+
+
+def row_values(shape: tuple[int, ...], array: Any) -> list[Any]:
+    """An array (or a scalar, broadcast to ``shape``) as (nested) lists of row values:
+    floats, None for NaN and ±inf (a quantity that does not exist)."""
+    import numpy as np
+
+    values = np.broadcast_to(np.asarray(array, dtype=float), shape)
+    finite = np.isfinite(values)
+    listed: list[Any]
+    if finite.all():
+        listed = values.tolist()
+        return listed
+    found = values.astype(object)
+    found[~finite] = None
+    listed = found.tolist()
+    return listed
 
 
 def clean(value: object) -> Value:

@@ -26,7 +26,7 @@ from kartcli.options import (
     precheck,
     values,
 )
-from kartcli.result import Result, Value
+from kartcli.result import Result, Value, row_values
 from kartcli.units import KMH
 
 if TYPE_CHECKING:
@@ -154,7 +154,7 @@ def rows(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Result:
             response = transient.frequency_response(kart, speeds)
             missing.add(f"{config.label} ({model})", kart, speeds)
             metrics = [
-                _cells(speeds.shape, getattr(getattr(response, output), metric))
+                row_values(speeds.shape, getattr(getattr(response, output), metric))
                 for output in OUTPUTS
                 for metric in METRICS
             ]
@@ -201,11 +201,14 @@ def bode(
         for output in OUTPUTS:
             tf = getattr(tfs, output)
             shape = (u.size, frequencies.size)
-            gain, phase = _cells(shape, tf.gain(frequencies)), _cells(shape, tf.phase(frequencies))
+            gain, phase = (
+                row_values(shape, tf.gain(frequencies)),
+                row_values(shape, tf.phase(frequencies)),
+            )
             for i, speed in enumerate(u.tolist()):
                 columns = curves.setdefault((label, speed, model), {})
-                columns[f"{output}_gain"] = gain[i]  # type: ignore[assignment]
-                columns[f"{output}_phase"] = phase[i]  # type: ignore[assignment]
+                columns[f"{output}_gain"] = gain[i]
+                columns[f"{output}_phase"] = phase[i]
     found: list[dict[str, Value]] = []
     listed: list[Value] = frequencies.tolist()
     for label in dict.fromkeys(label for label, *_ in kept):
@@ -222,22 +225,6 @@ def bode(
     return Result(
         "Frequency response to steer, Bode points", BODE_COLUMNS, found, warnings=missing.warnings()
     )
-
-
-def _cells(shape: tuple[int, ...], array: Any) -> list[Value]:
-    """An array (or a scalar, broadcast to ``shape``) as row values: floats, None for NaN
-    and ±inf (a quantity that does not exist)."""
-    import numpy as np
-
-    values = np.broadcast_to(np.asarray(array, dtype=float), shape)
-    finite = np.isfinite(values)
-    if finite.all():
-        listed: list[Any] = values.tolist()
-        return listed
-    cells = values.astype(object)
-    cells[~finite] = None
-    listed = cells.tolist()
-    return listed
 
 
 def plot(metrics: Result, points: Result, size: tuple[float, float] = PLOT_SIZE) -> Any:

@@ -30,7 +30,7 @@ from kartcli.options import (
     value,
     values,
 )
-from kartcli.result import Result, Value
+from kartcli.result import Result, Value, row_values
 from kartcli.units import DEGREE, KMH, STANDARD_GRAVITY
 
 if TYPE_CHECKING:
@@ -279,7 +279,7 @@ def _metrics(
         lateral.overshoot,
         test.tb_factor,
     )
-    return list(zip(*(_cells(speeds.shape, m) for m in metrics), strict=True))
+    return list(zip(*(row_values(speeds.shape, m) for m in metrics), strict=True))
 
 
 def _peaks(
@@ -371,7 +371,8 @@ def histories(
             kart, u[:, None], delta_0[shown][:, None], ramp_time, t
         )
         listed = {
-            name: _cells((u.size, count), getattr(response, name)) for name in HISTORY_COLUMNS[4:]
+            name: row_values((u.size, count), getattr(response, name))
+            for name in HISTORY_COLUMNS[4:]
         }
         for i, speed in enumerate(u.tolist()):
             curves[(label, speed, model)] = {name: cells[i] for name, cells in listed.items()}
@@ -390,22 +391,6 @@ def histories(
                 ]
     title = f"Step steer histories, {level.describe()}, ramp {ramp_time:g} s"
     return Result(title, HISTORY_COLUMNS, found, warnings=beyond.warnings())
-
-
-def _cells(shape: tuple[int, ...], array: Any) -> list[Any]:
-    """An array (or a scalar, broadcast to ``shape``) as (nested) lists of row values:
-    floats, None for NaN and ±inf."""
-    import numpy as np
-
-    values = np.broadcast_to(np.asarray(array, dtype=float), shape)
-    finite = np.isfinite(values)
-    if finite.all():
-        listed: list[Any] = values.tolist()
-        return listed
-    cells = values.astype(object)
-    cells[~finite] = None
-    listed = cells.tolist()
-    return listed
 
 
 def plot(

@@ -29,7 +29,7 @@ from kartcli.options import (
     precheck,
     values,
 )
-from kartcli.result import Result, Value
+from kartcli.result import Result, Value, row_values
 
 if TYPE_CHECKING:
     import numpy as np
@@ -229,15 +229,7 @@ def _columns(
 
 def _cells(array: npt.NDArray[Any]) -> list[Value]:
     """A column as row values: floats (None for NaN and ±inf), or the strings of ``behaviour``."""
-    import numpy as np
 
     if array.dtype == object:
         return list(array.tolist())
-    finite = np.isfinite(array)
-    if finite.all():
-        listed: list[Value] = array.tolist()
-        return listed
-    cells = array.astype(object)
-    cells[~finite] = None
-    listed = cells.tolist()
-    return listed
+    return row_values(array.shape, array)
