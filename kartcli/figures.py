@@ -148,7 +148,8 @@ def _KR(e: Evaluation) -> Array:
     kart = e.kart
     if kart.differential is core.Differential.VISCOUS:
         spool = core.locked_axle_coefficient(replace(kart, differential=core.Differential.LOCKED))
-        return np.asarray(spool) * np.where(np.asarray(kart.c) > 0, 1.0, 0.0)
+        passed: Array = np.asarray(spool) * np.where(np.asarray(kart.c) > 0, 1.0, 0.0)
+        return passed
     return np.asarray(core.locked_axle_coefficient(core.linearised(kart)))
 
 

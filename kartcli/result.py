@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 Value = str | int | float | bool | None
 
@@ -35,14 +35,11 @@ def row_values(shape: tuple[int, ...], array: Any) -> list[Any]:
 
     values = np.broadcast_to(np.asarray(array, dtype=float), shape)
     finite = np.isfinite(values)
-    listed: list[Any]
     if finite.all():
-        listed = values.tolist()
-        return listed
+        return cast(list[Any], values.tolist())
     found = values.astype(object)
     found[~finite] = None
-    listed = found.tolist()
-    return listed
+    return cast(list[Any], found.tolist())
 
 
 def clean(value: object) -> Value:

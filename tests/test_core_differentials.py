@@ -566,7 +566,8 @@ def test_every_steady_turn_balances_forces_moments_and_power(kart, names, data) 
     turn = core.turn(kart, **point)
     assume(bool(turn.exists))
     m_a_y = kart.m * turn.lateral_acceleration
-    force = max(abs(turn.front_lateral_force), abs(turn.rear_lateral_force), abs(m_a_y))
+    forces = (turn.front_lateral_force, turn.rear_lateral_force, m_a_y)
+    force = max(abs(float(f)) for f in forces)
     assert_allclose(
         turn.front_lateral_force + turn.rear_lateral_force, m_a_y, rtol=1e-12, atol=1e-12 * force
     )
@@ -583,7 +584,7 @@ def test_every_steady_turn_balances_forces_moments_and_power(kart, names, data) 
     lateral = turn.speed * (kart.C1 * turn.front_slip_angle**2 + kart.C2 * turn.rear_slip_angle**2)
     power = turn.tractive_force * turn.speed
     assert_allclose(
-        power, lateral + turn.axle_scrub_power, rtol=1e-9, atol=1e-12 * force * turn.speed
+        power, lateral + turn.axle_scrub_power, rtol=1e-9, atol=1e-12 * force * float(turn.speed)
     )
     assert turn.axle_scrub_power >= 0 and turn.tractive_force >= -1e-12 * force
     # the inner rear tyre drives harder than the outer, by 2|Mz2|/t2

@@ -143,7 +143,8 @@ def test_golden_section_search_finds_each_intervals_minimum_at_once() -> None:
 
     def g(x: np.ndarray) -> np.ndarray:
         calls.append(x.size)
-        return (x - np.round(x)) ** 2 + 0.5  # minima at the integers, never zero
+        distance: np.ndarray = (x - np.round(x)) ** 2 + 0.5  # minima at the integers, never 0
+        return distance
 
     lowest = solving._golden(g, np.array([0.6, 2.7, 9.8]), np.array([1.3, 3.2, 10.1]))
     np.testing.assert_allclose(lowest, [1.0, 3.0, 10.0], atol=1e-7)

@@ -18,7 +18,7 @@ slopes of :func:`kartcli.core.turn.line_slopes` at the operating point given.
 from __future__ import annotations
 
 from dataclasses import replace
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 
@@ -284,11 +284,11 @@ def handling_line_intercept(
         case Manoeuvre.CONSTANT_RADIUS:
             if radius is None:
                 raise ValueError("the constant-radius handling line needs a radius")
-            return KR / np.asarray(radius, dtype=float)
+            return cast(ArrayLike, KR / np.asarray(radius, dtype=float))
         case Manoeuvre.CONSTANT_STEER:
             if steer_angle is None:
                 raise ValueError("the constant-steer handling line needs a steer angle")
-            return KR * np.asarray(steer_angle, dtype=float) / (KR + kart.l)
+            return cast(ArrayLike, KR * np.asarray(steer_angle, dtype=float) / (KR + kart.l))
 
 
 def neutral_steer_speed(kart: Kart) -> ArrayLike:
