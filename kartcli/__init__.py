@@ -9,7 +9,7 @@ As a library::
 
 The names below are imported on first use, so ``import kartcli`` loads
 neither numpy nor yaml, rich, polars or typer. The numeric core is
-:mod:`kartcli.core`; the model is written out in docs/model.md.
+:mod:`kartcli.dynamics`; the model is written out in docs/model.md.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """``python -m kartcli``: the command line, as the ``kartcli`` script runs it."""
 
-from kartcli.process import main
+from kartcli.cli.app import main
 
 main()

@@ -25,10 +25,10 @@ from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
 
-from kartcli import core
-from kartcli.config import KartConfig, distinct_labels, from_mapping, implausible, load_kart
-from kartcli.core import ArrayLike
+from kartcli import dynamics
+from kartcli.dynamics import ArrayLike
 from kartcli.errors import InputError, ModelWarning, printable
+from kartcli.inputs.karts import KartConfig, distinct_labels, from_mapping, implausible, load_kart
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
@@ -100,7 +100,7 @@ class Kart:
         return dict(self._config.values)
 
     @property
-    def model(self) -> core.Kart:
+    def model(self) -> dynamics.Kart:
         """The model parameters as the symbols of docs/model.md (``m``, ``J``, ``a``, ...)."""
         return self._config.kart
 
@@ -116,15 +116,15 @@ class Kart:
 
     def critical_speed(self) -> float:
         """Speed above which straight running is unstable, m/s; nan when stable at every speed."""
-        return float(core.critical_speed(self.model))
+        return float(dynamics.critical_speed(self.model))
 
     def neutral_steer_speed(self) -> float:
         """u*, m/s: below it the kart understeers at constant speed; nan when it does not exist."""
-        return float(core.neutral_steer_speed(self.model))
+        return float(dynamics.neutral_steer_speed(self.model))
 
     def characteristic_speed(self) -> float:
         """Speed of the largest yaw-rate gain, m/s; nan unless the ordinary vehicle understeers."""
-        return float(core.characteristic_speed(self.model))
+        return float(dynamics.characteristic_speed(self.model))
 
     def understeer_gradient(
         self,
@@ -154,9 +154,9 @@ class Kart:
         ValueError
             For an unknown manoeuvre, constant speed without a speed, or a
             differential that needs a point the values do not place
-            (:class:`kartcli.core.OperatingPointError`).
+            (:class:`kartcli.dynamics.OperatingPointError`).
         """
-        K = core.understeer_gradient(
+        K = dynamics.understeer_gradient(
             self.model,
             manoeuvre,
             speed=None if speed is None else _speed(speed),
@@ -177,7 +177,7 @@ class Kart:
         radius: ArrayLike | None = None,
         steer_angle: ArrayLike | None = None,
         lateral_acceleration: ArrayLike | None = None,
-    ) -> core.Turn:
+    ) -> dynamics.Turn:
         """The steady turn placed by two of speed (m/s), radius (m), steer angle (rad) and
         lateral acceleration (m/s²), every quantity in SI, as ``kartcli turn`` gives it;
         NaN where no steady turn can be held.
@@ -187,7 +187,7 @@ class Kart:
         ValueError
             Unless exactly two are given.
         """
-        return core.turn(
+        return dynamics.turn(
             self.model,
             speed=None if speed is None else _speed(speed),
             radius=radius,
@@ -205,26 +205,26 @@ class Kart:
 
         ``radius`` (m) for constant radius, ``steer_angle`` (rad) for constant steer.
         """
-        found = core.handling_line_intercept(
+        found = dynamics.handling_line_intercept(
             self.model, manoeuvre, radius=radius, steer_angle=steer_angle
         )
         return _array_like(found)
 
     def yaw_rate_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state r/δ at ``speed`` (m/s), 1/s; nan at the critical speed."""
-        gain = core.yaw_rate_gain(self.model, _speed(speed))
+        gain = dynamics.yaw_rate_gain(self.model, _speed(speed))
         self._warn_beyond("yaw-rate gains", speed)
         return _array_like(gain)
 
     def lateral_acceleration_gain(self, speed: ArrayLike) -> ArrayLike:
         """Steady-state a_y/δ at ``speed`` (m/s), m/s² per rad; nan at the critical speed."""
-        gain = core.lateral_acceleration_gain(self.model, _speed(speed))
+        gain = dynamics.lateral_acceleration_gain(self.model, _speed(speed))
         self._warn_beyond("lateral-acceleration gains", speed)
         return _array_like(gain)
 
     def stability(self, speed: ArrayLike) -> Stability:
         """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s)."""
-        modes = core.modes(self.model, _speed(speed))
+        modes = dynamics.modes(self.model, _speed(speed))
         stable = modes.stable
         return Stability(
             eigenvalues=np.stack([modes.eigenvalue_1, modes.eigenvalue_2], axis=-1),
@@ -243,8 +243,8 @@ class Kart:
         ValueError
             For an unknown figure or manoeuvre, or an operating value it needs.
         """
-        from kartcli.figures import FIGURES, evaluate
-        from kartcli.validity import values_of
+        from kartcli.analysis.figures import FIGURES, evaluate
+        from kartcli.analysis.validity import values_of
 
         if name not in FIGURES:
             raise ValueError(f"unknown figure {name!r}; expected one of {', '.join(FIGURES)}")
@@ -269,7 +269,7 @@ class Kart:
         self, said: str, speed: ArrayLike | None, radius: ArrayLike | None = None
     ) -> None:
         """Warn of steady turns at or above the critical speed, as the command line does."""
-        from kartcli.validity import UnreachableTurns
+        from kartcli.analysis.validity import UnreachableTurns
 
         if speed is None:
             return
@@ -286,7 +286,7 @@ class Kart:
         self, steer_angle: ArrayLike | None, lateral_acceleration: ArrayLike | None
     ) -> None:
         """Warn of steer angles (rad) and lateral accelerations (m/s²) beyond the linear range."""
-        from kartcli.validity import small_angle_warnings
+        from kartcli.analysis.validity import small_angle_warnings
 
         def largest(value: ArrayLike | None) -> float:
             """The largest finite magnitude, as the command line takes it from its rows."""
@@ -354,13 +354,13 @@ def sweep(
         The columns of the command's output: ``config``, the varied names in
         order, ``model``, then the figures, in SI; null where a figure does not exist.
     """
-    from kartcli import grid
+    from kartcli.analysis import sweep as analysis_sweep
     from kartcli.limits import MAX_POINTS
 
     if model not in ("kart", "ordinary", "both"):
         raise ValueError(f"unknown model {model!r}; expected 'kart', 'ordinary' or 'both'")
     specs = [f"{name}={_spec(values)}" for name, values in vary.items()]
-    plan = grid.plan(
+    plan = analysis_sweep.plan(
         specs,
         ",".join(figures) if figures is not None else None,
         Manoeuvre.parse(manoeuvre),
@@ -375,7 +375,7 @@ def sweep(
     named = [load(c).config for c in listed if not isinstance(c, Kart)]
     labelled = iter(distinct_labels(named))
     karts = [c.config if isinstance(c, Kart) else next(labelled) for c in listed]
-    frame, found = grid.frame(plan, karts)
+    frame, found = analysis_sweep.frame(plan, karts)
     _warn(found)
     return cast("pl.DataFrame", frame)
 

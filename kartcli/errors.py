@@ -2,7 +2,7 @@
 
 Every failure a user can cause is a :class:`KartcliError`; the CLI turns it
 into one line on stderr and its exit status, in one place
-(:class:`kartcli.process.KartcliGroup`). For library users the input errors
+(:class:`kartcli.cli.process.KartcliGroup`). For library users the input errors
 are also :class:`ValueError`.
 """
 
@@ -34,7 +34,7 @@ class ExitStatus(IntEnum):
 
 class Terminated(BaseException):
     """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT, so that
-    an output file being written is removed on the way out (kartcli.process installs
+    an output file being written is removed on the way out (kartcli.cli.process installs
     it for the command line; a library caller keeps its own handling)."""
 
 
@@ -78,3 +78,11 @@ def printable(text: object, limit: int = 40) -> str:
     if not shown.isprintable():
         shown = repr(shown)[1:-1]
     return shown if len(shown) <= limit else shown[: limit - 1] + "…"
+
+
+def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
+    """`` (did you mean 'mass'?)`` for a near miss, else the empty string."""
+    import difflib  # only a misspelt name needs it
+
+    close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""

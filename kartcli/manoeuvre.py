@@ -1,4 +1,5 @@
-"""The steady-state manoeuvres of ISO 4138, named as on the command line.
+"""The choices every layer names: the steady-state manoeuvres of ISO 4138, and which
+vehicles are reported, named as on the command line.
 
 Kept apart from the numeric core so that the CLI can offer the choices
 without importing numpy.
@@ -49,7 +50,7 @@ _HELD = {
     Manoeuvre.CONSTANT_STEER: "steer_angle",
 }
 
-#: The operating variables, with their dimensions (kartcli.units): the three a manoeuvre
+#: The operating variables, with their dimensions (kartcli.inputs.units): the three a manoeuvre
 #: can hold, and the lateral acceleration that places a point along its line.
 OPERATING_DIMENSIONS = {
     "speed": "speed",
@@ -57,3 +58,11 @@ OPERATING_DIMENSIONS = {
     "steer_angle": "angle",
     "lateral_acceleration": "acceleration",
 }
+
+
+class ModelChoice(StrEnum):
+    """Which vehicles to report: the kart, its ordinary counterpart, or both."""
+
+    kart = "kart"
+    ordinary = "ordinary"
+    both = "both"

@@ -17,10 +17,10 @@ import pytest
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from kartcli.cli import app
-from kartcli.config import SHIPPED_DIR, load_kart
-from kartcli.core import Kart, kart_from_keys
-from kartcli.core.derivatives import PARAMETERS
+from kartcli.cli.app import app
+from kartcli.dynamics import Kart, kart_from_keys
+from kartcli.dynamics.derivatives import PARAMETERS
+from kartcli.inputs.karts import SHIPPED_DIR, load_kart
 
 #: Parameter sets the core is checked on: the shipped karts, a kart whose
 #: ordinary counterpart is exactly neutral, a heavy spool-diff formula car, and
@@ -356,7 +356,7 @@ def _hypothesis_profiles() -> None:
 _hypothesis_profiles()
 
 
-#: The coordinates of kartcli.core.derivatives' sensitivities, and the speed.
+#: The coordinates of kartcli.dynamics.derivatives' sensitivities, and the speed.
 COORDINATES = (*PARAMETERS, "speed")
 
 

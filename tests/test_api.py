@@ -156,16 +156,16 @@ def test_an_unknown_manoeuvre_is_a_value_error_naming_the_spellings(spelling: ob
 
 
 def test_the_core_accepts_the_enum_or_its_spelling_and_nothing_else() -> None:
-    from kartcli import core
+    from kartcli import dynamics
 
     kart = kartcli.load("oversteer").model
     for manoeuvre in Manoeuvre:
-        expected = core.understeer_gradient(kart, manoeuvre, speed=15.0)
-        assert core.understeer_gradient(kart, manoeuvre.value, speed=15.0) == expected
+        expected = dynamics.understeer_gradient(kart, manoeuvre, speed=15.0)
+        assert dynamics.understeer_gradient(kart, manoeuvre.value, speed=15.0) == expected
     with pytest.raises(ValueError, match="unknown manoeuvre 'constant_steer'"):
-        core.understeer_gradient(kart, "constant_steer")
+        dynamics.understeer_gradient(kart, "constant_steer")
     with pytest.raises(ValueError, match="unknown manoeuvre"):
-        core.handling_line_intercept(kart, "radius", radius=10.0)
+        dynamics.handling_line_intercept(kart, "radius", radius=10.0)
 
 
 def test_bad_input_raises_input_error_with_the_cli_message(tmp_path) -> None:

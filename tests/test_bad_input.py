@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from kartcli.config import KEYS
+from kartcli.inputs.karts import KEYS
 from tests.conftest import kart_yaml
 
 

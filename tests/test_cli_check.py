@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 import yaml
 
-from kartcli import core
-from kartcli.config import SHIPPED_DIR, load_kart
-from kartcli.figures import FIGURES, Figure, evaluate
+from kartcli import dynamics
+from kartcli.analysis.figures import FIGURES, Figure, evaluate
+from kartcli.inputs.karts import SHIPPED_DIR, load_kart
+from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.units import KMH
 from tests.conftest import Run, number, read_csv
 
 ROOT = Path(__file__).parent.parent
@@ -123,7 +123,7 @@ def test_rows_hold_each_configs_figure_at_each_point(cli, tmp_path) -> None:
 
 
 def _oversteer_critical_speed() -> float:
-    return float(core.critical_speed(load_kart("oversteer").kart))
+    return float(dynamics.critical_speed(load_kart("oversteer").kart))
 
 
 @pytest.mark.parametrize(
@@ -299,7 +299,9 @@ def test_at_and_above_the_critical_speed_nothing_of_a_steady_turn_or_a_mode_pass
     assert [r["note"] for r in rows[1::2]] == [beyond, beyond, steady, steady]
     # the steady turn's figures are still reported, as sweep reports them
     kart = load_kart("oversteer").kart
-    assert number(rows[5]["value"]) == float(core.understeer_gradient(kart, "constant-speed", 40.0))
+    assert number(rows[5]["value"]) == float(
+        dynamics.understeer_gradient(kart, "constant-speed", 40.0)
+    )
     assert run.exit_code == 4
 
 
@@ -410,7 +412,7 @@ def test_one_array_evaluation_per_requirement_and_model_whatever_the_configs(
     ]
     assert speeds == sorted(speeds) and len(set(speeds)) == 20
     first = load_kart(str(tmp_path / "setup-0.yaml")).kart
-    assert speeds[0] == float(core.critical_speed(first))
+    assert speeds[0] == float(dynamics.critical_speed(first))
 
 
 def test_beyond_the_small_angle_range_a_warning_as_sweep_gives(cli, tmp_path) -> None:
@@ -776,7 +778,7 @@ def test_the_readme_ci_jobs_run_what_ci_runs() -> None:
 def test_transient_figures_as_requirements(cli, tmp_path) -> None:
     """Step-steer and frequency metrics are figures like any other: judged against the core,
     missing at or above the critical speed, a bandwidth that never falls 3 dB counts as +∞."""
-    from kartcli.core import transient
+    from kartcli.dynamics import transient
 
     body = """\
       - figure: yaw_rate_response_time
@@ -838,7 +840,7 @@ def test_configs_of_every_differential_in_one_file(cli, tmp_path) -> None:
     )
     for row in (r for r in rows if r["figure"] == "understeer_gradient"):
         kart = load_kart(row["config"]).kart
-        assert number(row["value"]) == core.understeer_gradient(
+        assert number(row["value"]) == dynamics.understeer_gradient(
             kart,
             Manoeuvre.CONSTANT_RADIUS,
             radius=25.0,

@@ -7,8 +7,8 @@ import json
 
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv, same_stem
 
@@ -45,13 +45,13 @@ def test_set_applies_to_other_only_and_deltas_are_exact(cli) -> None:
     narrow = load_kart("reference", {"rear_track": "1.15"}).kart
     for u in (15.0, 25.0):
         name = f"understeer_gradient@u={u:g}"
-        K_base = core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
-        K_other = core.understeer_gradient(narrow, Manoeuvre.CONSTANT_SPEED, speed=u)
+        K_base = dynamics.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
+        K_other = dynamics.understeer_gradient(narrow, Manoeuvre.CONSTANT_SPEED, speed=u)
         assert number(rows[base, name]["value"]) == K_base
         assert number(rows[other, name]["value"]) == K_other
         assert number(rows[other, name]["delta"]) == K_other - K_base
         assert rows[other, name]["unit"] == "rad/(m/s²)"
-        damping = core.modes(narrow, u).damping_ratio
+        damping = dynamics.modes(narrow, u).damping_ratio
         assert number(rows[other, f"damping_ratio@u={u:g}"]["value"]) == damping
     assert number(rows[base, "understeer_gradient_ordinary"]["delta"]) == 0.0
     assert (
@@ -62,13 +62,13 @@ def test_set_applies_to_other_only_and_deltas_are_exact(cli) -> None:
 def test_oversteer_setup_against_reference(cli) -> None:
     rows = _rows(cli("compare", "reference", "oversteer", "--radius", "20", "-f", "csv"))
     over = load_kart("oversteer").kart
-    assert number(rows["oversteer", "critical_speed"]["value"]) == core.critical_speed(over)
-    assert number(rows["oversteer", "critical_speed_ordinary"]["value"]) == core.critical_speed(
+    assert number(rows["oversteer", "critical_speed"]["value"]) == dynamics.critical_speed(over)
+    assert number(rows["oversteer", "critical_speed_ordinary"]["value"]) == dynamics.critical_speed(
         over.ordinary()
     )
     assert rows["oversteer", "critical_speed"]["delta"] == ""  # the base has none
     assert number(rows["oversteer", "intercept@R=20"]["value"]) == (
-        core.locked_axle_coefficient(over) / 20
+        dynamics.locked_axle_coefficient(over) / 20
     )
     for key in ("rear_weight_fraction", "cg_to_front_axle", "front_cornering_stiffness"):
         assert ("oversteer", key) in rows
@@ -106,7 +106,7 @@ def test_setups_sharing_a_file_name_are_labelled_by_their_paths(cli, tmp_path) -
 
 
 def test_transient_figures_at_each_speed(cli) -> None:
-    from kartcli.core import transient
+    from kartcli.dynamics import transient
 
     rows = _rows(
         cli(
@@ -172,7 +172,7 @@ def test_the_differential_is_compared_and_a_clutch_asks_for_its_point(cli) -> No
         for r in rows
         if r["setup"] == "formula-clutch" and r["figure"] == "understeer_gradient@u=15@ay=4"
     )
-    assert number(value) == core.understeer_gradient(
+    assert number(value) == dynamics.understeer_gradient(
         clutch, Manoeuvre.CONSTANT_SPEED, speed=15.0, lateral_acceleration=4.0
     )
 
@@ -196,7 +196,7 @@ def test_values_whose_row_names_would_be_the_same_are_refused(
 
 
 def test_every_row_name_at_a_point_is_the_name_montecarlo_and_target_read(cli) -> None:
-    from kartcli.figure_specs import figure_at
+    from kartcli.analysis.figure_points import figure_at
 
     run = cli(
         "compare", "formula-viscous", "reference", "--speed", "12.5,0.3",

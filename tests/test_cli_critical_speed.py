@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv, same_stem, table_headers
 
 
@@ -27,13 +27,13 @@ def test_csv_columns_and_values(cli) -> None:
         ("reference", "ordinary"),
     ]
     kart = load_kart("oversteer").kart
-    assert number(rows[0]["critical_speed"]) == core.critical_speed(kart)
-    assert number(rows[1]["critical_speed"]) == core.critical_speed(kart.ordinary())
+    assert number(rows[0]["critical_speed"]) == dynamics.critical_speed(kart)
+    assert number(rows[1]["critical_speed"]) == dynamics.critical_speed(kart.ordinary())
     assert number(rows[0]["critical_speed"]) > number(rows[1]["critical_speed"])
-    assert number(rows[0]["neutral_steer_speed"]) == core.neutral_steer_speed(kart)
+    assert number(rows[0]["neutral_steer_speed"]) == dynamics.neutral_steer_speed(kart)
     assert rows[0]["characteristic_speed"] == "" and rows[2]["critical_speed"] == ""
     reference = load_kart("reference").kart
-    assert number(rows[2]["characteristic_speed"]) == core.characteristic_speed(reference)
+    assert number(rows[2]["characteristic_speed"]) == dynamics.characteristic_speed(reference)
 
 
 def test_json_nulls(cli) -> None:

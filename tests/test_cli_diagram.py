@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from kartcli.config import load_kart
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv
 
 COLUMNS = [
@@ -213,19 +213,19 @@ def test_tight_radius_warns_of_large_slip_angles(cli) -> None:
 def test_a_clutch_line_has_a_point_at_its_kink(cli) -> None:
     """At constant speed u the line crosses R_lock at a_y = u² / R_lock: slope K0 + KR/u²
     below it (locked), K0 above (slipping); the point itself is on the line."""
-    from kartcli import core
+    from kartcli import dynamics
 
     run = cli("diagram", "formula-clutch", "--speed", "20", "-f", "csv")
     assert run.exit_code == 0, run.stderr
     _, rows = read_csv(run.stdout)
     kart = load_kart("formula-clutch").kart
-    R_lock = float(core.lock_radius(kart))
+    R_lock = float(dynamics.lock_radius(kart))
     line = [r for r in rows if r["model"] == "kart"]
     assert len(line) == 42  # the 41 points of a line and the kink
     kink = next(i for i, r in enumerate(line) if number(r["lateral_acceleration"]) == 400 / R_lock)
     assert number(line[kink]["radius"]) == pytest.approx(R_lock, rel=1e-12)
-    K0 = float(core.understeer_gradient_ordinary(kart))
-    KR = float(core.locked_axle_coefficient(kart, radius=R_lock))
+    K0 = float(dynamics.understeer_gradient_ordinary(kart))
+    KR = float(dynamics.locked_axle_coefficient(kart, radius=R_lock))
 
     def slope(i: int, j: int) -> float:
         d = number(line[j]["slip_angle_difference"]) - number(line[i]["slip_angle_difference"])
@@ -255,11 +255,11 @@ def test_gradient_against_speed_of_a_clutch_needs_its_lateral_acceleration(cli) 
     )
     _, rows = read_csv(run.stdout)
     # R = u²/a_y: 75 m (slipping, K0) and 208 m (locked)
-    from kartcli import core
+    from kartcli import dynamics
 
     kart = load_kart("formula-clutch").kart
     kart_rows = [number(r["understeer_gradient"]) for r in rows if r["model"] == "kart"]
-    assert kart_rows[0] == core.understeer_gradient_ordinary(kart)
+    assert kart_rows[0] == dynamics.understeer_gradient_ordinary(kart)
     assert kart_rows[1] > kart_rows[0]
 
 

@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
-from kartcli.core import transient
-from kartcli.units import KMH
+from kartcli import dynamics
+from kartcli.dynamics import transient
+from kartcli.inputs.karts import load_kart
+from kartcli.inputs.units import KMH
 from tests.conftest import maybe_number, number, read_csv, table_headers
 
 OUTPUTS = ("yaw_rate", "lateral_acceleration")
@@ -29,14 +29,14 @@ BODE = [
 ]
 
 
-def vehicle(row: dict[str, str]) -> core.Kart:
+def vehicle(row: dict[str, str]) -> dynamics.Kart:
     kart = load_kart(row["config"]).kart
     return kart if row["model"] == "kart" else kart.ordinary()
 
 
-def direct(kart: core.Kart, u: float, f: float) -> tuple[complex, complex]:
+def direct(kart: dynamics.Kart, u: float, f: float) -> tuple[complex, complex]:
     """r/δ and a_y/δ at f Hz by the linear algebra of C (jωI − A)⁻¹ B + D."""
-    A, B = core.state_matrix(kart, u), core.input_matrix(kart)
+    A, B = dynamics.state_matrix(kart, u), dynamics.input_matrix(kart)
     w = np.linalg.solve(2j * np.pi * f * np.eye(2) - A, B)
     a_y = kart.C1 * (-(w[0] + kart.a * w[1]) / u + 1) + kart.C2 * (-(w[0] - kart.b * w[1]) / u)
     return complex(w[1]), complex(a_y / kart.m)
@@ -62,7 +62,7 @@ def test_csv_metrics(cli) -> None:
                 assert got == (None if math.isnan(expected) else expected)
         # the steady gains are the steady-state gains of docs/model.md, "Steady state"
         assert number(row["yaw_rate_gain_steady"]) == pytest.approx(
-            core.yaw_rate_gain(kart, u), rel=1e-12
+            dynamics.yaw_rate_gain(kart, u), rel=1e-12
         )
         r, a_y = direct(kart, u, 1.0)
         assert number(row["yaw_rate_phase_1hz"]) == pytest.approx(np.angle(r), abs=1e-12)

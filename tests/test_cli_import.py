@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from kartcli.config import KEYS, load_kart
+from kartcli.inputs.karts import KEYS, load_kart
 from tests.conftest import CLUB_KART, expected_stiffnesses, read_csv, vehicle_xml, write_vehicle
 
 STIFFNESS_LINE = re.compile(

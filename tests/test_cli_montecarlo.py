@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import maybe_number, number, read_csv
 
 STIFFNESSES = (
@@ -66,7 +66,7 @@ def test_rows_columns_and_order(cli) -> None:
             assert number(row["p05"]) <= number(row["p50"]) <= number(row["p95"])
     kart = load_kart("oversteer").kart
     u_cr = by["kart", "critical_speed"]
-    nominal = core.critical_speed(kart)
+    nominal = dynamics.critical_speed(kart)
     assert number(u_cr["p05"]) < nominal < number(u_cr["p95"])
 
 
@@ -208,13 +208,13 @@ def test_a_placement_tolerance_places_g_that_way(cli, tmp_path) -> None:
     nominal = 0.645 / 1.045
     assert np.all(np.abs(f - nominal) <= 0.02) and f.std() > 0.01
     # K0 of each sample from its weight split alone
-    kart = core.kart_from_keys(
+    kart = dynamics.kart_from_keys(
         mass=165.0, yaw_inertia=25.0, wheelbase=1.045, rear_weight_fraction=f,
         rear_track=1.2, front_cornering_stiffness=25000.0, rear_cornering_stiffness=42000.0,
         rear_slip_stiffness=24000.0,
     )  # fmt: skip
     k0 = frame["understeer_gradient_ordinary"].to_numpy()
-    assert np.array_equal(k0, core.understeer_gradient_ordinary(kart))
+    assert np.array_equal(k0, dynamics.understeer_gradient_ordinary(kart))
 
 
 def test_samples_out_csv(cli, tmp_path) -> None:
@@ -255,7 +255,7 @@ def test_samples_out_csv(cli, tmp_path) -> None:
             "rear_cornering_stiffness": first["rear_cornering_stiffness"],
         },
     ).kart
-    assert number(first["critical_speed"]) == core.critical_speed(kart)
+    assert number(first["critical_speed"]) == dynamics.critical_speed(kart)
 
 
 @pytest.mark.slow
@@ -434,8 +434,10 @@ def test_stiffnesses_from_tyre_blocks_move_with_each_samples_load(cli, tmp_path)
     frame = pl.read_csv(path)
     for row in frame.head(5).iter_rows(named=True):
         kart = load_kart(config, {"mass": row["mass"]}).kart
-        assert row["understeer_gradient_ordinary"] == core.understeer_gradient_ordinary(kart)
-        assert row["critical_speed"] is None or row["critical_speed"] == core.critical_speed(kart)
+        assert row["understeer_gradient_ordinary"] == dynamics.understeer_gradient_ordinary(kart)
+        assert row["critical_speed"] is None or row["critical_speed"] == dynamics.critical_speed(
+            kart
+        )
     assert frame["understeer_gradient_ordinary"].to_numpy().std() > 0
 
 
@@ -454,13 +456,14 @@ def test_a_tolerance_per_tyre_on_a_kart_given_per_axle(cli, tmp_path) -> None:
     frame = pl.read_csv(path)
     per_tyre = frame["front_tyre_cornering_stiffness"].to_numpy()
     assert per_tyre.min() >= 12000 and per_tyre.max() < 13000
-    kart = core.kart_from_keys(
+    kart = dynamics.kart_from_keys(
         mass=165.0, yaw_inertia=25.0, wheelbase=1.045, cg_to_rear_axle=0.4, rear_track=1.2,
         front_cornering_stiffness=2 * per_tyre, rear_cornering_stiffness=42000.0,
         rear_slip_stiffness=24000.0,
     )  # fmt: skip
     assert np.array_equal(
-        frame["understeer_gradient_ordinary"].to_numpy(), core.understeer_gradient_ordinary(kart)
+        frame["understeer_gradient_ordinary"].to_numpy(),
+        dynamics.understeer_gradient_ordinary(kart),
     )
     both = cli(
         "montecarlo", "reference", "--tolerance", "front_tyre_cornering_stiffness=±1%",
@@ -493,18 +496,18 @@ def test_a_differential_varied_and_a_figure_at_a_point_on_its_line(cli) -> None:
     kart = load_kart("formula-clutch").kart
     # R = u²/a_y = 133 m: locked where R_lock (111 m at 150 N m) is below it, slipping above
     low, high = (
-        core.understeer_gradient(
+        dynamics.understeer_gradient(
             load_kart("formula-clutch", {"differential_preload": tp}).kart,
-            core.Manoeuvre.CONSTANT_SPEED,
+            dynamics.Manoeuvre.CONSTANT_SPEED,
             speed=20.0,
             lateral_acceleration=3.0,
         )
         for tp in (75.0, 225.0)
     )
-    assert low == core.understeer_gradient_ordinary(kart) and high > low
+    assert low == dynamics.understeer_gradient_ordinary(kart) and high > low
     assert low < number(by["understeer_gradient@u=20@ay=3"]["mean"]) < high
     assert number(by["lock_radius"]["p50"]) == pytest.approx(
-        float(core.lock_radius(kart)), rel=0.05
+        float(dynamics.lock_radius(kart)), rel=0.05
     )
     run = cli(
         "montecarlo",

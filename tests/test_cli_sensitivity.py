@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv
 
 COORDINATES = (
@@ -23,12 +23,12 @@ COORDINATES = (
 )
 
 
-def _figure(name: str, kart: core.Kart, u: float) -> float:
+def _figure(name: str, kart: dynamics.Kart, u: float) -> float:
     """The closed forms of docs/model.md, written out here, independent of the tool's code
     paths; the yaw-rate response from the core's step test and frequency response (the
     derivatives under test are implicit, not differences of these)."""
     if name.startswith("yaw_rate_"):
-        from kartcli.core import transient
+        from kartcli.dynamics import transient
 
         metric = name.split("@")[0].removeprefix("yaw_rate_")
         if metric in ("response_time", "overshoot"):
@@ -55,8 +55,8 @@ def _figure(name: str, kart: core.Kart, u: float) -> float:
     return -tr / (2 * math.sqrt(det))
 
 
-def _kart(values: dict[str, float]) -> core.Kart:
-    return core.kart_from_keys(**values)
+def _kart(values: dict[str, float]) -> dynamics.Kart:
+    return dynamics.kart_from_keys(**values)
 
 
 @pytest.mark.parametrize("config", ["oversteer", "reference"])

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv, table_headers
 
 COLUMNS = [
@@ -33,7 +33,7 @@ def test_csv_matches_numpy_eigenvalues_of_the_state_matrix(cli) -> None:
     kart = load_kart("oversteer").kart
     for row in rows:
         vehicle = kart if row["model"] == "kart" else kart.ordinary()
-        A = core.state_matrix(vehicle, number(row["speed"]))
+        A = dynamics.state_matrix(vehicle, number(row["speed"]))
         expected = sorted(np.linalg.eigvals(A), key=lambda z: -z.real)
         got = [
             complex(number(row["eigenvalue_1_re"]), number(row["eigenvalue_1_im"])),

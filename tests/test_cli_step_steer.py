@@ -8,10 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
-from kartcli.core import transient
-from kartcli.units import KMH
+from kartcli import dynamics
+from kartcli.dynamics import transient
+from kartcli.inputs.karts import load_kart
+from kartcli.inputs.units import KMH
 from tests.conftest import maybe_number, number, read_csv, table_headers
 
 COLUMNS = [
@@ -51,7 +51,7 @@ METRICS = {
 }
 
 
-def vehicle(row: dict[str, str]) -> core.Kart:
+def vehicle(row: dict[str, str]) -> dynamics.Kart:
     kart = load_kart(row["config"]).kart
     return kart if row["model"] == "kart" else kart.ordinary()
 
@@ -81,10 +81,12 @@ def test_csv_at_the_default_lateral_acceleration(cli) -> None:
             assert all(row[c] == "" for c in COLUMNS[3:])
             continue
         delta_0 = number(row["steer_angle"])
-        assert delta_0 == pytest.approx(4.0 / core.lateral_acceleration_gain(kart, u), rel=1e-12)
+        assert delta_0 == pytest.approx(
+            4.0 / dynamics.lateral_acceleration_gain(kart, u), rel=1e-12
+        )
         assert number(row["lateral_acceleration_steady"]) == pytest.approx(4.0, rel=1e-12)
         assert number(row["yaw_rate_steady"]) == pytest.approx(4.0 / u, rel=1e-12)
-        turn = core.steady_turn(kart, u, delta_0)
+        turn = dynamics.steady_turn(kart, u, delta_0)
         assert number(row["sideslip_steady"]) == pytest.approx(
             float(turn.lateral_velocity) / u, rel=1e-9
         )
@@ -174,7 +176,7 @@ def test_history_on_the_default_duration(cli) -> None:
     assert [r["model"] for r in rows[count - 1 : count + 1]] == ["kart", "ordinary"]
     for model, block in (("kart", rows[:count]), ("ordinary", rows[count:])):
         vehicle_ = kart if model == "kart" else kart.ordinary()
-        delta_0 = 4.0 / core.lateral_acceleration_gain(vehicle_, u)
+        delta_0 = 4.0 / dynamics.lateral_acceleration_gain(vehicle_, u)
         history = transient.step_steer_history(vehicle_, u, delta_0, 0.1, np.array(times))
         for column in HISTORY[4:]:
             assert [number(r[column]) for r in block] == np.asarray(
@@ -247,7 +249,7 @@ def test_history_above_the_critical_speed(cli) -> None:
     # away from its (unstable) equilibrium the response grows by e^λ1 from 1 s to 2 s, the
     # other mode (λ2 = −39/s) having died away
     kart = load_kart("oversteer").kart
-    A, B = core.state_matrix(kart, 140 / KMH), core.input_matrix(kart)
+    A, B = dynamics.state_matrix(kart, 140 / KMH), dynamics.input_matrix(kart)
     r_equilibrium = -np.linalg.solve(A, B * math.radians(0.5))[1]
     ratio = (number(rows[2]["yaw_rate"]) - r_equilibrium) / (
         number(rows[1]["yaw_rate"]) - r_equilibrium
@@ -333,8 +335,8 @@ def test_many_speeds_take_memory_for_their_rows_only() -> None:
     330 kB a speed, 6.6 GB)."""
     import tracemalloc
 
-    from kartcli.commands import step_steer
-    from kartcli.options import load
+    from kartcli.cli.commands import step_steer
+    from kartcli.cli.options import load
 
     karts = load(["reference"], None)
     speeds = np.arange(1.0, 20001.0)

@@ -8,9 +8,11 @@ import numpy as np
 import polars as pl
 import pytest
 
-from kartcli import core, grid
-from kartcli.config import load_kart
-from kartcli.figures import FIGURES
+from kartcli import dynamics
+from kartcli.analysis import sweep
+from kartcli.analysis.figures import FIGURES
+from kartcli.cli import writers
+from kartcli.inputs.karts import load_kart
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import maybe_number, number, read_csv, same_stem
 
@@ -51,10 +53,10 @@ def test_grid_is_the_cartesian_product_in_vary_order(cli) -> None:
         base = load_kart(row["config"], {"rear_track": row["rear_track"]}).kart
         kart = base if row["model"] == "kart" else base.ordinary()
         u = number(row["speed"])
-        assert number(row["understeer_gradient"]) == core.understeer_gradient(
+        assert number(row["understeer_gradient"]) == dynamics.understeer_gradient(
             kart, Manoeuvre.CONSTANT_SPEED, speed=u
         )
-        assert row["stable"] == str(bool(core.modes(kart, u).stable)).lower()
+        assert row["stable"] == str(bool(dynamics.modes(kart, u).stable)).lower()
 
 
 def test_every_figure_against_the_core(cli) -> None:
@@ -66,20 +68,20 @@ def test_every_figure_against_the_core(cli) -> None:
     kart = load_kart("oversteer").kart
     for row in rows:
         u = number(row["speed"])
-        modes = core.modes(kart, u)
+        modes = dynamics.modes(kart, u)
         expected = {
-            "understeer_gradient": core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, u),
+            "understeer_gradient": dynamics.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, u),
             "intercept": 0.0,
-            "locked_axle_coefficient": core.locked_axle_coefficient(kart),
-            "critical_speed": core.critical_speed(kart),
-            "neutral_steer_speed": core.neutral_steer_speed(kart),
+            "locked_axle_coefficient": dynamics.locked_axle_coefficient(kart),
+            "critical_speed": dynamics.critical_speed(kart),
+            "neutral_steer_speed": dynamics.neutral_steer_speed(kart),
             "characteristic_speed": None,
             "trace": modes.trace,
             "determinant": modes.determinant,
             "natural_frequency": modes.natural_frequency,
             "damping_ratio": modes.damping_ratio,
-            "yaw_rate_gain": core.yaw_rate_gain(kart, u),
-            "lateral_acceleration_gain": core.lateral_acceleration_gain(kart, u),
+            "yaw_rate_gain": dynamics.yaw_rate_gain(kart, u),
+            "lateral_acceleration_gain": dynamics.lateral_acceleration_gain(kart, u),
         }
         for name, value in expected.items():
             got = maybe_number(row[name])
@@ -104,7 +106,7 @@ def test_constant_radius_and_steer_figures_need_their_variable(cli) -> None:
         "csv",
     )
     _, rows = read_csv(run.stdout)
-    KR = core.locked_axle_coefficient(load_kart("reference").kart)
+    KR = dynamics.locked_axle_coefficient(load_kart("reference").kart)
     assert [number(r["intercept"]) for r in rows] == [KR / 10, 0.0, KR / 20, 0.0]
     missing = cli("sweep", "reference", "-m", "constant-steer", "--figures", "intercept")
     assert missing.exit_code == 1
@@ -134,7 +136,7 @@ def test_varying_a_placement_replaces_the_files(cli) -> None:
         kart = load_kart("reference", {"rear_weight_fraction": row["rear_weight_fraction"]}).kart
         assert kart.rear_weight_fraction == number(row["rear_weight_fraction"])
         speeds.append(maybe_number(row["critical_speed"]))
-        expected = core.critical_speed(kart.ordinary())
+        expected = dynamics.critical_speed(kart.ordinary())
         assert speeds[-1] == (None if np.isnan(expected) else expected)
     assert speeds[0] is None and speeds[2] is not None  # moving G back makes it oversteer
 
@@ -144,7 +146,7 @@ def test_json_and_parquet_hold_the_same_rows_as_csv(cli, tmp_path) -> None:
     _, rows = read_csv(cli(*args, "-f", "csv").stdout)
     objects = json.loads(cli(*args, "-f", "json").stdout)
     assert len(objects) == len(rows) == 16
-    target = tmp_path / "grid.parquet"
+    target = tmp_path / "sweep.parquet"
     assert cli(*args, "-f", "parquet", "-o", str(target)).exit_code == 0
     frame = pl.read_parquet(target)
     assert frame.columns == list(rows[0]) == list(objects[0])
@@ -180,7 +182,7 @@ def test_config_labels_repeated_and_by_path_in_every_format(cli, tmp_path) -> No
 
 def test_streams_in_chunks(cli, monkeypatch) -> None:
     whole = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout
-    monkeypatch.setattr(grid, "CHUNK_POINTS", dict.fromkeys(grid.CHUNK_POINTS, 7))
+    monkeypatch.setattr(sweep, "CHUNK_POINTS", dict.fromkeys(sweep.CHUNK_POINTS, 7))
     assert cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv").stdout == whole
     chunked_json = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "json").stdout
     assert len(json.loads(chunked_json)) == 200
@@ -269,7 +271,7 @@ def test_sweep_warns_beyond_the_small_angle_range(cli) -> None:
 def test_progress_bar_on_a_terminal_stderr(cli, monkeypatch) -> None:
     import sys
 
-    monkeypatch.setattr(grid, "PROGRESS_POINTS", 10)
+    monkeypatch.setattr(writers, "PROGRESS_POINTS", 10)
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
     run = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv")
     plain = cli("sweep", "reference", "--vary", "speed=1:99:1", "-f", "csv")
@@ -278,15 +280,15 @@ def test_progress_bar_on_a_terminal_stderr(cli, monkeypatch) -> None:
 
 
 def test_no_progress_bar_when_stderr_is_not_a_terminal(cli, monkeypatch) -> None:
-    monkeypatch.setattr(grid, "PROGRESS_POINTS", 10)
+    monkeypatch.setattr(writers, "PROGRESS_POINTS", 10)
     run = cli("sweep", "reference", "--vary", "speed=1:100:1", "-f", "csv")
     assert run.stderr == ""
 
 
 def test_transient_figures_when_named_against_the_core(cli) -> None:
-    from kartcli.core import transient
+    from kartcli.dynamics import transient
 
-    step = [n for n in grid.STEP_FIGURES]
+    step = [n for n in sweep.STEP_FIGURES]
     frequency = [n for n, f in FIGURES.items() if f.transient and n not in step]
     run = cli(
         "sweep",
@@ -375,10 +377,10 @@ def test_a_sweep_varies_lateral_acceleration_and_the_differential_keys(cli) -> N
     for row in rows:
         c = number(row["differential_viscous_coefficient"])
         kart = load_kart("formula-viscous", {"differential_viscous_coefficient": c}).kart
-        assert number(row["understeer_gradient"]) == core.understeer_gradient(
+        assert number(row["understeer_gradient"]) == dynamics.understeer_gradient(
             kart, Manoeuvre.CONSTANT_RADIUS, speed=20.0, lateral_acceleration=4.0
         )
-        assert number(row["locking_factor"]) == core.locking_factor(kart, 20.0)
+        assert number(row["locking_factor"]) == dynamics.locking_factor(kart, 20.0)
     factors = [number(r["locking_factor"]) for r in rows]
     assert factors[0] == 0.0 and 0 < factors[1] < factors[2] < 1
     assert factors[2] == pytest.approx(1.0, abs=1e-9)

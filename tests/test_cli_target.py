@@ -8,8 +8,9 @@ import math
 
 import pytest
 
-from kartcli import core, solving
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.analysis import target as target_search
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv
 
 #: (config, options) of one figure with one key: every form of docs/model.md, and the
@@ -126,7 +127,7 @@ def fed_back(cli, config: str, key: str, value: str, options: str) -> float:
 def path(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
     """Each case by both routes: the bracketing search when no closed form is offered."""
     if request.param == "bracketing":
-        monkeypatch.setattr(solving, "rational_form", lambda *_args: None)
+        monkeypatch.setattr(target_search, "rational_form", lambda *_args: None)
     return str(request.param)
 
 
@@ -151,7 +152,7 @@ def test_every_root_fed_back_through_set_gives_the_target(cli, case: str, path: 
 
 
 def _geometry(config) -> dict[str, float]:
-    from kartcli.config import geometry
+    from kartcli.inputs.karts import geometry
 
     return geometry(config.kart)
 
@@ -160,7 +161,7 @@ def _geometry(config) -> dict[str, float]:
 def test_closed_form_and_bracketing_find_the_same_roots(cli, monkeypatch, case: str) -> None:
     config, options = CASES[case]
     closed = [number(r["value"]) for r in target(cli, config, options)]
-    monkeypatch.setattr(solving, "rational_form", lambda *_args: None)
+    monkeypatch.setattr(target_search, "rational_form", lambda *_args: None)
     bracketed = [number(r["value"]) for r in target(cli, config, options)]
     assert bracketed == pytest.approx(closed, rel=1e-9)
 
@@ -184,7 +185,7 @@ def test_a_target_the_figure_only_touches_is_one_root(cli, monkeypatch, route: s
     """The lowest critical speed over the wheelbase, at l* = √(c / (C1 C2)), is a double
     root: found once, by either route."""
     if route == "bracketing":
-        monkeypatch.setattr(solving, "rational_form", lambda *_args: None)
+        monkeypatch.setattr(target_search, "rational_form", lambda *_args: None)
     C1, C2, Cx2, t2, m, f = 32000.0, 34000.0, 24000.0, 1.2, 165.0, 0.6316
     c = (C1 + C2) * Cx2 * t2**2 / 4
     d = f * C1 - (1 - f) * C2
@@ -308,7 +309,7 @@ def test_no_root_in_range_is_exit_1_with_what_the_range_reaches(cli) -> None:
     c = (C1 + C2) * Cx2 * t2**2 / 4
     d = f * C1 - (1 - f) * C2
     lowest = math.sqrt(2 * math.sqrt(C1 * C2 * c) / (m * d)) * 3.6
-    longest = core.critical_speed(load_kart("oversteer", {"wheelbase": 15.0}).kart) * 3.6
+    longest = dynamics.critical_speed(load_kart("oversteer", {"wheelbase": 15.0}).kart) * 3.6
     assert (
         f"it reaches {lowest:.4g} km/h to {longest:.4g} km/h (for wheelbase 300 mm to 15000 mm)"
         in line
@@ -537,7 +538,7 @@ def test_steady_figures_at_a_solution_beyond_its_critical_speed_are_warned_of(cl
     assert run.exit_code == 0, run.stderr
     _, rows = read_csv(run.stdout)
     kart = load_kart("oversteer", {"rear_track": rows[0]["value"]}).kart
-    assert core.critical_speed(kart) < 120 / 3.6
+    assert dynamics.critical_speed(kart) < 120 / 3.6
     assert (
         "kartcli: warning: oversteer (solution 1): points at or above the critical speed"
         in run.stderr
@@ -560,7 +561,7 @@ def test_a_kart_whose_stiffnesses_come_from_tyre_blocks(cli) -> None:
     wanted = 0.1 * math.pi / 180 / 9.80665
     for row in rows:
         kart = load_kart(config, {"mass": row["value"]}).kart
-        achieved = float(core.understeer_gradient_ordinary(kart))
+        achieved = float(dynamics.understeer_gradient_ordinary(kart))
         assert abs(achieved - wanted) <= 1e-10 * wanted
 
 
@@ -586,7 +587,7 @@ def test_the_coefficient_of_a_viscous_coupling_for_a_gradient(cli) -> None:
     (row,) = rows
     c = number(row["value"])
     kart = load_kart("formula-viscous", {"differential_viscous_coefficient": c}).kart
-    assert core.understeer_gradient(kart, "constant-speed", speed=20.0) == pytest.approx(
+    assert dynamics.understeer_gradient(kart, "constant-speed", speed=20.0) == pytest.approx(
         math.radians(0.5) / 9.80665, rel=1e-9
     )
 

@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import maybe_number, number, read_csv, table_headers
 
 COLUMNS = [
@@ -67,7 +67,7 @@ def test_csv_is_the_core_turn_to_the_last_bit(cli) -> None:
     for row in rows:
         config = karts[row["config"]]
         kart = config.kart if row["model"] == "kart" else config.kart.ordinary()
-        turn = core.turn(kart, speed=number(row["speed"]), radius=number(row["radius"]))
+        turn = dynamics.turn(kart, speed=number(row["speed"]), radius=number(row["radius"]))
         for column in NUMERIC:
             value = getattr(turn, column)
             assert maybe_number(row[column]) == (None if math.isnan(value) else value), column
@@ -108,7 +108,7 @@ def test_every_pair_of_options_places_the_same_kind_of_turn(cli, placed) -> None
     rows = json.loads(run.stdout)
     assert [list(r) for r in rows] == [COLUMNS, COLUMNS]
     kart = load_kart("reference").kart
-    again = core.turn(kart, speed=rows[0]["speed"], radius=rows[0]["radius"])
+    again = dynamics.turn(kart, speed=rows[0]["speed"], radius=rows[0]["radius"])
     for column in ("steer_angle", "lateral_acceleration", "sideslip", "locked_axle_moment"):
         assert rows[0][column] == pytest.approx(float(getattr(again, column)), rel=1e-12)
 
@@ -147,7 +147,7 @@ def test_slip_angles_beyond_the_small_slip_range_are_warned_of_when_their_differ
     run = cli("turn", "reference", *sets, "--radius", "20", "--lateral-acceleration", "0.5g")
     assert run.exit_code == 0
     kart = load_kart("reference", soft).kart
-    turn = core.turn(kart, radius=20.0, lateral_acceleration=0.5 * 9.80665)
+    turn = dynamics.turn(kart, radius=20.0, lateral_acceleration=0.5 * 9.80665)
     largest = math.degrees(max(abs(float(turn.front_slip_angle)), abs(float(turn.rear_slip_angle))))
     assert largest > 5 and abs(float(turn.front_slip_angle - turn.rear_slip_angle)) < 1e-12
     assert run.stderr.splitlines() == [
@@ -177,7 +177,7 @@ def test_a_viscous_coupling_holds_a_radius_and_steer_at_two_speeds(cli) -> None:
         "oversteer", {"differential": "viscous", "differential_viscous_coefficient": 12}
     )
     for u in (slow, fast):
-        assert float(core.turn(kart.kart, speed=u, radius=20.0).steer_angle) == pytest.approx(
+        assert float(dynamics.turn(kart.kart, speed=u, radius=20.0).steer_angle) == pytest.approx(
             math.radians(3.21), rel=1e-12
         )
     assert "1 pairs of radius and steer angle are held at two speeds" in run.stderr
@@ -240,7 +240,7 @@ def test_the_table_is_in_engineering_units(cli) -> None:
     ):
         assert shown in headers
     kart = load_kart("formula-viscous").kart
-    turn = core.turn(kart, speed=60 / 3.6, radius=25.0)
+    turn = dynamics.turn(kart, speed=60 / 3.6, radius=25.0)
     assert f"{math.degrees(turn.yaw_rate):.4g}" in run.stdout
     # beyond the linear range: 1.13 g
     assert "lateral acceleration up to 1.1 g is beyond the linear range" in run.stderr

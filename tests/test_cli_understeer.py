@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv, table_headers
 
@@ -52,12 +52,12 @@ def test_constant_speed_csv_matches_the_core_exactly(cli) -> None:
     for row in rows:
         vehicle = kart if row["model"] == "kart" else kart.ordinary()
         u = number(row["speed"])
-        assert number(row["understeer_gradient"]) == core.understeer_gradient(
+        assert number(row["understeer_gradient"]) == dynamics.understeer_gradient(
             vehicle, Manoeuvre.CONSTANT_SPEED, speed=u
         )
         assert number(row["intercept"]) == 0.0
         assert row["radius"] == row["steer_angle"] == ""
-        assert number(row["locked_axle_coefficient"]) == core.locked_axle_coefficient(vehicle)
+        assert number(row["locked_axle_coefficient"]) == dynamics.locked_axle_coefficient(vehicle)
     assert [r["behaviour"] for r in rows] == [
         "understeer",
         "oversteer",
@@ -66,7 +66,7 @@ def test_constant_speed_csv_matches_the_core_exactly(cli) -> None:
         "oversteer",
         "oversteer",
     ]
-    assert number(rows[0]["neutral_steer_speed"]) == core.neutral_steer_speed(kart)
+    assert number(rows[0]["neutral_steer_speed"]) == dynamics.neutral_steer_speed(kart)
     assert rows[1]["neutral_steer_speed"] == ""
 
 
@@ -74,9 +74,9 @@ def test_constant_radius_intercept_is_KR_over_R(cli) -> None:
     run = cli("understeer", "reference", "-m", "constant-radius", "--radius", "10,40", "-f", "csv")
     _, rows = read_csv(run.stdout)
     kart = load_kart("reference").kart
-    KR = core.locked_axle_coefficient(kart)
+    KR = dynamics.locked_axle_coefficient(kart)
     assert [number(r["intercept"]) for r in rows] == [KR / 10, 0.0, KR / 40, 0.0]
-    K0 = core.understeer_gradient_ordinary(kart)
+    K0 = dynamics.understeer_gradient_ordinary(kart)
     assert {number(r["understeer_gradient"]) for r in rows} == {K0}
     assert {r["speed"] for r in rows} == {""}
 
@@ -96,10 +96,10 @@ def test_constant_steer_takes_degrees_and_radians(cli) -> None:
     assert degrees.stdout == radians.stdout
     _, rows = read_csv(degrees.stdout)
     kart = load_kart("reference").kart
-    KR = core.locked_axle_coefficient(kart)
+    KR = dynamics.locked_axle_coefficient(kart)
     assert number(rows[0]["steer_angle"]) == math.radians(2)
     assert number(rows[0]["intercept"]) == KR * math.radians(2) / (KR + kart.l)
-    assert number(rows[0]["understeer_gradient"]) == core.understeer_gradient(
+    assert number(rows[0]["understeer_gradient"]) == dynamics.understeer_gradient(
         kart, Manoeuvre.CONSTANT_STEER
     )
 
@@ -124,7 +124,9 @@ def test_table_shows_engineering_units(cli) -> None:
     headers = table_headers(run.stdout)
     for head in ("speed km/h", "K deg/g", "intercept deg", "KR mm"):
         assert head in headers
-    K = core.understeer_gradient(load_kart("reference").kart, Manoeuvre.CONSTANT_SPEED, speed=15)
+    K = dynamics.understeer_gradient(
+        load_kart("reference").kart, Manoeuvre.CONSTANT_SPEED, speed=15
+    )
     assert f"{K * 180 / math.pi * 9.80665:.4g}" in run.stdout
     assert " 54 " in run.stdout  # 15 m/s
 
@@ -182,11 +184,13 @@ def test_iso_gradients_of_a_locked_kart_against_the_steady_state_gains(cli) -> N
     kart = load_kart("oversteer", {"steering_ratio": 12}).kart
     for row in (r for r in rows if r["model"] == "kart"):
         u = number(row["speed"])
-        gain = core.lateral_acceleration_gain(kart, u)
+        gain = dynamics.lateral_acceleration_gain(kart, u)
         assert number(row["steering_wheel_angle_gradient"]) == pytest.approx(12 / gain, rel=1e-13)
         l, a, b, m, C2 = kart.l, kart.a, kart.b, kart.m, kart.C2  # noqa: E741
         beta_over_delta = (b + kart.Cx2 * kart.t2**2 / (4 * l * C2) - m * a * u**2 / (l * C2)) / (
-            l + core.locked_axle_coefficient(kart) + core.understeer_gradient_ordinary(kart) * u**2
+            l
+            + dynamics.locked_axle_coefficient(kart)
+            + dynamics.understeer_gradient_ordinary(kart) * u**2
         )
         assert number(row["sideslip_gradient"]) == pytest.approx(beta_over_delta / gain, rel=1e-12)
     radius = cli(
@@ -202,7 +206,7 @@ def test_iso_gradients_of_a_locked_kart_against_the_steady_state_gains(cli) -> N
         "csv",
     )
     _, rows = read_csv(radius.stdout)
-    K0 = core.understeer_gradient_ordinary(kart)
+    K0 = dynamics.understeer_gradient_ordinary(kart)
     assert {number(r["steering_wheel_angle_gradient"]) for r in rows} == {12 * K0}
     assert {number(r["sideslip_gradient"]) for r in rows} == {-kart.m * kart.a / (kart.l * kart.C2)}
     steer = cli(
@@ -262,10 +266,10 @@ def test_the_point_places_speed_radius_and_steer_and_the_local_slope(cli) -> Non
     for row in (r for r in rows if r["model"] == "kart"):
         a_y = number(row["lateral_acceleration"])
         assert number(row["speed"]) == pytest.approx(math.sqrt(a_y * 25), rel=1e-15)
-        turn = core.turn(kart, radius=25.0, lateral_acceleration=a_y)
+        turn = dynamics.turn(kart, radius=25.0, lateral_acceleration=a_y)
         assert number(row["steer_angle"]) == turn.steer_angle
         # K is the local slope: K0 + KR λ′(u)/(2u), larger than K0
-        assert number(row["understeer_gradient"]) > core.understeer_gradient_ordinary(kart)
+        assert number(row["understeer_gradient"]) > dynamics.understeer_gradient_ordinary(kart)
     # a clutch at constant speed: the locked slope below u²/R_lock, K0 above
     run = cli(
         "understeer",
@@ -280,10 +284,12 @@ def test_the_point_places_speed_radius_and_steer_and_the_local_slope(cli) -> Non
     _, rows = read_csv(run.stdout)
     clutch = load_kart("formula-clutch").kart
     locked, slipping = (number(r["understeer_gradient"]) for r in rows if r["model"] == "kart")
-    assert 20**2 / 4 < core.lock_radius(clutch) < 20**2 / 3
-    assert slipping == core.understeer_gradient_ordinary(clutch)
+    assert 20**2 / 4 < dynamics.lock_radius(clutch) < 20**2 / 3
+    assert slipping == dynamics.understeer_gradient_ordinary(clutch)
     assert locked == pytest.approx(
-        core.understeer_gradient(core.linearised(clutch), Manoeuvre.CONSTANT_SPEED, speed=20.0),
+        dynamics.understeer_gradient(
+            dynamics.linearised(clutch), Manoeuvre.CONSTANT_SPEED, speed=20.0
+        ),
         rel=1e-14,
     )
 
@@ -296,7 +302,7 @@ def test_extreme_speeds_give_numbers_or_missing_values(cli, speed: str) -> None:
     assert run.exit_code == 0 and run.stderr == ""
     rows = json.loads(run.stdout)
     kart = load_kart("reference").kart
-    K0 = core.understeer_gradient_ordinary(kart)
+    K0 = dynamics.understeer_gradient_ordinary(kart)
     for row in rows:
         assert all(v is None or isinstance(v, str) or math.isfinite(v) for v in row.values())
         if float(speed) > 1:
@@ -331,17 +337,19 @@ def test_rows_run_over_held_values_then_lateral_accelerations_then_models(cli) -
         vehicle = kart if row["model"] == "kart" else kart.ordinary()
         R, a_y = number(row["radius"]), number(row["lateral_acceleration"])
         constant_radius = Manoeuvre.CONSTANT_RADIUS
-        assert number(row["understeer_gradient"]) == core.understeer_gradient(
+        assert number(row["understeer_gradient"]) == dynamics.understeer_gradient(
             vehicle, constant_radius, radius=R, lateral_acceleration=a_y
         )
-        assert number(row["intercept"]) == core.handling_line_intercept(
+        assert number(row["intercept"]) == dynamics.handling_line_intercept(
             vehicle, constant_radius, radius=R, lateral_acceleration=a_y
         )
-        assert number(row["speed"]) == core.turn(vehicle, radius=R, lateral_acceleration=a_y).speed
+        assert (
+            number(row["speed"]) == dynamics.turn(vehicle, radius=R, lateral_acceleration=a_y).speed
+        )
 
 
 def test_behaviour_from_the_sign_of_the_gradient() -> None:
-    from kartcli.commands.understeer import behaviour
+    from kartcli.cli.commands.understeer import behaviour
 
     named = behaviour([2e-3, -2e-3, 0.0, 1e-15, math.nan, math.inf, -math.inf], [1e-3] * 7).tolist()
     assert named == ["understeer", "oversteer", "neutral", "neutral", None, None, None]

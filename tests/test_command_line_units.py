@@ -12,10 +12,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kartcli.formats import to_json
-from kartcli.ranges import parse_values
-from kartcli.result import Result
-from kartcli.units import parse_quantity
+from kartcli.analysis.result import Result
+from kartcli.cli.render import to_json
+from kartcli.inputs.units import parse_quantity
+from kartcli.inputs.values import parse_values
 from tests.conftest import kart_yaml, read_csv
 
 

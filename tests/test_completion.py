@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from kartcli.config import shipped_configs
+from kartcli.inputs.karts import shipped_configs
 from tests.conftest import HEAVY, loaded_after
 
 BIN = Path(sys.executable).parent
@@ -80,13 +80,13 @@ def test_completing_a_config_loads_nothing_heavy(monkeypatch) -> None:
         "os.environ.update(_KARTCLI_COMPLETE='complete_bash', "
         "COMP_WORDS='kartcli stability re', COMP_CWORD='2')\n"
         "sys.argv = ['kartcli']\n"
-        "from kartcli.process import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
+        "from kartcli.cli.app import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
     )
     assert loaded_after(code, HEAVY) <= {"rich"}
 
 
 def test_a_tab_after_a_command_builds_that_command_alone() -> None:
-    """As running a command does (kartcli.process.app_for): a TAB costs its start-up."""
+    """As running a command does (kartcli.cli.app.app_for): a TAB costs its start-up."""
     code = (
         "import os, sys\n"
         "os.environ.update(_KARTCLI_COMPLETE='complete_zsh', "
@@ -94,13 +94,13 @@ def test_a_tab_after_a_command_builds_that_command_alone() -> None:
         "sys.argv = ['kartcli']\n"
         "import atexit\n"
         "atexit.register(lambda: print(sorted(m for m in sys.modules "
-        "if m.startswith('kartcli.commands.')), file=sys.__stderr__))\n"
-        "from kartcli.process import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
+        "if m.startswith('kartcli.cli.commands.')), file=sys.__stderr__))\n"
+        "from kartcli.cli.app import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
     )
     result = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
     )
-    assert result.stderr.strip().splitlines()[-1] == "['kartcli.commands.compare']"
+    assert result.stderr.strip().splitlines()[-1] == "['kartcli.cli.commands.compare']"
     assert '"narrow-rear"' in result.stdout
 
 

@@ -10,7 +10,7 @@ import sys
 import threading
 from pathlib import Path
 
-from kartcli.config import SHIPPED_DIR
+from kartcli.inputs.karts import SHIPPED_DIR
 from kartcli.limits import MAX_FILE_BYTES
 from tests.conftest import kart_yaml, read_csv
 

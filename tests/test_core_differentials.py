@@ -3,7 +3,7 @@
 - The steady turn solved directly at the wheels: the two rear wheel speeds are
   unknowns beside v and r, each tyre's force follows its own longitudinal slip,
   and the differential's law (locked, open, viscous, clutch) closes the set;
-  scipy's root finder solves it, sharing no code with ``kartcli.core.turn``.
+  scipy's root finder solves it, sharing no code with ``kartcli.dynamics.turn``.
 - The critical speed with a viscous coupling as the zero crossing of the
   largest eigenvalue of a state matrix assembled from the same wheel model.
 - The speeds the core finds by root finding against 50-digit mpmath roots of
@@ -26,13 +26,13 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.optimize import brentq, root
 
-from kartcli import core
-from kartcli.core import Differential, Kart, OperatingPointError
+from kartcli import dynamics
+from kartcli.dynamics import Differential, Kart, OperatingPointError
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import PARAMETER_SETS, kart_keys
 
 #: A Formula 4 class car (the numbers of configs/formula-viscous.yaml).
-FORMULA = core.kart_from_keys(
+FORMULA = dynamics.kart_from_keys(
     mass=570.0,
     yaw_inertia=850.0,
     wheelbase=2.75,
@@ -245,7 +245,7 @@ def test_turn_equals_the_wheel_equations_solved_directly(vehicle, kind, point) -
     kart = with_differential(VEHICLES[vehicle], kind)
     if vehicle != "formula":  # a kart's corners are tighter
         point = {k: v / 2.5 if k == "radius" else v for k, v in point.items()}
-    turn = core.turn(kart, **point)
+    turn = dynamics.turn(kart, **point)
     if not bool(turn.exists):
         # no turn to hold: the wheel equations have none, or only one that is unstable
         direct = solve_wheels(kart, point.get("speed", 15.0), **point)
@@ -308,12 +308,16 @@ def largest_eigenvalue(kart: Kart, u: float, law: str) -> float:
 def test_viscous_critical_speed_is_where_the_largest_eigenvalue_crosses_zero(c: float) -> None:
     kart = with_differential(OVERSTEER, "viscous", c=c)
     crossing = brentq(lambda u: largest_eigenvalue(kart, u, "viscous"), 5.0, 200.0, xtol=1e-14)
-    assert_allclose(core.critical_speed(kart), crossing, rtol=1e-13)
+    assert_allclose(dynamics.critical_speed(kart), crossing, rtol=1e-13)
     # between the open and the locked critical speeds, and the state matrix agrees
-    assert core.critical_speed(OVERSTEER.ordinary()) < crossing < core.critical_speed(OVERSTEER)
+    assert (
+        dynamics.critical_speed(OVERSTEER.ordinary())
+        < crossing
+        < dynamics.critical_speed(OVERSTEER)
+    )
     for u in (10.0, crossing, 50.0):
         assert_allclose(
-            core.state_matrix(kart, u),
+            dynamics.state_matrix(kart, u),
             wheel_state_matrix(kart, u, "viscous"),
             rtol=1e-12,
             atol=1e-12,
@@ -323,15 +327,15 @@ def test_viscous_critical_speed_is_where_the_largest_eigenvalue_crosses_zero(c: 
 def test_a_clutch_runs_straight_locked_and_an_open_axle_as_the_ordinary_vehicle() -> None:
     clutch = with_differential(OVERSTEER, "clutch")
     crossing = brentq(lambda u: largest_eigenvalue(clutch, u, "locked"), 5.0, 200.0, xtol=1e-14)
-    assert_allclose(core.critical_speed(clutch), crossing, rtol=1e-11)
+    assert_allclose(dynamics.critical_speed(clutch), crossing, rtol=1e-11)
     opened = with_differential(OVERSTEER, "open")
     crossing = brentq(lambda u: largest_eigenvalue(opened, u, "open"), 5.0, 200.0, xtol=1e-14)
-    assert_allclose(core.critical_speed(opened), crossing, rtol=1e-11)
+    assert_allclose(dynamics.critical_speed(opened), crossing, rtol=1e-11)
     # a slipping turn has the ordinary vehicle's stability: none above u_cr,c
-    u_open = core.critical_speed(OVERSTEER.ordinary())
-    tight = core.turn(clutch, speed=np.array([0.99, 1.01]) * u_open, radius=10.0)
+    u_open = dynamics.critical_speed(OVERSTEER.ordinary())
+    tight = dynamics.turn(clutch, speed=np.array([0.99, 1.01]) * u_open, radius=10.0)
     assert tight.slipping.tolist() == [True, False] and tight.exists.tolist() == [True, False]
-    wide = core.turn(clutch, speed=1.01 * u_open, radius=2000.0)
+    wide = dynamics.turn(clutch, speed=1.01 * u_open, radius=2000.0)
     assert bool(wide.exists) and not bool(wide.slipping)
 
 
@@ -339,12 +343,14 @@ def test_a_viscous_coupling_holds_one_radius_and_steer_at_two_speeds() -> None:
     """With K0 < 0, D(u) = l + λ(u) KR + K0 u² rises from l and falls to 0 at u_cr."""
     kart = with_differential(OVERSTEER, "viscous", c=12.0)
     radius = 20.0
-    speeds = np.linspace(0.5, float(core.critical_speed(kart)), 20001)
-    D = np.asarray(core.turn(kart, speed=speeds, radius=radius).steer_angle) * radius
+    speeds = np.linspace(0.5, float(dynamics.critical_speed(kart)), 20001)
+    D = np.asarray(dynamics.turn(kart, speed=speeds, radius=radius).steer_angle) * radius
     peak = float(D.max())
     assert kart.l < peak  # the curve rises first: two speeds for a target in between
     delta = (kart.l + peak) / 2 / radius
-    low, high = (core.turn(kart, radius=radius, steer_angle=delta, root=r) for r in ("low", "high"))
+    low, high = (
+        dynamics.turn(kart, radius=radius, steer_angle=delta, root=r) for r in ("low", "high")
+    )
     assert 0 < float(low.speed) < speeds[D.argmax()] < float(high.speed)
     for found in (low, high):
         direct = solve_wheels(kart, float(found.speed), radius=radius, steer_angle=float(delta))
@@ -352,13 +358,13 @@ def test_a_viscous_coupling_holds_one_radius_and_steer_at_two_speeds() -> None:
         assert_allclose(found.speed, direct["speed"], rtol=1e-10)
         assert largest_eigenvalue(kart, direct["speed"], "viscous") < 0
     # at or below l only the faster one exists, and it is the "low" root
-    single = core.turn(kart, radius=radius, steer_angle=0.9 * kart.l / radius)
+    single = dynamics.turn(kart, radius=radius, steer_angle=0.9 * kart.l / radius)
     assert speeds[D.argmax()] < float(single.speed)
     assert math.isnan(
-        core.turn(kart, radius=radius, steer_angle=0.9 * kart.l / radius, root="high").speed
+        dynamics.turn(kart, radius=radius, steer_angle=0.9 * kart.l / radius, root="high").speed
     )
     # above the peak there is none
-    assert not bool(core.turn(kart, radius=radius, steer_angle=1.01 * peak / radius).exists)
+    assert not bool(dynamics.turn(kart, radius=radius, steer_angle=1.01 * peak / radius).exists)
 
 
 # ---- roots against 50-digit arithmetic ----------------------------------------------------
@@ -412,14 +418,17 @@ def test_speeds_of_a_viscous_coupling_are_exact_to_1e_12(name: str) -> None:
     characteristic = _positive_roots([K0, 2 * K0 * s, K0 * s**2 - l - KR, -2 * l * s, -l * s**2])
     # K0 u² + K0 s u + KR = 0
     neutral = _positive_roots([K0, K0 * s, KR])
-    for figure, roots in ((core.critical_speed, critical), (core.neutral_steer_speed, neutral)):
+    for figure, roots in (
+        (dynamics.critical_speed, critical),
+        (dynamics.neutral_steer_speed, neutral),
+    ):
         value = float(figure(kart))
         if roots:
             assert len(roots) == 1
             assert_allclose(value, roots[0], rtol=1e-12)
         else:
             assert math.isnan(value)
-    u_ch = float(core.characteristic_speed(kart))
+    u_ch = float(dynamics.characteristic_speed(kart))
     if K0 > 0:
         # the quartic has the one positive root that is the gain's maximum
         (expected,) = characteristic
@@ -440,10 +449,10 @@ def test_speed_of_a_radius_and_steer_with_a_viscous_coupling_is_exact(name: str)
         delta = target / radius
         Dt = mpmath.mpf(delta) * radius
         roots = _positive_roots([K0, K0 * s, l + KR - Dt, (l - Dt) * s])
-        u_cr = float(core.critical_speed(kart))
+        u_cr = float(dynamics.critical_speed(kart))
         roots = [u for u in roots if math.isnan(u_cr) or u < u_cr]
         found = [
-            float(core.turn(kart, radius=radius, steer_angle=delta, root=r).speed)
+            float(dynamics.turn(kart, radius=radius, steer_angle=delta, root=r).speed)
             for r in ("low", "high")
         ]
         found = [u for u in found if not math.isnan(u)]
@@ -457,21 +466,21 @@ def test_speed_of_a_radius_and_steer_with_a_viscous_coupling_is_exact(name: str)
 def _figures(kart: Kart) -> dict[str, float]:
     """Every figure of a kart at a few operating points, flattened."""
     found = {
-        "critical_speed": core.critical_speed(kart),
-        "neutral_steer_speed": core.neutral_steer_speed(kart),
-        "characteristic_speed": core.characteristic_speed(kart),
-        "damping_ratio": core.modes(kart, 20.0).damping_ratio,
-        "yaw_rate_gain": core.yaw_rate_gain(kart, 20.0),
+        "critical_speed": dynamics.critical_speed(kart),
+        "neutral_steer_speed": dynamics.neutral_steer_speed(kart),
+        "characteristic_speed": dynamics.characteristic_speed(kart),
+        "damping_ratio": dynamics.modes(kart, 20.0).damping_ratio,
+        "yaw_rate_gain": dynamics.yaw_rate_gain(kart, 20.0),
     }
     for manoeuvre, point in (
         (Manoeuvre.CONSTANT_SPEED, {"speed": 20.0, "lateral_acceleration": 5.0}),
         (Manoeuvre.CONSTANT_RADIUS, {"radius": 40.0, "lateral_acceleration": 5.0}),
         (Manoeuvre.CONSTANT_STEER, {"steer_angle": 0.05, "lateral_acceleration": 5.0}),
     ):
-        slopes = core.line_slopes(kart, manoeuvre, **point)  # type: ignore[arg-type]
+        slopes = dynamics.line_slopes(kart, manoeuvre, **point)  # type: ignore[arg-type]
         for name, value in slopes._asdict().items():
             found[f"{name}, {manoeuvre.value}"] = value
-    turn = core.turn(kart, speed=20.0, radius=40.0)
+    turn = dynamics.turn(kart, speed=20.0, radius=40.0)
     for name in COLUMNS:
         found[f"turn {name}"] = getattr(turn, name)
     return {name: float(value) for name, value in found.items()}
@@ -531,7 +540,7 @@ def test_open_is_the_ordinary_vehicle_to_the_last_bit() -> None:
 @st.composite
 def differential_karts(draw: st.DrawFn) -> Kart:
     kind = draw(st.sampled_from(DIFFERENTIALS))
-    kart = core.kart_from_keys(
+    kart = dynamics.kart_from_keys(
         **draw(kart_keys()),
         differential=kind,
         rolling_radius=draw(st.floats(0.1, 0.35)),
@@ -563,7 +572,7 @@ VALUES = {
 @given(differential_karts(), operating, st.data())
 def test_every_steady_turn_balances_forces_moments_and_power(kart, names, data) -> None:
     point = {name: data.draw(VALUES[name], label=name) for name in names}
-    turn = core.turn(kart, **point)
+    turn = dynamics.turn(kart, **point)
     assume(bool(turn.exists))
     m_a_y = kart.m * turn.lateral_acceleration
     forces = (turn.front_lateral_force, turn.rear_lateral_force, m_a_y)
@@ -595,7 +604,7 @@ def test_every_steady_turn_balances_forces_moments_and_power(kart, names, data) 
         atol=1e-12 * force,
     )
     # reversing the turn flips every signed quantity
-    mirrored = core.turn(kart, **{n: v if n == "speed" else -v for n, v in point.items()})
+    mirrored = dynamics.turn(kart, **{n: v if n == "speed" else -v for n, v in point.items()})
     assert_allclose(mirrored.locked_axle_moment, -turn.locked_axle_moment, rtol=1e-12)
     assert_allclose(mirrored.speed, turn.speed, rtol=1e-12)
 
@@ -605,7 +614,7 @@ def test_every_steady_turn_balances_forces_moments_and_power(kart, names, data) 
 def test_line_slopes_are_the_derivatives_of_the_steady_turns_along_the_line(
     kart, manoeuvre, data
 ) -> None:
-    """K, dβ/da_y and dδ/da_y against central differences of :func:`core.turn` along the line,
+    """K, dβ/da_y and dδ/da_y against central differences of :func:`dynamics.turn` along the line,
     and the intercept against the tangent through the point."""
     held = {
         "speed": data.draw(st.floats(3.0, 50.0)),
@@ -616,13 +625,13 @@ def test_line_slopes_are_the_derivatives_of_the_steady_turns_along_the_line(
     h = 1e-4 * a_y
 
     def at(acceleration: float) -> Any:
-        return core.turn(kart, **{manoeuvre.held: held, "lateral_acceleration": acceleration})
+        return dynamics.turn(kart, **{manoeuvre.held: held, "lateral_acceleration": acceleration})
 
     middle, ahead, behind = at(a_y), at(a_y + h), at(a_y - h)
     assume(all(bool(t.exists) for t in (middle, ahead, behind)))
     # not across a clutch's kink
     assume(bool(ahead.slipping) == bool(behind.slipping))
-    slopes = core.line_slopes(
+    slopes = dynamics.line_slopes(
         kart, manoeuvre, **{manoeuvre.held: held, "lateral_acceleration": a_y}
     )
 
@@ -652,20 +661,22 @@ def test_curved_lines_ask_for_their_operating_point() -> None:
     viscous = with_differential(OVERSTEER, "viscous")
     clutch = with_differential(OVERSTEER, "clutch")
     with pytest.raises(OperatingPointError) as raised:
-        core.understeer_gradient(viscous, Manoeuvre.CONSTANT_RADIUS)
+        dynamics.understeer_gradient(viscous, Manoeuvre.CONSTANT_RADIUS)
     assert raised.value.needs == ("speed", "lateral_acceleration")
     with pytest.raises(OperatingPointError) as raised:
-        core.understeer_gradient(clutch, Manoeuvre.CONSTANT_SPEED, speed=15.0)
+        dynamics.understeer_gradient(clutch, Manoeuvre.CONSTANT_SPEED, speed=15.0)
     assert raised.value.needs == ("lateral_acceleration", "radius")
     with pytest.raises(OperatingPointError):
-        core.locked_axle_coefficient(viscous)
+        dynamics.locked_axle_coefficient(viscous)
     # what does not depend on the point is given without one
-    assert core.understeer_gradient(clutch, Manoeuvre.CONSTANT_RADIUS) == pytest.approx(
-        core.understeer_gradient_ordinary(clutch), rel=1e-15
+    assert dynamics.understeer_gradient(clutch, Manoeuvre.CONSTANT_RADIUS) == pytest.approx(
+        dynamics.understeer_gradient_ordinary(clutch), rel=1e-15
     )
-    assert core.understeer_gradient(viscous, Manoeuvre.CONSTANT_SPEED, speed=15.0) == pytest.approx(
-        core.understeer_gradient(
-            core.linearised(viscous, 15.0), Manoeuvre.CONSTANT_SPEED, speed=15.0
+    assert dynamics.understeer_gradient(
+        viscous, Manoeuvre.CONSTANT_SPEED, speed=15.0
+    ) == pytest.approx(
+        dynamics.understeer_gradient(
+            dynamics.linearised(viscous, 15.0), Manoeuvre.CONSTANT_SPEED, speed=15.0
         ),
         rel=1e-14,
     )
@@ -675,17 +686,21 @@ def test_vectorised_equals_pointwise() -> None:
     kart = with_differential(OVERSTEER, "viscous")
     c = np.array([0.0, 1.0, 12.0, 1e5])
     karts = replace(kart, c=c)
-    for figure in (core.critical_speed, core.neutral_steer_speed, core.characteristic_speed):
+    for figure in (
+        dynamics.critical_speed,
+        dynamics.neutral_steer_speed,
+        dynamics.characteristic_speed,
+    ):
         array = figure(karts)
         single = [float(figure(replace(kart, c=float(x)))) for x in c]
         assert_allclose(np.asarray(array), single, rtol=0, atol=0, equal_nan=True)
     speeds = np.array([5.0, 15.0, 30.0])
     for kind in DIFFERENTIALS:
         k = with_differential(FORMULA, kind)
-        together = core.turn(k, speed=speeds[:, None], radius=np.array([20.0, 200.0]))
+        together = dynamics.turn(k, speed=speeds[:, None], radius=np.array([20.0, 200.0]))
         for i, u in enumerate(speeds):
             for j, R in enumerate((20.0, 200.0)):
-                alone = core.turn(k, speed=u, radius=R)
+                alone = dynamics.turn(k, speed=u, radius=R)
                 for name in COLUMNS:
                     assert np.asarray(getattr(together, name))[i, j] == getattr(alone, name) or (
                         math.isnan(getattr(alone, name))
@@ -706,7 +721,7 @@ PAIRS: tuple[dict[str, Any], ...] = (
 def test_arrays_of_karts_equal_each_kart_alone(kind: str) -> None:
     """A kart of arrays (as montecarlo and sweep build) gives, element by element, what each
     kart gives alone: every core function that takes a differential."""
-    from kartcli.core import derivatives
+    from kartcli.dynamics import derivatives
 
     n = 5
     Cx2 = np.linspace(40e3, 120e3, n)
@@ -730,15 +745,19 @@ def test_arrays_of_karts_equal_each_kart_alone(kind: str) -> None:
                 math.isnan(together[i]) and math.isnan(float(single(i)))
             ), (what, i)
 
-    for figure in (core.critical_speed, core.neutral_steer_speed, core.characteristic_speed):
+    for figure in (
+        dynamics.critical_speed,
+        dynamics.neutral_steer_speed,
+        dynamics.characteristic_speed,
+    ):
         same(figure(karts), lambda i, f=figure: f(alone(i)), figure.__name__)
-    same(core.determinant(karts, 20.0), lambda i: core.determinant(alone(i), 20.0), "det")
+    same(dynamics.determinant(karts, 20.0), lambda i: dynamics.determinant(alone(i), 20.0), "det")
     for pair in PAIRS:
-        together = core.turn(karts, **pair)
+        together = dynamics.turn(karts, **pair)
         for column in COLUMNS:
             same(
                 getattr(together, column),
-                lambda i, c=column, p=pair: getattr(core.turn(alone(i), **p), c),
+                lambda i, c=column, p=pair: getattr(dynamics.turn(alone(i), **p), c),
                 column,
             )
     for manoeuvre in Manoeuvre:
@@ -746,18 +765,18 @@ def test_arrays_of_karts_equal_each_kart_alone(kind: str) -> None:
             manoeuvre.held: {"speed": 16.0, "radius": 30.0, "steer_angle": 0.1}[manoeuvre.held],
             "lateral_acceleration": 5.0,
         }
-        slopes = core.line_slopes(karts, manoeuvre, **point)
+        slopes = dynamics.line_slopes(karts, manoeuvre, **point)
         for name in slopes._fields:
             same(
                 getattr(slopes, name),
                 lambda i, f=name, m=manoeuvre, p=point: getattr(
-                    core.line_slopes(alone(i), m, **p), f
+                    dynamics.line_slopes(alone(i), m, **p), f
                 ),
                 f"{name} {manoeuvre}",
             )
         same(
-            core.locked_axle_coefficient(karts, **point),
-            lambda i, p=point: core.locked_axle_coefficient(alone(i), **p),
+            dynamics.locked_axle_coefficient(karts, **point),
+            lambda i, p=point: dynamics.locked_axle_coefficient(alone(i), **p),
             "KR",
         )
     found = derivatives.sensitivities(karts, 20.0, lateral_acceleration=3.0)

@@ -13,8 +13,8 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from kartcli import core
-from kartcli.core import Kart
+from kartcli import dynamics
+from kartcli.dynamics import Kart
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import PARAMETER_SETS
 
@@ -48,16 +48,16 @@ def numeric_A_B(kart: Kart, u: float) -> tuple[np.ndarray, np.ndarray]:
 def test_state_matrix_matches_the_force_model(kart: Kart) -> None:
     for u in SPEEDS:
         A, B = numeric_A_B(kart, u)
-        assert_allclose(core.state_matrix(kart, u), A, rtol=1e-12, atol=1e-12)
-        assert_allclose(core.input_matrix(kart), B, rtol=1e-12)
+        assert_allclose(dynamics.state_matrix(kart, u), A, rtol=1e-12, atol=1e-12)
+        assert_allclose(dynamics.input_matrix(kart), B, rtol=1e-12)
 
 
 def test_trace_determinant_and_eigenvalues_match_numpy(kart: Kart) -> None:
     for u in SPEEDS:
         A, _ = numeric_A_B(kart, u)
-        assert_allclose(core.trace(kart, u), np.trace(A), rtol=1e-12)
-        assert_allclose(core.determinant(kart, u), np.linalg.det(A), rtol=1e-9)
-        modes = core.modes(kart, u)
+        assert_allclose(dynamics.trace(kart, u), np.trace(A), rtol=1e-12)
+        assert_allclose(dynamics.determinant(kart, u), np.linalg.det(A), rtol=1e-9)
+        modes = dynamics.modes(kart, u)
         expected = sorted(np.linalg.eigvals(A), key=lambda z: (-z.real, -z.imag))
         assert_allclose(
             [complex(modes.eigenvalue_1), complex(modes.eigenvalue_2)],
@@ -81,7 +81,7 @@ def test_steady_turn_is_minus_A_inverse_B_delta(kart: Kart) -> None:
         if abs(np.linalg.det(A)) < 1e-9:
             continue
         v, r = -np.linalg.solve(A, B * delta)
-        turn = core.steady_turn(kart, u, delta)
+        turn = dynamics.steady_turn(kart, u, delta)
         assert_allclose(
             np.array([turn.lateral_velocity, turn.yaw_rate]), [v, r], rtol=1e-9, atol=1e-14
         )
@@ -89,8 +89,8 @@ def test_steady_turn_is_minus_A_inverse_B_delta(kart: Kart) -> None:
         assert_allclose(turn.lateral_acceleration, u * r, rtol=1e-9)
         assert_allclose(turn.front_slip_angle, delta - (v + kart.a * r) / u, rtol=1e-8, atol=1e-15)
         assert_allclose(turn.rear_slip_angle, -(v - kart.b * r) / u, rtol=1e-8, atol=1e-15)
-        assert_allclose(core.yaw_rate_gain(kart, u), r / delta, rtol=1e-9)
-        assert_allclose(core.lateral_acceleration_gain(kart, u), u * r / delta, rtol=1e-9)
+        assert_allclose(dynamics.yaw_rate_gain(kart, u), r / delta, rtol=1e-9)
+        assert_allclose(dynamics.lateral_acceleration_gain(kart, u), u * r / delta, rtol=1e-9)
 
 
 def _linear_steady(kart: Kart, u: float, delta: float) -> tuple[float, float]:
@@ -115,18 +115,18 @@ def _assert_line_is(
 ) -> None:
     """The measured line has the closed-form slope K and intercept of ``manoeuvre``."""
     slope, intercept = line
-    assert_allclose(slope, core.understeer_gradient(kart, manoeuvre), rtol=1e-6, atol=1e-10)
+    assert_allclose(slope, dynamics.understeer_gradient(kart, manoeuvre), rtol=1e-6, atol=1e-10)
     assert_allclose(
-        intercept, core.handling_line_intercept(kart, manoeuvre, **held), rtol=1e-7, atol=1e-12
+        intercept, dynamics.handling_line_intercept(kart, manoeuvre, **held), rtol=1e-7, atol=1e-12
     )
 
 
 def test_handling_lines_from_the_state_matrix(kart: Kart) -> None:
     """The slope and intercept of each manoeuvre's line in the handling diagram."""
-    stable_speeds = [u for u in SPEEDS if core.determinant(kart, u) > 0 and u > 5]
+    stable_speeds = [u for u in SPEEDS if dynamics.determinant(kart, u) > 0 and u > 5]
     for u in stable_speeds:  # constant speed: vary δ
         slope, intercept = _line([_linear_steady(kart, u, d) for d in (0.005, 0.01, 0.02)])
-        K = core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
+        K = dynamics.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=u)
         assert_allclose(slope, K, rtol=1e-7)
         assert abs(intercept) < 1e-12
     for R in (8.0, 25.0, 80.0):  # constant radius: vary u, pick δ so that u / r = R
@@ -144,9 +144,9 @@ def test_handling_lines_from_the_state_matrix(kart: Kart) -> None:
 def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None:
     delta = np.deg2rad(1.0)
     for u in (6.0, 15.0):
-        if not core.modes(kart, u).stable:
+        if not dynamics.modes(kart, u).stable:
             continue
-        slowest = -float(core.modes(kart, u).eigenvalue_1.real)
+        slowest = -float(dynamics.modes(kart, u).eigenvalue_1.real)
         t_end = 30 / slowest
         sol = solve_ivp(
             forces_rhs(kart, u, delta),
@@ -157,7 +157,7 @@ def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None
             atol=1e-13,
         )
         assert sol.success
-        turn = core.steady_turn(kart, u, delta)
+        turn = dynamics.steady_turn(kart, u, delta)
         assert_allclose(
             sol.y[:, -1], np.array([turn.lateral_velocity, turn.yaw_rate]), rtol=1e-6, atol=1e-10
         )
@@ -166,9 +166,9 @@ def test_integration_settles_to_the_closed_form_steady_state(kart: Kart) -> None
 def test_integration_diverges_above_the_critical_speed_and_not_below() -> None:
     for name in ("oversteer", "formula_spool", "wide_light"):
         kart = PARAMETER_SETS[name]
-        u_cr = float(core.critical_speed(kart))
+        u_cr = float(dynamics.critical_speed(kart))
         for u, grows in ((0.9 * u_cr, False), (1.1 * u_cr, True)):
-            growth = float(core.modes(kart, u).eigenvalue_1.real)
+            growth = float(dynamics.modes(kart, u).eigenvalue_1.real)
             sol = solve_ivp(
                 forces_rhs(kart, u, 0.0), (0, 8 / abs(growth)), [0.1, 0.0], rtol=1e-10, atol=1e-12
             )
@@ -182,9 +182,9 @@ def test_integration_diverges_above_the_critical_speed_and_not_below() -> None:
 @pytest.mark.parametrize("name", ["reference", "oversteer"])
 def test_vectorised_over_speed_equals_pointwise(name: str) -> None:
     kart = PARAMETER_SETS[name]
-    vector = core.modes(kart, SPEEDS)
+    vector = dynamics.modes(kart, SPEEDS)
     for i, u in enumerate(SPEEDS):
-        point = core.modes(kart, float(u))
+        point = dynamics.modes(kart, float(u))
         assert complex(point.eigenvalue_1) == vector.eigenvalue_1[i]
         assert point.determinant == np.asarray(vector.determinant)[i]
         assert point.stable == vector.stable[i]

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from kartcli.core.tyres import cornering_stiffness, slip_stiffness, static_axle_loads
+from kartcli.dynamics.tyres import cornering_stiffness, slip_stiffness, static_axle_loads
 from tests.conftest import (
     central_difference_slope,
     complex_step_slope,

@@ -1,4 +1,4 @@
-"""Analytic derivatives with a differential (kartcli.core.derivatives) against differences.
+"""Analytic derivatives with a differential (kartcli.dynamics.derivatives) against differences.
 
 The reference is the core's own figures (each checked against independent
 routes in tests/test_core_differentials.py) on karts rebuilt with one
@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.core import derivatives
+from kartcli import dynamics
+from kartcli.dynamics import derivatives
 from kartcli.manoeuvre import Manoeuvre
 
 BASE: dict[str, Any] = {
@@ -52,27 +52,27 @@ LATERAL = 5.0
 
 def _figures(keys: dict[str, Any], speed: float) -> dict[str, Any]:
     """The figures of :func:`derivatives.sensitivities`, from the core's own functions."""
-    kart = core.kart_from_keys(**keys)
+    kart = dynamics.kart_from_keys(**keys)
     at = {"speed": speed, "lateral_acceleration": LATERAL}
-    modes = core.modes(kart, speed)
+    modes = dynamics.modes(kart, speed)
     return {
-        "understeer_gradient": core.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, **at),
-        "understeer_gradient_ordinary": core.understeer_gradient_ordinary(kart),
-        "understeer_gradient_constant_steer": core.understeer_gradient(
+        "understeer_gradient": dynamics.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, **at),
+        "understeer_gradient_ordinary": dynamics.understeer_gradient_ordinary(kart),
+        "understeer_gradient_constant_steer": dynamics.understeer_gradient(
             kart, Manoeuvre.CONSTANT_STEER, **at
         ),
-        "locked_axle_coefficient": core.locked_axle_coefficient(
-            core.linearised(kart, speed), speed
+        "locked_axle_coefficient": dynamics.locked_axle_coefficient(
+            dynamics.linearised(kart, speed), speed
         ),
-        "neutral_steer_speed": core.neutral_steer_speed(kart),
-        "critical_speed": core.critical_speed(kart),
-        "characteristic_speed": core.characteristic_speed(kart),
+        "neutral_steer_speed": dynamics.neutral_steer_speed(kart),
+        "critical_speed": dynamics.critical_speed(kart),
+        "characteristic_speed": dynamics.characteristic_speed(kart),
         "trace": modes.trace,
         "determinant": modes.determinant,
         "natural_frequency": modes.natural_frequency,
         "damping_ratio": modes.damping_ratio,
-        "yaw_rate_gain": core.yaw_rate_gain(kart, speed),
-        "lateral_acceleration_gain": core.lateral_acceleration_gain(kart, speed),
+        "yaw_rate_gain": dynamics.yaw_rate_gain(kart, speed),
+        "lateral_acceleration_gain": dynamics.lateral_acceleration_gain(kart, speed),
     }
 
 
@@ -100,7 +100,7 @@ def _difference(keys: dict[str, Any], coordinate: str) -> dict[str, Any]:
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_derivatives_with_a_differential_match_richardson_differences(case: str) -> None:
     keys = CASES[case]
-    kart = core.kart_from_keys(**keys)
+    kart = dynamics.kart_from_keys(**keys)
     coordinates = (
         *derivatives.PARAMETERS,
         *derivatives.DIFFERENTIAL_PARAMETERS[kart.differential],
@@ -125,10 +125,10 @@ def test_derivatives_with_a_differential_match_richardson_differences(case: str)
 
 
 def test_a_clutch_needs_the_point_and_an_open_axle_ignores_its_slip_stiffness() -> None:
-    clutch = core.kart_from_keys(**CASES["clutch, locked"])
-    with pytest.raises(core.OperatingPointError):
+    clutch = dynamics.kart_from_keys(**CASES["clutch, locked"])
+    with pytest.raises(dynamics.OperatingPointError):
         derivatives.sensitivities(clutch, SPEED)
-    opened = core.kart_from_keys(**CASES["open"])
+    opened = dynamics.kart_from_keys(**CASES["open"])
     found = derivatives.sensitivities(opened, SPEED)
     for name, partials in found.items():
         slope = partials["rear_slip_stiffness"]
@@ -145,11 +145,11 @@ def test_transient_derivatives_of_a_viscous_coupling() -> None:
     Richardson differences of the transient core's own figures."""
     from dataclasses import replace
 
-    from kartcli.core import transient
+    from kartcli.dynamics import transient
 
-    kart = core.kart_from_keys(**CASES["viscous"])
+    kart = dynamics.kart_from_keys(**CASES["viscous"])
 
-    def metrics(k: core.Kart, u: float = 20.0) -> dict[str, float]:
+    def metrics(k: dynamics.Kart, u: float = 20.0) -> dict[str, float]:
         steer = transient.steer_for_lateral_acceleration(k, u, 4.0)
         step = transient.step_steer(k, u, steer, 0.1)
         response = transient.frequency_response(k, u)

@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from kartcli.config import build, load_kart
 from kartcli.errors import ExitStatus, InputError
-from kartcli.fastest_lap import KART_TYPE, is_vehicle_file, parse_vehicle, read_vehicle
+from kartcli.inputs.fastest_lap import KART_TYPE, is_vehicle_file, parse_vehicle, read_vehicle
+from kartcli.inputs.karts import build, load_kart
 from kartcli.limits import MAX_FILE_BYTES
 from tests.conftest import (
     CLUB_KART,

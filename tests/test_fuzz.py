@@ -13,8 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from kartcli.cli import app
-from kartcli.config import KEYS
+from kartcli.cli.app import app
+from kartcli.inputs.karts import KEYS
 from tests.conftest import BASE, read_csv
 
 # Hundreds of generated runs each: CI runs them, the quick loop (-m "not slow") does not.
@@ -242,10 +242,10 @@ def test_non_finite_check_catches_nan() -> None:
 
 
 def test_output_never_contains_nan_for_a_vehicle_at_its_critical_speed() -> None:
-    from kartcli import core
-    from kartcli.config import load_kart
+    from kartcli import dynamics
+    from kartcli.inputs.karts import load_kart
 
-    u_cr = core.critical_speed(load_kart("oversteer").kart)
+    u_cr = dynamics.critical_speed(load_kart("oversteer").kart)
     result = CliRunner().invoke(
         app, ["sweep", "oversteer", "--vary", f"speed={u_cr!r}", "--model", "kart", "-f", "json"]
     )

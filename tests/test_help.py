@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 import typer.main
 
-from kartcli.cli import COMMANDS, app
+from kartcli.cli.app import COMMANDS, app
 
 
 def _group() -> Any:
@@ -62,7 +62,7 @@ def test_the_command_list_has_no_stray_line_breaks(cli) -> None:
 
 
 def test_reflow_joins_the_lines_of_each_paragraph() -> None:
-    from kartcli.process import reflow
+    from kartcli.cli.process import reflow
 
     assert reflow("One\n    two.\n\n    Three\n    four.") == "One two.\n\nThree four."
     assert reflow("\b\nkept\nas is") == "\b\nkept\nas is"
@@ -82,7 +82,7 @@ def test_every_number_default_carries_its_unit() -> None:
     defaults = _defaults()
     assert ("stability", "--speed", "5:40:5 m/s") in defaults
     for command, option, default in defaults:
-        # a unit after the last number applies to all (kartcli.ranges)
+        # a unit after the last number applies to all (kartcli.inputs.values)
         assert re.search(r"[a-zA-Z%°/²]\s*$", default), (command, option, default)
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from kartcli.config import distinct_labels, load_kart
+from kartcli.inputs.karts import distinct_labels, load_kart
 
 REFERENCE = load_kart("reference")
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from kartcli.config import SHIPPED_DIR
+from kartcli.inputs.karts import SHIPPED_DIR
 from tests.conftest import number, read_csv
 
 
@@ -82,7 +82,7 @@ def test_understeer_has_the_defaults_diagram_has(cli, manoeuvre, column, expecte
     assert held == pytest.approx(expected, rel=1e-15)
     diagram = read_csv(cli("diagram", "reference", "-m", manoeuvre, "-f", "csv").stdout)[1]
     assert list(dict.fromkeys(number(r["held_value"]) for r in diagram)) == held
-    from kartcli.options import HELD_DEFAULTS  # the one place both take them from
+    from kartcli.cli.options import HELD_DEFAULTS  # the one place both take them from
 
     assert set(HELD_DEFAULTS) == {"speed", "radius", "steer_angle"}
 

@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from kartcli import core
-from kartcli.config import load_kart
+from kartcli import dynamics
+from kartcli.inputs.karts import load_kart
 from tests.conftest import number, read_csv
 
 
@@ -65,7 +65,7 @@ def test_exactly_neutral_kart_through_the_cli(cli, tmp_path) -> None:
 
 
 def test_either_side_of_the_critical_speed(cli) -> None:
-    u_cr = float(core.critical_speed(load_kart("oversteer").kart))
+    u_cr = float(dynamics.critical_speed(load_kart("oversteer").kart))
     below, above = u_cr * (1 - 1e-9), u_cr * (1 + 1e-9)
     _, rows = read_csv(
         cli("stability", "oversteer", "--speed", f"{below!r},{above!r}", "-f", "csv").stdout
@@ -113,7 +113,7 @@ def _refuse(constant: str) -> float:
 
 
 def test_modes_of_an_extreme_kart_match_numpy() -> None:
-    kart = core.kart_from_keys(
+    kart = dynamics.kart_from_keys(
         mass=1e-200,
         yaw_inertia=25.0,
         wheelbase=1.0,
@@ -123,8 +123,8 @@ def test_modes_of_an_extreme_kart_match_numpy() -> None:
         rear_cornering_stiffness=3e4,
         rear_slip_stiffness=2e4,
     )
-    modes = core.modes(kart, 20.0)
-    A = core.state_matrix(kart, 20.0) / 1e200  # scale so numpy's solver stays finite
+    modes = dynamics.modes(kart, 20.0)
+    A = dynamics.state_matrix(kart, 20.0) / 1e200  # scale so numpy's solver stays finite
     expected = sorted(np.linalg.eigvals(A) * 1e200, key=lambda z: -z.real)
     np.testing.assert_allclose(
         [complex(modes.eigenvalue_1), complex(modes.eigenvalue_2)], expected, rtol=1e-6

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from kartcli.config import SHIPPED_DIR
+from kartcli.inputs.karts import SHIPPED_DIR
 from tests.conftest import read_csv
 
 KARTCLI = [sys.executable, "-m", "kartcli"]

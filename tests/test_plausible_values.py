@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from kartcli import core
-from kartcli.config import KEYS, implausible, load_kart, shipped_configs
+from kartcli import dynamics
+from kartcli.inputs.karts import KEYS, implausible, load_kart, shipped_configs
 from tests.conftest import PARAMETER_SETS, kart_yaml, number, read_csv
 
 
@@ -20,7 +20,7 @@ def test_a_bare_number_in_the_wrong_unit_is_computed_and_warned_of(cli) -> None:
     _, rows = read_csv(run.stdout)
     kart = load_kart("reference", {"wheelbase": "1045"}).kart
     assert kart.l == 1045.0
-    assert number(rows[0]["critical_speed"]) == core.critical_speed(kart)
+    assert number(rows[0]["critical_speed"]) == dynamics.critical_speed(kart)
 
 
 def test_a_file_gets_one_line_per_value_in_file_order(cli, tmp_path) -> None:

@@ -12,9 +12,9 @@ from typing import Any
 
 import pytest
 
-from kartcli import core
-from kartcli.commands import diagram
-from kartcli.config import SHIPPED_DIR, KartConfig, load_kart
+from kartcli import dynamics
+from kartcli.cli.commands import diagram
+from kartcli.inputs.karts import SHIPPED_DIR, KartConfig, load_kart
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import number, read_csv
 
@@ -103,7 +103,7 @@ def _variant(tmp_path: Path, name: str, **replaced: str) -> str:
 def _three(tmp_path: Path) -> list[KartConfig]:
     """Three karts whose neutral-steer and critical speeds lie within 3 km/h of each
     other: the labels of the marks would overlap if placed alike."""
-    from kartcli.options import load
+    from kartcli.cli.options import load
 
     return load(
         [
@@ -131,8 +131,8 @@ def test_marks_of_three_configs_are_labelled_apart_and_clear_of_the_curves(tmp_p
     texts = [t.get_text() for t in labels]
     assert len(labels) == 6  # a neutral-steer and a critical speed per kart
     for config in karts:
-        u_star = core.neutral_steer_speed(config.kart) * 3.6
-        u_crit = core.critical_speed(config.kart) * 3.6
+        u_star = dynamics.neutral_steer_speed(config.kart) * 3.6
+        u_crit = dynamics.critical_speed(config.kart) * 3.6
         assert f"neutral steer {u_star:.1f} km/h" in texts
         assert f"critical {u_crit:.1f} km/h" in texts
     boxes = _extents(figure, labels)
@@ -184,7 +184,7 @@ def test_the_default_speeds_reach_past_the_critical_speed(cli, tmp_path) -> None
         "grippy rear",
         **{"rear_cornering_stiffness: 34000": "rear_cornering_stiffness: 36500"},
     )
-    u_crit = core.critical_speed(load_kart(fast).kart)
+    u_crit = dynamics.critical_speed(load_kart(fast).kart)
     assert 40 < u_crit < 100  # beyond the 40 m/s the range ends at otherwise
     run = cli("diagram", fast, "--kind", "gradient-vs-speed", "-f", "csv")
     speeds = [number(r["speed"]) for r in read_csv(run.stdout)[1]]

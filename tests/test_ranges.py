@@ -1,10 +1,10 @@
-"""Value lists and ranges from the command line (kartcli/ranges.py): lazy, exact as written."""
+"""Value lists and ranges from the command line (kartcli/inputs/values.py): lazy and exact."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from kartcli.ranges import LinearRange, parse_spec, parse_values
+from kartcli.inputs.values import LinearRange, parse_spec, parse_values
 
 
 def test_a_range_stays_lazy_and_equals_its_array() -> None:

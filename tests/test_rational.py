@@ -1,5 +1,5 @@
-"""The figures as ratios of polynomials (kartcli.core.rational), and the rules of
-core.assemble, against independent routes."""
+"""The figures as ratios of polynomials (kartcli.dynamics.rational), and the rules of
+dynamics.assemble, against independent routes."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.polynomial import Polynomial
 
-from kartcli import core
-from kartcli.core.rational import Symbols, rational_form
-from kartcli.figures import FIGURES, Evaluation
+from kartcli import dynamics
+from kartcli.analysis.figures import FIGURES, Evaluation
+from kartcli.dynamics.rational import Symbols, rational_form
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import kart_keys
 
@@ -22,13 +22,13 @@ POINT = {"speed": 17.0, "radius": 25.0, "steer_angle": 0.04}
 
 
 @st.composite
-def karts(draw: st.DrawFn) -> core.Kart:
+def karts(draw: st.DrawFn) -> dynamics.Kart:
     """Karts and spool-diff cars, understeering and oversteering, with and without a locked
     axle."""
-    return core.kart_from_keys(**draw(kart_keys(st.sampled_from([0.0, 1e3, 3e4, 3e5]))))
+    return dynamics.kart_from_keys(**draw(kart_keys(st.sampled_from([0.0, 1e3, 3e4, 3e5]))))
 
 
-def symbols(kart: core.Kart) -> Symbols:
+def symbols(kart: dynamics.Kart) -> Symbols:
     return Symbols(kart.m, kart.J, kart.a, kart.b, kart.t2, kart.C1, kart.C2, kart.Cx2)
 
 
@@ -36,7 +36,7 @@ def symbols(kart: core.Kart) -> Symbols:
 @settings(max_examples=300)
 @given(karts(), st.sampled_from(list(Manoeuvre)), st.floats(2.0, 60.0))
 def test_every_form_gives_the_registry_figure_where_it_exists(
-    kart: core.Kart, manoeuvre: Manoeuvre, speed: float
+    kart: dynamics.Kart, manoeuvre: Manoeuvre, speed: float
 ) -> None:
     point = {**POINT, "speed": speed}
     for name, figure in FIGURES.items():
@@ -60,9 +60,9 @@ def test_every_form_gives_the_registry_figure_where_it_exists(
 
 @given(karts(), st.floats(2.0, 60.0))
 def test_trace_determinant_and_damping_forms_against_the_state_matrix(
-    kart: core.Kart, speed: float
+    kart: dynamics.Kart, speed: float
 ) -> None:
-    eigenvalues = np.linalg.eigvals(core.state_matrix(kart, speed))
+    eigenvalues = np.linalg.eigvals(dynamics.state_matrix(kart, speed))
     s, point = symbols(kart), {"speed": speed}
     trace = rational_form("trace", Manoeuvre.CONSTANT_SPEED, point, s)
     det = rational_form("determinant", Manoeuvre.CONSTANT_SPEED, point, s)
@@ -79,7 +79,7 @@ def test_trace_determinant_and_damping_forms_against_the_state_matrix(
 
 def test_forms_are_polynomials_when_a_symbol_is_one() -> None:
     """With the rear track a polynomial, KR is t2² times a constant: degree 2, no t2 term."""
-    kart = core.kart_from_keys(
+    kart = dynamics.kart_from_keys(
         mass=165.0,
         yaw_inertia=25.0,
         wheelbase=1.045,
@@ -125,7 +125,7 @@ def test_assemble_marks_exactly_the_elements_kart_from_keys_refuses(
     values = {k: np.full(3, v) for k, v in VALID.items()}
     values[key] = np.array([VALID[key], VALID[key] * factor, 2 * VALID[key]])
     placed = where if placement == "rear_weight_fraction" else where * 1.045
-    kart, violations = core.assemble(**values, **{placement: np.array([0.5, placed, 0.3])})
+    kart, violations = dynamics.assemble(**values, **{placement: np.array([0.5, placed, 0.3])})
     marked = np.zeros(3, dtype=bool)
     for violation in violations:
         marked |= np.broadcast_to(violation.where, 3)
@@ -133,8 +133,8 @@ def test_assemble_marks_exactly_the_elements_kart_from_keys_refuses(
         one = {k: float(v[i]) for k, v in values.items()}
         given_place = [0.5, placed, 0.3][i]
         try:
-            core.kart_from_keys(**one, **{placement: given_place})
-        except core.ParameterError as error:
+            dynamics.kart_from_keys(**one, **{placement: given_place})
+        except dynamics.ParameterError as error:
             assert marked[i]
             first = next(v for v in violations if np.broadcast_to(v.where, 3)[i])
             assert (first.key, first.rule) == (error.key, error.rule)

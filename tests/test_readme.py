@@ -12,13 +12,13 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
-from kartcli.cli import app
-from kartcli.columns import COLUMNS
-from kartcli.config import ALTERNATIVES, KEYS, plausible_range
+from kartcli.cli.app import app
+from kartcli.cli.render import header
 from kartcli.errors import ExitStatus
-from kartcli.formats import header
-from kartcli.tyre_keys import BLOCKS
-from kartcli.units import DIMENSIONS
+from kartcli.inputs.columns import COLUMNS
+from kartcli.inputs.karts import ALTERNATIVES, KEYS, plausible_range
+from kartcli.inputs.tyre_keys import BLOCKS
+from kartcli.inputs.units import DIMENSIONS
 
 README = Path(__file__).parent.parent / "README.md"
 #: The model document and folder outside the repository, which nothing may name: the
@@ -92,7 +92,7 @@ def columns_table() -> str:
 
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
-    from kartcli.commands import (
+    from kartcli.cli.commands import (
         check,
         compare,
         critical_speed,
@@ -198,7 +198,7 @@ def test_every_command_is_documented() -> None:
 def test_the_commands_said_not_to_take_set_are_those_without_it() -> None:
     import typer.main
 
-    from kartcli.cli import build
+    from kartcli.cli.app import build
 
     said = re.search(r"Every command that reads a kart \(all but (.*?), which", README.read_text())
     assert said is not None

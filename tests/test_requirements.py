@@ -1,4 +1,4 @@
-"""Requirements files (kartcli.requirements): values read as written, configs found
+"""Requirements files (kartcli.analysis.requirements): values read as written, configs found
 relative to the file, and every problem of a bad file reported at once, on its line."""
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
-from kartcli.config import SHIPPED_DIR, shipped_configs
+from kartcli.analysis.requirements import Requirement, SpecError, read_spec
 from kartcli.errors import InputError
-from kartcli.requirements import Requirement, SpecError, read_spec
-from kartcli.units import DEGREE, KMH, STANDARD_GRAVITY
+from kartcli.inputs.karts import SHIPPED_DIR, shipped_configs
+from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 
 
 def spec(directory: Path, body: str, configs: str = "[reference]", name: str = "spec.yaml") -> str:
@@ -393,7 +393,7 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
 
 @pytest.mark.parametrize("case", list(BAD))
 def test_every_problem_of_a_file_on_its_line(tmp_path, case) -> None:
-    from kartcli.figures import FIGURES
+    from kartcli.analysis.figures import FIGURES
 
     text, expected = BAD[case]
     path = tmp_path / "spec.yaml"

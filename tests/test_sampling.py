@@ -12,11 +12,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate, stats
 
-from kartcli import sampling
-from kartcli.commands import montecarlo
-from kartcli.config import load_kart
-from kartcli.errors import InputError
-from kartcli.sampling import (
+from kartcli.analysis import montecarlo
+from kartcli.analysis.montecarlo import (
     BLOCK,
     Moments,
     OrderStatistics,
@@ -25,6 +22,9 @@ from kartcli.sampling import (
     quantile_ranks,
     sort_keys,
 )
+from kartcli.cli.commands import montecarlo as montecarlo_command
+from kartcli.errors import InputError
+from kartcli.inputs.karts import load_kart
 
 
 def study(
@@ -34,15 +34,15 @@ def study(
     distribution: str = "uniform",
     figures: str | None = None,
     speed: str = "15",
-) -> sampling.Study:
-    return montecarlo.plan(tolerances, samples, seed, speed, distribution, figures, "both")
+) -> montecarlo.Study:
+    return montecarlo_command.plan(tolerances, samples, seed, speed, distribution, figures, "both")
 
 
 def draws(
-    config: str, s: sampling.Study, sets: dict[str, object] | None = None
+    config: str, s: montecarlo.Study, sets: dict[str, object] | None = None
 ) -> dict[str, np.ndarray]:
     """Every drawn value of every key, block by block."""
-    source = sampling.Draws(load_kart(config, sets), s)
+    source = montecarlo.Draws(load_kart(config, sets), s)
     blocks = [source.block(i) for i in range(s.blocks)]
     return {k: np.concatenate([b.values[k] for b in blocks]) for k in s.keys}
 
@@ -154,11 +154,11 @@ def test_every_way_of_selecting_gives_the_same_statistics(monkeypatch) -> None:
     config = load_kart("oversteer")
 
     def statistics(
-        hold_bytes: int = sampling.HOLD_BYTES,
-        window_bytes: int = sampling.WINDOW_BYTES,
-        collect_limit: int = sampling.COLLECT_LIMIT,
+        hold_bytes: int = montecarlo.HOLD_BYTES,
+        window_bytes: int = montecarlo.WINDOW_BYTES,
+        collect_limit: int = montecarlo.COLLECT_LIMIT,
     ) -> list[object]:
-        summary = sampling.summarise(
+        summary = montecarlo.summarise(
             s,
             config,
             hold_bytes=hold_bytes,
@@ -172,7 +172,7 @@ def test_every_way_of_selecting_gives_the_same_statistics(monkeypatch) -> None:
     held = statistics(hold_bytes=1 << 40)
     assert statistics(hold_bytes=0) == held
     assert statistics(hold_bytes=0, window_bytes=0, collect_limit=1000) == held
-    monkeypatch.setattr(sampling, "WINDOW_SIGMAS", 0.0)
+    monkeypatch.setattr(montecarlo, "WINDOW_SIGMAS", 0.0)
     assert statistics(hold_bytes=0) == held
 
 
@@ -214,7 +214,7 @@ def test_normal_draws_that_break_a_rule_are_redrawn_and_truncate_the_distributio
     """rear_weight_fraction 0.6316 with a standard deviation of 0.3: about 11 % of first
     draws fall outside 0-1; every one is redrawn, so the draws follow the truncated normal."""
     s = study(["rear_weight_fraction=±0.3"], 200_000, distribution="normal")
-    source = sampling.Draws(load_kart("oversteer"), s)
+    source = montecarlo.Draws(load_kart("oversteer"), s)
     blocks = [source.block(i) for i in range(s.blocks)]
     f = np.concatenate([b.values["rear_weight_fraction"] for b in blocks])
     assert f.min() > 0 and f.max() < 1
@@ -230,7 +230,7 @@ def test_normal_draws_that_break_a_rule_are_redrawn_and_truncate_the_distributio
 def test_a_study_that_leaves_almost_no_valid_kart_is_refused() -> None:
     s = study(["rear_weight_fraction=±500"], 1000)  # 0.1 % of the draws lie within 0-1
     with pytest.raises(InputError, match="make no valid kart"):
-        sampling.Draws(load_kart("oversteer"), s).block(0)
+        montecarlo.Draws(load_kart("oversteer"), s).block(0)
 
 
 # ---- statistics against analytic values --------------------------------------------------

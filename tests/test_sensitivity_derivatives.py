@@ -1,4 +1,4 @@
-"""The analytic derivatives of kartcli.core.derivatives, checked by independent routes.
+"""The analytic derivatives of kartcli.dynamics.derivatives, checked by independent routes.
 
 - mpmath: each figure from its closed form in docs/model.md ("State matrix A
   and input B", "Steady state", "Stability of straight running"), evaluated
@@ -23,15 +23,15 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from kartcli import core
-from kartcli.core import Kart, derivatives
-from kartcli.core.derivatives import PARAMETERS, Partials
+from kartcli import dynamics
+from kartcli.dynamics import Kart, derivatives
+from kartcli.dynamics.derivatives import PARAMETERS, Partials
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import COORDINATES, PARAMETER_SETS, exact_coordinates, exact_state_matrix
 
 #: A road car with a welded differential: the one set here with complex
 #: eigenvalues (ζ < 1 above about 6 m/s), so the oscillatory branch is checked too.
-UNDERDAMPED = core.kart_from_keys(
+UNDERDAMPED = dynamics.kart_from_keys(
     mass=1500.0,
     yaw_inertia=2500.0,
     wheelbase=2.6,
@@ -84,7 +84,7 @@ def _exact_figures(c: dict[str, Any]) -> dict[str, Any]:
         "damping_ratio": -tr / (2 * mpmath.sqrt(det)),
         "yaw_rate_gain": u / steady,
         "lateral_acceleration_gain": u**2 / steady,
-        # λ1 has the larger real part, as in core.Modes; mpmath's √ of a negative is +i√|x|
+        # λ1 has the larger real part, as in dynamics.Modes; mpmath's √ of a negative is +i√|x|
         "eigenvalue_1": tr / 2 + mpmath.sqrt(tr**2 / 4 - det),
         "eigenvalue_2": tr / 2 - mpmath.sqrt(tr**2 / 4 - det),
     }
@@ -117,7 +117,7 @@ def _cases() -> list[tuple[str, str, str, float]]:
     """``(kart, regime, label, speed)``; the near regimes only for karts with a u_cr."""
     cases = []
     for name, kart in KARTS.items():
-        u_cr = core.critical_speed(kart)
+        u_cr = dynamics.critical_speed(kart)
         for regime, speeds in REGIMES.items():
             if regime != "ordinary" and math.isnan(u_cr):
                 continue
@@ -165,7 +165,7 @@ def measured_errors(name: str, speed: float) -> dict[str, float]:
 def test_derivatives_agree_with_50_digit_closed_forms(name: str, regime: str, speed: float) -> None:
     errors = measured_errors(name, speed)
     # ζ and ωn must be there next to the critical speed, which is the point
-    if regime != "ordinary" and speed < core.critical_speed(KARTS[name]):
+    if regime != "ordinary" and speed < dynamics.critical_speed(KARTS[name]):
         assert {"damping_ratio", "natural_frequency"} <= errors.keys()
     assert errors.keys() >= {"trace", "determinant", "understeer_gradient"}
     worst = max(errors, key=errors.__getitem__)
@@ -175,13 +175,13 @@ def test_derivatives_agree_with_50_digit_closed_forms(name: str, regime: str, sp
 def test_issue_11_damping_ratio_next_to_the_critical_speed() -> None:
     """Oversteer at 36.4 m/s, 99.93 % of u_cr: a fixed stencil gave −5418 and four blanks."""
     kart, u = PARAMETER_SETS["oversteer"], 36.4
-    assert 0.999 < u / core.critical_speed(kart) < 1
+    assert 0.999 < u / dynamics.critical_speed(kart) < 1
     zeta = derivatives.sensitivities(kart, u)["damping_ratio"]
     exact = _exact_derivative(kart, u, "damping_ratio", "rear_track")
     assert round(exact) == -5661
     # det is 0.14 % of its terms here, so its rounding is ~700 times eps: measured 5.8e-14
     # with the weight fraction 63.16 × 0.01 = 0.6315999999999999, and 2.1e-13 with 0.6316,
-    # the double nearest 63.16 %, which kartcli.units now reads
+    # the double nearest 63.16 %, which kartcli.inputs.units now reads
     assert zeta["rear_track"] == pytest.approx(float(exact), rel=3e-13, abs=0)
     for parameter in PARAMETERS:
         assert math.isfinite(zeta[parameter]), parameter
@@ -194,25 +194,25 @@ STEP = np.finfo(float).eps ** 0.2
 
 def _core_figures(kart: Kart, speed: Any) -> dict[str, Any]:
     """The figures as the core computes them, to be differenced."""
-    modes = core.modes(kart, speed)
+    modes = dynamics.modes(kart, speed)
     return {
-        "understeer_gradient": core.understeer_gradient(
+        "understeer_gradient": dynamics.understeer_gradient(
             kart, Manoeuvre.CONSTANT_SPEED, speed=speed
         ),
-        "understeer_gradient_ordinary": core.understeer_gradient_ordinary(kart),
-        "understeer_gradient_constant_steer": core.understeer_gradient(
+        "understeer_gradient_ordinary": dynamics.understeer_gradient_ordinary(kart),
+        "understeer_gradient_constant_steer": dynamics.understeer_gradient(
             kart, Manoeuvre.CONSTANT_STEER
         ),
-        "locked_axle_coefficient": core.locked_axle_coefficient(kart),
-        "neutral_steer_speed": core.neutral_steer_speed(kart),
-        "critical_speed": core.critical_speed(kart),
-        "characteristic_speed": core.characteristic_speed(kart),
+        "locked_axle_coefficient": dynamics.locked_axle_coefficient(kart),
+        "neutral_steer_speed": dynamics.neutral_steer_speed(kart),
+        "critical_speed": dynamics.critical_speed(kart),
+        "characteristic_speed": dynamics.characteristic_speed(kart),
         "trace": modes.trace,
         "determinant": modes.determinant,
         "natural_frequency": modes.natural_frequency,
         "damping_ratio": modes.damping_ratio,
-        "yaw_rate_gain": core.yaw_rate_gain(kart, speed),
-        "lateral_acceleration_gain": core.lateral_acceleration_gain(kart, speed),
+        "yaw_rate_gain": dynamics.yaw_rate_gain(kart, speed),
+        "lateral_acceleration_gain": dynamics.lateral_acceleration_gain(kart, speed),
         "eigenvalue_1": modes.eigenvalue_1,
         "eigenvalue_2": modes.eigenvalue_2,
     }
@@ -225,11 +225,11 @@ def _richardson(values: dict[str, float], speed: float) -> dict[str, dict[str, A
     for q in COORDINATES:
         if q == "speed":
             h = STEP * speed
-            F = _core_figures(core.kart_from_keys(**values), speed + offsets * h)
+            F = _core_figures(dynamics.kart_from_keys(**values), speed + offsets * h)
         else:
             h = STEP * values[q]
             varied: dict[str, Any] = {**values, q: values[q] + offsets * h}
-            F = _core_figures(core.kart_from_keys(**varied), speed)
+            F = _core_figures(dynamics.kart_from_keys(**varied), speed)
         for figure, f in F.items():
             f = np.broadcast_to(f, offsets.shape)
             d1, d2 = (f[2] - f[1]) / (2 * h), (f[3] - f[0]) / (4 * h)
@@ -247,12 +247,12 @@ def karts_and_speeds(draw: st.DrawFn) -> tuple[dict[str, float], float]:
         * draw(st.floats(0.85, 1.15) if key == "rear_weight_fraction" else st.floats(0.7, 1.4))
         for key, value in seed.items()
     }
-    kart = core.kart_from_keys(**values)
+    kart = dynamics.kart_from_keys(**values)
     # near a C1 = b C2, u_cr and u* grow without bound and the stencil's own
     # truncation error, not the derivative's, would set the tolerance
-    oversteer = float(core.oversteer_moment(kart))
+    oversteer = float(dynamics.oversteer_moment(kart))
     assume(abs(oversteer) >= 0.1 * float(kart.a * kart.C1 + kart.b * kart.C2))
-    u_cr = float(core.critical_speed(kart))
+    u_cr = float(dynamics.critical_speed(kart))
     if math.isnan(u_cr):
         return values, draw(st.floats(2.0, 60.0))
     return values, draw(st.floats(0.1, 0.7)) * u_cr
@@ -263,10 +263,10 @@ def test_derivatives_agree_with_richardson_central_differences(
     case: tuple[dict[str, float], float],
 ) -> None:
     values, u = case
-    kart = core.kart_from_keys(**values)
+    kart = dynamics.kart_from_keys(**values)
     difference = _richardson(values, u)
     at = {**values, "speed": u}
-    zeta = float(core.modes(kart, u).damping_ratio)
+    zeta = float(dynamics.modes(kart, u).damping_ratio)
     for figure, ours in _ours(kart, u).items():
         # the eigenvalues are not differentiable at the repeated root ζ = 1, and near it
         # the stencil's higher derivatives grow without bound: its error, not ours, exceeds
@@ -286,8 +286,8 @@ def test_critical_speed_derivatives_obey_ucr2_equals_ucrc2_plus_ustar2(
 ) -> None:
     """``u_cr² = u_cr,c² + u*²`` differentiated: ``u_cr du_cr = u_cr,c du_cr,c + u* du*``."""
     values, _ = case
-    kart = core.kart_from_keys(**values)
-    assume(core.oversteer_moment(kart) > 0)
+    kart = dynamics.kart_from_keys(**values)
+    assume(dynamics.oversteer_moment(kart) > 0)
     u_cr, u_star = derivatives.critical_speed(kart), derivatives.neutral_steer_speed(kart)
     u_crc = derivatives.critical_speed(kart.ordinary())
     for x in derivatives.SYMBOLS:
@@ -312,7 +312,7 @@ def test_coordinates_and_structural_zeros_on_the_reference_kart() -> None:
 
 def test_vectorised_over_speeds_and_karts() -> None:
     kart = PARAMETER_SETS["oversteer"]
-    u_cr = core.critical_speed(kart)
+    u_cr = dynamics.critical_speed(kart)
     speeds = np.array([5.0, 20.0, 0.99 * u_cr, 0.999 * u_cr, 1.01 * u_cr])
     stiffness = np.array([[30000.0], [34000.0], [40000.0]])
     karts = replace(kart, C2=stiffness)
@@ -343,7 +343,7 @@ def test_at_the_critical_speed_itself_a_figure_has_all_its_derivatives_or_none(
     """det A and the gains' denominator round to 0 or to either side of it at u_cr:
     no warning, and never a value without derivatives or the reverse."""
     kart = KARTS[name]
-    for figure, partials in _ours(kart, float(core.critical_speed(kart))).items():
+    for figure, partials in _ours(kart, float(dynamics.critical_speed(kart))).items():
         finite = [np.isfinite(partials[q]) for q in COORDINATES]
         assert all(finite) if np.isfinite(partials.value) else not any(finite), figure
 

@@ -1,4 +1,4 @@
-"""kartcli.solving: polynomial roots, and every root found for targets with a known root."""
+"""kartcli.analysis.target: polynomial roots, and every root found for targets with a known root."""
 
 from __future__ import annotations
 
@@ -10,12 +10,12 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from kartcli import solving
-from kartcli.config import KEYS, from_mapping
+from kartcli.analysis import target
+from kartcli.analysis.figure_points import figure_at
+from kartcli.analysis.target import real_roots
 from kartcli.errors import NotComputableError
-from kartcli.figure_specs import figure_at
+from kartcli.inputs.karts import KEYS, from_mapping
 from kartcli.manoeuvre import Manoeuvre
-from kartcli.solving import real_roots
 
 
 @pytest.mark.parametrize(
@@ -84,7 +84,7 @@ def test_a_value_known_to_give_the_target_is_among_the_roots(
     bracketing search when it is not offered one)."""
     from unittest import mock
 
-    offered = mock.patch.object(solving, "rational_form", lambda *_args: None)
+    offered = mock.patch.object(target, "rational_form", lambda *_args: None)
     with offered if bracketing else contextlib.nullcontext():
         check_known_root(figure, key, where, placement, split, front)
 
@@ -114,17 +114,17 @@ def check_known_root(
     )
     name, manoeuvre = figure
     at = figure_at(name, manoeuvre, {"speed": 20.0}, "--figure")
-    setup = solving.Setup(config, [key])
-    low, high = solving.default_range(setup, key, [key])
+    setup = target.Setup(config, [key])
+    low, high = target.default_range(setup, key, [key])
     if low > 0 and high / low > 10:
         chosen = low * (high / low) ** where
     else:
         chosen = low + where * (high - low)
     value = float(setup.figure(at, {key: np.array([chosen])})[0])
     assume(math.isfinite(value) and value != 0)
-    unknown = solving.Unknown(key, setup.current(key), low, high)
+    unknown = target.Unknown(key, setup.current(key), low, high)
     try:
-        answer = solving.solve_one(setup, solving.Goal(at, value), unknown)
+        answer = target.solve_one(setup, target.Goal(at, value), unknown)
     except NotComputableError as error:
         # only a figure that does not depend on the key may have no root
         assert "does not depend on" in str(error)
@@ -146,17 +146,17 @@ def test_golden_section_search_finds_each_intervals_minimum_at_once() -> None:
         distance: np.ndarray = (x - np.round(x)) ** 2 + 0.5  # minima at the integers, never 0
         return distance
 
-    lowest = solving._golden(g, np.array([0.6, 2.7, 9.8]), np.array([1.3, 3.2, 10.1]))
+    lowest = target._golden(g, np.array([0.6, 2.7, 9.8]), np.array([1.3, 3.2, 10.1]))
     np.testing.assert_allclose(lowest, [1.0, 3.0, 10.0], atol=1e-7)
     assert set(calls) == {6}  # two points per interval per step, one call per step
 
 
 def test_a_flat_figure_away_from_its_target_gives_no_candidate_roots() -> None:
     scan = np.linspace(1.0, 100.0, 4097)
-    flat = solving._bracketed(lambda p: np.zeros_like(p), scan, target=0.05, scale=0.05)
+    flat = target._bracketed(lambda p: np.zeros_like(p), scan, target=0.05, scale=0.05)
     assert flat == ([], [])
     # one that only touches its target, at 50, is found there
-    touching, flats = solving._bracketed(
+    touching, flats = target._bracketed(
         lambda p: 0.05 - (p - 50.0) ** 2, scan, target=0.05, scale=0.05
     )
     assert len(touching) == 1 and touching[0] == pytest.approx(50.0, abs=1e-6) and flats == []
@@ -168,5 +168,5 @@ def test_a_figure_that_stays_at_its_target_gives_the_ends_of_that_stretch() -> N
     def figure(p: np.ndarray) -> np.ndarray:  # 0 from 20 to 70, as an overshoot that stays 0
         return np.where(p < 20.0, 20.0 - p, np.where(p > 70.0, p - 70.0, 0.0))
 
-    candidates, flats = solving._bracketed(figure, scan, target=0.0, scale=1.0)
+    candidates, flats = target._bracketed(figure, scan, target=0.0, scale=1.0)
     assert (candidates, flats) == ([20.0, 70.0], [(20.0, 70.0)])

@@ -14,12 +14,12 @@ from tests.conftest import HEAVY, loaded_after
 def run_cli(*args: str) -> str:
     return (
         f"import sys; sys.argv = ['kartcli', {', '.join(map(repr, args))}]\n"
-        "from kartcli.process import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
+        "from kartcli.cli.app import main\ntry:\n    main()\nexcept SystemExit:\n    pass\n"
     )
 
 
 def test_importing_the_cli_loads_nothing_heavy() -> None:
-    assert loaded_after("import kartcli.cli") == set()
+    assert loaded_after("import kartcli.cli.app") == set()
 
 
 def test_importing_the_library_loads_nothing_heavy() -> None:
@@ -58,8 +58,7 @@ def test_typer_is_a_release_without_pydantic() -> None:
 
 
 def test_the_entry_point_builds_only_the_command_asked_for() -> None:
-    from kartcli.cli import app
-    from kartcli.process import app_for
+    from kartcli.cli.app import app, app_for
 
     names = {c.name for c in app_for(["stability", "reference"]).registered_commands}
     assert names == {"stability"}
@@ -71,11 +70,11 @@ def test_the_entry_point_builds_only_the_command_asked_for() -> None:
 
 def test_a_command_imports_its_own_module_only() -> None:
     probe = (
-        "import sys\nfrom kartcli.process import app_for\napp_for(['stability'])\n"
-        "print(' '.join(sorted(m for m in sys.modules if m.startswith('kartcli.commands.'))))"
+        "import sys\nfrom kartcli.cli.app import app_for\napp_for(['stability'])\n"
+        "print(' '.join(sorted(m for m in sys.modules if m.startswith('kartcli.cli.commands.'))))"
     )
     result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
-    assert result.stdout.split() == ["kartcli.commands.stability"]
+    assert result.stdout.split() == ["kartcli.cli.commands.stability"]
 
 
 def test_entry_point_runs_a_command_end_to_end() -> None:
@@ -104,17 +103,17 @@ def test_the_numeric_core_imports_numpy_and_nothing_of_the_command_line() -> Non
     only its own modules, the error types and the manoeuvre names."""
     probe = (
         "import importlib, pkgutil, sys, json\n"
-        "import kartcli.core as core\n"
+        "import kartcli.dynamics as core\n"
         "for m in pkgutil.iter_modules(core.__path__):\n"
-        "    importlib.import_module(f'kartcli.core.{m.name}')\n"
+        "    importlib.import_module(f'kartcli.dynamics.{m.name}')\n"
         "print(json.dumps(sorted(m for m in sys.modules if m.startswith('kartcli') "
-        "and not m.startswith('kartcli.core'))))"
+        "and not m.startswith('kartcli.dynamics'))))"
     )
     result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
     assert json.loads(result.stdout) == ["kartcli", "kartcli.errors", "kartcli.manoeuvre"]
     everything = (
-        "import importlib, pkgutil, kartcli.core as c\n"
+        "import importlib, pkgutil, kartcli.dynamics as c\n"
         "for m in pkgutil.iter_modules(c.__path__):\n"
-        "    importlib.import_module(f'kartcli.core.{m.name}')\n"
+        "    importlib.import_module(f'kartcli.dynamics.{m.name}')\n"
     )
     assert loaded_after(everything, (*HEAVY, "typer")) == {"numpy"}

@@ -14,7 +14,10 @@ from pathlib import Path
 
 import pytest
 
-from kartcli import grid, output
+import kartcli
+from kartcli import interrupts
+from kartcli.analysis import sweep
+from kartcli.cli import destination, writers
 from kartcli.errors import OutputError
 
 KARTCLI = [sys.executable, "-m", "kartcli"]
@@ -133,7 +136,7 @@ def test_writer_raising_no_space_leaves_no_file(cli, tmp_path: Path, monkeypatch
         stream.write(b"config,speed\n")
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr(grid, "write_csv", failing)
+    monkeypatch.setattr(writers, "write_csv", failing)
     target = tmp_path / "out.csv"
     run = cli("sweep", "reference", "--vary", "speed=1:10:1", "-f", "csv", "-o", str(target))
     assert run.exit_code == 3 and run.stdout == ""
@@ -148,7 +151,7 @@ def test_existing_file_survives_a_failed_write(cli, tmp_path: Path, monkeypatch)
     def failing(*_args) -> None:
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(grid, "write_csv", failing)
+    monkeypatch.setattr(writers, "write_csv", failing)
     run = cli("sweep", "reference", "--vary", "speed=1:10:1", "-f", "csv", "-o", str(target))
     assert run.exit_code == 130
     assert target.read_text() == "previous results\n"
@@ -187,11 +190,11 @@ def test_a_failed_write_back_fails_the_output(tmp_path: Path, monkeypatch) -> No
         failed.set()
         raise OSError(errno.EIO, os.strerror(errno.EIO))
 
-    monkeypatch.setattr(output._Writeback, "INTERVAL", 0.001)
+    monkeypatch.setattr(destination._Writeback, "INTERVAL", 0.001)
     monkeypatch.setattr(os, "fdatasync", failing_sync)
     target = tmp_path / "out.csv"
     failure = pytest.raises(OutputError, match=r"writing failed: Input/output error$")
-    with failure, output.open_output(target) as stream:
+    with failure, destination.open_output(target) as stream:
         stream.write(b"rows\n")
         assert failed.wait(timeout=60)  # the write-back has met the error
     assert _files(tmp_path) == []
@@ -207,11 +210,11 @@ def test_write_back_while_writing_keeps_every_byte(tmp_path: Path, monkeypatch) 
         real_sync(fd)
         synced.release()
 
-    monkeypatch.setattr(output._Writeback, "INTERVAL", 0.001)
+    monkeypatch.setattr(destination._Writeback, "INTERVAL", 0.001)
     monkeypatch.setattr(os, "fdatasync", sync)
     target = tmp_path / "out.bin"
     blocks = [bytes([i]) * 65536 for i in range(64)]
-    with output.open_output(target) as stream:
+    with destination.open_output(target) as stream:
         for i, block in enumerate(blocks):
             stream.write(block)
             stream.flush()
@@ -228,7 +231,7 @@ def test_read_ahead_passes_on_the_producers_error() -> None:
 
     seen = []
     with pytest.raises(ValueError, match="chunk 3"):
-        for item in grid._ahead(items()):
+        for item in writers._ahead(items()):
             seen.append(item)
     assert seen == [1, 2]
 
@@ -242,7 +245,7 @@ def test_read_ahead_stops_when_the_consumer_does() -> None:
             yield i
 
     before = threading.active_count()
-    ahead = grid._ahead(items())
+    ahead = writers._ahead(items())
     assert next(ahead) == 0
     ahead.close()
     assert produced == [0, 1]  # one item in hand, one read ahead, no more
@@ -302,10 +305,10 @@ def test_short_writes_are_continued_and_no_progress_is_an_error() -> None:
         written.extend(view[:3])
         return min(3, len(view))
 
-    assert output._write_whole(grudging, b"0123456789") == 10
+    assert destination._write_whole(grudging, b"0123456789") == 10
     assert bytes(written) == b"0123456789"
     with pytest.raises(OSError, match="accepted no more bytes"):
-        output._write_whole(lambda _view: 0, b"x")
+        destination._write_whole(lambda _view: 0, b"x")
 
 
 def _close_stdout() -> None:
@@ -342,16 +345,16 @@ def test_a_stop_swallowed_by_a_callback_still_leaves_no_file(tmp_path: Path, mon
     be completed. Run-to-run, one Ctrl-C in ten suites arrived that way."""
     import weakref
 
-    monkeypatch.setattr(output, "_stop", [])
+    monkeypatch.setattr(interrupts, "_stop", [])
 
     class Thing:
         pass
 
     target = tmp_path / "out.csv"
-    with pytest.raises(KeyboardInterrupt), output.open_output(target) as stream:
+    with pytest.raises(KeyboardInterrupt), destination.open_output(target) as stream:
         stream.write(b"rows\n")
         thing = Thing()
-        reference = weakref.ref(thing, lambda _ref: output.request_stop(KeyboardInterrupt))
+        reference = weakref.ref(thing, lambda _ref: interrupts.request_stop(KeyboardInterrupt))
         del thing  # the callback raises KeyboardInterrupt, which Python swallows
         assert reference() is None
         stream.write(b"more rows\n")  # the program carries on, unaware
@@ -364,19 +367,18 @@ def test_a_stop_that_comes_back_as_another_exception_exits_as_the_signal(
     """polars, imported while a Ctrl-C lands, panics on the KeyboardInterrupt raised in its
     startup hook: a PanicException (a BaseException) comes out instead. Seen once in ten
     suites run with both cores busy."""
-    from kartcli import grid
 
     class PanicException(BaseException):  # as pyo3 defines it
         pass
 
     def interrupted_import(*_args: object, **_kwargs: object) -> None:
         try:
-            output.request_stop(KeyboardInterrupt)
+            interrupts.request_stop(KeyboardInterrupt)
         except KeyboardInterrupt as error:
             raise PanicException("called `Result::unwrap()` on an `Err` value") from error
 
-    monkeypatch.setattr(output, "_stop", [])
-    monkeypatch.setattr(grid, "_finish", interrupted_import)
+    monkeypatch.setattr(interrupts, "_stop", [])
+    monkeypatch.setattr(sweep, "finishing", interrupted_import)
     target = tmp_path / "sweep.parquet"
     run = cli("sweep", "reference", "--vary", "speed=5:40:1", "-o", str(target))
     assert (run.exit_code, run.stderr) == (130, "kartcli: error: aborted\n")
@@ -384,26 +386,26 @@ def test_a_stop_that_comes_back_as_another_exception_exits_as_the_signal(
 
 
 def test_a_run_whose_stop_was_swallowed_is_not_a_success(monkeypatch) -> None:
-    from kartcli import process
+    from kartcli.cli import process
 
-    monkeypatch.setattr(output, "_stop", [KeyboardInterrupt])
-    assert process._stopped_status() == 130
-    monkeypatch.setattr(output, "_stop", [])
-    assert process._stopped_status() == 0
+    monkeypatch.setattr(interrupts, "_stop", [KeyboardInterrupt])
+    assert process.stopped_status() == 130
+    monkeypatch.setattr(interrupts, "_stop", [])
+    assert process.stopped_status() == 0
 
 
 def test_a_stop_in_a_deferred_region_is_raised_at_its_end(monkeypatch) -> None:
-    monkeypatch.setattr(output, "_stop", [])
+    monkeypatch.setattr(interrupts, "_stop", [])
     reached = []
-    with pytest.raises(KeyboardInterrupt), output.stops_deferred():
-        output.request_stop(KeyboardInterrupt)  # as the signal handler does
+    with pytest.raises(KeyboardInterrupt), interrupts.stops_deferred():
+        interrupts.request_stop(KeyboardInterrupt)  # as the signal handler does
         reached.append("the rest of the region")
     assert reached == ["the rest of the region"]
-    monkeypatch.setattr(output, "_stop", [])
-    with output.stops_deferred():  # nothing asked to stop: nothing raised
+    monkeypatch.setattr(interrupts, "_stop", [])
+    with interrupts.stops_deferred():  # nothing asked to stop: nothing raised
         pass
     with pytest.raises(KeyboardInterrupt):
-        output.request_stop(KeyboardInterrupt)  # outside a region: raised at once
+        interrupts.request_stop(KeyboardInterrupt)  # outside a region: raised at once
 
 
 def test_every_import_of_polars_defers_stops() -> None:
@@ -412,7 +414,7 @@ def test_every_import_of_polars_defers_stops() -> None:
     import ast
 
     unguarded = []
-    for path in sorted(Path(output.__file__).parent.rglob("*.py")):
+    for path in sorted(Path(kartcli.__file__).parent.rglob("*.py")):
         tree = ast.parse(path.read_text())
         guarded = {
             id(node)

@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from kartcli.cli import app
+from kartcli.cli.app import app
 
 SET_SLIP = ["--set", "wheelbase=1045"]  # 1045 m: warned of before any work
 STEER_20 = ["understeer", "reference", "-m", "constant-steer", "--steer", "20deg"]
@@ -98,7 +98,7 @@ def test_no_warning_no_difference(cli) -> None:
 
 
 def test_every_command_takes_strict_and_those_with_a_format_columns() -> None:
-    """Registered in one place (kartcli.process.KartcliCommand), so a command added later
+    """Registered in one place (kartcli.cli.process.KartcliCommand), so a command added later
     has them too; --columns where there are columns, those of a --format."""
     import typer.main
 

@@ -12,10 +12,10 @@ import sys
 
 import pytest
 
-from kartcli import options
-from kartcli.config import SHIPPED_DIR
-from kartcli.formats import render
-from kartcli.result import Result, Value
+from kartcli.analysis.result import Result, Value
+from kartcli.cli import options
+from kartcli.cli.render import render
+from kartcli.inputs.karts import SHIPPED_DIR
 from tests.conftest import table_headers
 
 TABLES = {
@@ -254,7 +254,7 @@ def test_no_colour_when_no_color_is_set() -> None:
 
 
 def test_a_terminal_too_narrow_for_any_table_keeps_a_column() -> None:
-    from kartcli.formats import fit
+    from kartcli.cli.render import fit
 
     assert fit(["a", "b"], [["12345", "1"]], [1, 0], 4) == [5, 0]
     # the identifying columns stay even when they alone are too wide, at their narrowest

@@ -24,9 +24,9 @@ from scipy import signal
 from scipy.integrate import quad, solve_ivp
 from scipy.optimize import brentq
 
-from kartcli import core
-from kartcli.core import Kart
-from kartcli.core import transient as tr
+from kartcli import dynamics
+from kartcli.dynamics import Kart
+from kartcli.dynamics import transient as tr
 from tests.conftest import PARAMETER_SETS, SALOON_SPOOL
 
 #: Two underdamped vehicles (the karts are overdamped at most speeds): a saloon
@@ -45,7 +45,7 @@ def models(kart: Kart) -> list[Kart]:
 
 def stable_speeds(kart: Kart) -> list[float]:
     """Speeds across the range, plus one just below the critical speed when there is one."""
-    u_cr = float(core.critical_speed(kart))
+    u_cr = float(dynamics.critical_speed(kart))
     speeds = [u for u in (4.0, 11.0, 22.0, 33.0) if not u >= 0.97 * u_cr]
     return speeds + ([0.99 * u_cr] if math.isfinite(u_cr) else [])
 
@@ -115,7 +115,7 @@ def test_steer_for_lateral_acceleration_gives_it_in_the_steady_state() -> None:
 
 def test_no_steady_state_at_or_above_the_critical_speed() -> None:
     kart = PARAMETER_SETS["oversteer"]
-    u_cr = float(core.critical_speed(kart))
+    u_cr = float(dynamics.critical_speed(kart))
     speeds = np.array([u_cr, 1.01 * u_cr, 2 * u_cr])
     assert np.isnan(tr.steer_for_lateral_acceleration(kart, speeds, 4.0)).all()
     step = tr.step_steer(kart, speeds, 0.01, 0.1)
@@ -173,7 +173,7 @@ def test_histories_match_lsim(name: str) -> None:
 def test_history_above_the_critical_speed_diverges_as_lsim_does() -> None:
     for name in ("oversteer", "formula_spool"):
         kart = PARAMETER_SETS[name]
-        u = 1.2 * float(core.critical_speed(kart))
+        u = 1.2 * float(dynamics.critical_speed(kart))
         assert_history_matches_lsim(kart, u, 0.1, 3.0)
 
 
@@ -448,7 +448,7 @@ def test_response_time_just_below_the_critical_speed_in_high_precision(name: str
     was off by 2e-7 s), so the crossing is bracketed on lsim and refined at 40 digits.
     (At 0.99 u_cr the solve_ivp check above applies.)"""
     for model in models(PARAMETER_SETS[name]):
-        u = 0.999 * float(core.critical_speed(model))
+        u = 0.999 * float(dynamics.critical_speed(model))
         delta_0 = float(tr.steer_for_lateral_acceleration(model, u, 4.0))
         step = tr.step_steer(model, u, delta_0, 0.1)
         A, B = numeric_A_B(model, u)
@@ -579,7 +579,7 @@ def test_a_response_whose_largest_magnitude_is_its_lowest_swing(T: float) -> Non
 
 def test_no_peak_magnitude_without_a_steady_state() -> None:
     kart = PARAMETER_SETS["oversteer"]
-    u = np.array([20.0, float(core.critical_speed(kart)), 50.0])
+    u = np.array([20.0, float(dynamics.critical_speed(kart)), 50.0])
     peak = np.asarray(
         tr.peak_magnitude(
             tr.slip_angle_difference(kart, u), 0.01, 0.1, tr.has_steady_state(kart, u)
@@ -590,7 +590,7 @@ def test_no_peak_magnitude_without_a_steady_state() -> None:
 
 def critical_damping_speed(kart: Kart) -> float:
     def margin(u: float) -> float:
-        return float(core.trace(kart, u)) ** 2 / 4 - float(core.determinant(kart, u))
+        return float(dynamics.trace(kart, u)) ** 2 / 4 - float(dynamics.determinant(kart, u))
 
     return float(brentq(margin, 20.0, 40.0, xtol=1e-14))
 
@@ -801,7 +801,7 @@ def test_default_duration_is_the_slowest_mode_settled_to_one_percent() -> None:
 def operating_points(draw: st.DrawFn) -> tuple[Kart, float]:
     kart = draw(st.sampled_from(sorted(VEHICLES)))
     model = VEHICLES[kart] if draw(st.booleans()) else VEHICLES[kart].ordinary()
-    u_cr = float(core.critical_speed(model))
+    u_cr = float(dynamics.critical_speed(model))
     top = 0.995 * u_cr if math.isfinite(u_cr) else 70.0
     return model, draw(st.floats(1.0, top))
 

@@ -1,9 +1,9 @@
 """The analytic derivatives of the transient figures against a 50-digit independent route.
 
 kartcli differentiates each step-steer and frequency-response metric implicitly
-through the coefficients of its transfer function (kartcli/core/transient.py,
+through the coefficients of its transfer function (kartcli/dynamics/transient.py,
 ``step_metric_partials``, ``frequency_metric_partials``) and chains them to the
-kart's parameters (kartcli/core/derivatives.py, ``transient_figures``). Here every
+kart's parameters (kartcli/dynamics/derivatives.py, ``transient_figures``). Here every
 metric is instead recomputed at 50 digits from the kart's parameters: the state
 matrix built entry by entry, the response to the ramp-step as a sum of residues
 at the eigenvalues (not the F, W closed form), its crossing and peak found by
@@ -23,9 +23,9 @@ from typing import Any
 import mpmath
 import pytest
 
-from kartcli import core
-from kartcli.core import Kart, derivatives
-from kartcli.core import transient as tr
+from kartcli import dynamics
+from kartcli.dynamics import Kart, derivatives
+from kartcli.dynamics import transient as tr
 from tests.conftest import (
     COORDINATES,
     PARAMETER_SETS,
@@ -262,7 +262,7 @@ def test_coefficient_partials_match_the_transfer_functions() -> None:
 
 def test_no_derivative_at_or_above_the_critical_speed() -> None:
     kart = PARAMETER_SETS["oversteer"]
-    figures = derivatives.transient_sensitivities(kart, 1.01 * float(core.critical_speed(kart)))
+    figures = derivatives.transient_sensitivities(kart, 1.01 * float(dynamics.critical_speed(kart)))
     for figure in figures.values():
         assert math.isnan(float(figure.value))
         assert all(math.isnan(float(v)) for v in figure.d.values())

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import pytest
 
-from kartcli import core
-from kartcli.config import from_mapping, load_kart
+from kartcli import dynamics
 from kartcli.errors import InputError
+from kartcli.inputs.karts import from_mapping, load_kart
 from tests.conftest import (
     complex_step_slope,
     lateral_force_mf61,
@@ -130,9 +130,9 @@ def test_a_tyre_key_gives_half_the_axle() -> None:
         "kart",
     )
     assert per_tyre.kart == axle.kart
-    assert core.understeer_gradient_ordinary(per_tyre.kart) == core.understeer_gradient_ordinary(
-        axle.kart
-    )
+    assert dynamics.understeer_gradient_ordinary(
+        per_tyre.kart
+    ) == dynamics.understeer_gradient_ordinary(axle.kart)
 
 
 @pytest.mark.parametrize(
@@ -327,7 +327,7 @@ def test_stiffness_follows_the_load_under_set_and_vary(cli, tmp_path: Path) -> N
     _, rows = read_csv(swept.stdout)
     for row, m in zip(rows, (165.0, 200.0), strict=True):
         one = load_kart(path, {"mass": m})
-        assert float(row["locked_axle_coefficient"]) == core.locked_axle_coefficient(one.kart)
+        assert float(row["locked_axle_coefficient"]) == dynamics.locked_axle_coefficient(one.kart)
     assert rows[0]["locked_axle_coefficient"] != rows[1]["locked_axle_coefficient"]
 
 
@@ -354,7 +354,7 @@ def test_set_and_vary_of_a_stiffness_replace_the_block(cli, tmp_path: Path) -> N
     _, rows = read_csv(swept.stdout)
     for row, K in zip(rows, (12000.0, 13000.0), strict=True):
         one = load_kart(path, {"front_tyre_cornering_stiffness": K})
-        assert float(row["locked_axle_coefficient"]) == core.locked_axle_coefficient(one.kart)
+        assert float(row["locked_axle_coefficient"]) == dynamics.locked_axle_coefficient(one.kart)
     run = cli(
         "sweep",
         path,

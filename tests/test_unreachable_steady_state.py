@@ -139,13 +139,14 @@ def test_a_kart_of_arrays_at_one_speed_is_counted_element_by_element(kind: str) 
     # rear tracks of the oversteer kart whose critical speeds lie either side of 34 m/s
     import numpy as np
 
-    from kartcli import core, validity
-    from kartcli.config import kart_of, load_kart
+    from kartcli import dynamics
+    from kartcli.analysis import validity
+    from kartcli.inputs.karts import kart_of, load_kart
 
     config = load_kart("oversteer")
     values: dict[str, Any] = {**config.values, "rear_track": np.array([0.9, 1.2, 1.5])}
     kart, _ = kart_of(values, config.tyres)
-    beyond = np.asarray(core.critical_speed(kart)) <= 34.0
+    beyond = np.asarray(dynamics.critical_speed(kart)) <= 34.0
     assert beyond.tolist() == [True, False, False]
     tally = getattr(validity, kind)("figures")
     tally.add("oversteer", kart, 34.0)
@@ -224,15 +225,15 @@ def test_a_library_kart_warns_of_steer_and_lateral_acceleration_beyond_the_linea
 
 def test_the_rounded_critical_speed_itself_is_beyond_whatever_the_sign_of_det_a() -> None:
     # at the float u_cr, det A rounds positive about as often as negative
-    from kartcli import core
-    from kartcli.config import load_kart
+    from kartcli import dynamics
+    from kartcli.inputs.karts import load_kart
 
     positive = 0
     for rear_track in np.linspace(1.0, 1.3, 31):
         for mass in (150.0, 165.0, 180.0):
             kart = load_kart("oversteer", {"rear_track": rear_track, "mass": mass}).kart
-            u_cr = float(core.critical_speed(kart))
-            positive += bool(core.determinant(kart, u_cr) > 0)
-            assert not core.steady_state_exists(kart, u_cr)
-            assert core.steady_state_exists(kart, np.nextafter(u_cr, 0) * (1 - 1e-12))
+            u_cr = float(dynamics.critical_speed(kart))
+            positive += bool(dynamics.determinant(kart, u_cr) > 0)
+            assert not dynamics.steady_state_exists(kart, u_cr)
+            assert dynamics.steady_state_exists(kart, np.nextafter(u_cr, 0) * (1 - 1e-12))
     assert positive > 0  # the case the sign alone gets wrong is among them

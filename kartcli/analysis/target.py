@@ -1,0 +1,705 @@
+"""Inverse problems: the values of kart-file keys that give figures their target values.
+
+One figure with one key is solved for every root in the key's range:
+
+- in closed form where the figure, as :mod:`kartcli.dynamics.rational` writes
+  it, is a ratio of polynomials in the key: ``F^k = N / Q`` becomes the
+  polynomial equation ``N − T^k Q = 0`` in ``x``, the key scaled to
+  ``[−1, 1]`` over the range (the quadratic formula up to degree 2, the
+  eigenvalues of the companion matrix above). The form is used only after it
+  has reproduced the registry figure (:data:`kartcli.analysis.figures.FIGURES`) at
+  nine points of the range, so a model in which the figure is no longer that
+  ratio (another differential, a new key) falls back to
+- a bracketing search: the figure on :data:`SCAN` points of the range (log
+  spaced over ranges of a decade or more), every sign change of ``F − T``
+  refined by bisection and every local extreme of ``|F − T|`` by
+  golden-section search (a root where F only touches T).
+
+Every root is polished by Newton steps on the registry figure and kept only
+if it gives the target to :data:`TOLERANCE` relative and a valid kart.
+
+Several figures with as many keys are solved by damped Newton from the
+current values and a grid of starts over the box of ranges, with central
+differences of the registry figures for the Jacobian.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, TypeAlias
+
+import numpy as np
+
+from kartcli import dynamics
+from kartcli.analysis.figure_points import FigureAt
+from kartcli.dynamics.rational import Symbols, rational_form
+from kartcli.errors import InputError, NotComputableError
+from kartcli.inputs.columns import engineering
+from kartcli.inputs.karts import (
+    CG_PLACEMENTS,
+    KEYS,
+    KartConfig,
+    assembled,
+    check_alternatives,
+    freed,
+)
+from kartcli.inputs.tyre_keys import PER_TYRE, WAYS
+
+if TYPE_CHECKING:
+    import numpy.typing as npt
+
+Array: TypeAlias = "npt.NDArray[Any]"
+
+#: How close a root must bring the figure to its target, relative to the target.
+TOLERANCE = 1e-10
+#: How near T a local extreme of |F − T| must come to be polished as a root where F
+#: only touches T, relative to the scale of :func:`_scale` (|T|, or the figure's size
+#: for T = 0): golden-section search brings such a root to within rounding, far below.
+TOUCH = 1e-6
+#: Points at which the bracketing search evaluates the figure over the range.
+SCAN = 4097
+#: Points at which a closed form must reproduce the registry figure before it is used.
+CHECKS = 9
+#: Relative agreement a closed form must show at those points.
+AGREEMENT = 1e-9
+#: Starts of Newton's method per axis of the box (a grid), for several keys.
+STARTS_PER_AXIS = 5
+
+
+@dataclass(frozen=True)
+class Goal:
+    """A figure and the value it should take (SI)."""
+
+    figure: FigureAt
+    target: float
+
+
+@dataclass(frozen=True)
+class Unknown:
+    """A key to adjust, its current value and the range searched (SI)."""
+
+    key: str
+    current: float
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class Solution:
+    """Values of the keys (SI) and the figures they give."""
+
+    values: tuple[float, ...]
+    achieved: tuple[float, ...]
+
+
+@dataclass(frozen=True)
+class Answer:
+    """Every solution in the range, nearest the current values first, and how found.
+
+    ``warnings`` say where every value of a stretch of the range gives the target
+    (the figure flat at it), whose ends then stand among the solutions.
+    """
+
+    solutions: list[Solution]
+    method: str
+    warnings: list[str] = field(default_factory=list)
+
+
+class Setup:
+    """A config with some keys free: karts for arrays of their values."""
+
+    def __init__(self, config: KartConfig, keys: list[str]) -> None:
+        check_alternatives(keys, "--adjust", "adjust")
+        self.config = config
+        self.base, self.tyres = freed(config, keys, "--adjust")
+
+    def current(self, key: str) -> float:
+        """The key's value in the config, SI (:func:`kartcli.inputs.karts.given_directly`)."""
+        return self.base[key]
+
+    def kart(self, free: dict[str, Array]) -> dynamics.Kart:
+        """The kart (arrays allowed) for values of the free keys, unchecked."""
+        values: dict[str, Any] = {**self.base, **free}
+        return assembled(values, self.tyres, self.config.differential).kart
+
+    def figure(self, figure: FigureAt, free: dict[str, Array]) -> Array:
+        """The figure for arrays of the free keys' values, NaN where the kart is invalid
+        or the figure does not exist (or overflows)."""
+        shape = np.broadcast_shapes(*(np.shape(v) for v in free.values()))
+        values: dict[str, Any] = {**self.base, **free}
+        kart, violations, *_ = assembled(values, self.tyres, self.config.differential)
+        bad = np.zeros(shape, dtype=bool)
+        for violation in violations:
+            bad |= np.broadcast_to(violation.where, shape)
+        with np.errstate(all="ignore"):
+            found = np.broadcast_to(np.asarray(figure.compute(kart), dtype=float), shape)
+        return np.where(bad | ~np.isfinite(found), np.nan, found)
+
+
+def domain(setup: Setup, key: str, keys: list[str]) -> tuple[float, float]:
+    """Where ``key`` can make a kart with the other keys held, SI: from 0 (every numeric key
+    the model takes is positive or zero), to 1 for the weight fraction and to the wheelbase
+    for G's distance from an axle (unless the wheelbase is adjusted too)."""
+    if key == "rear_weight_fraction":
+        return 0.0, 1.0
+    if key in CG_PLACEMENTS and "wheelbase" not in keys:
+        return 0.0, setup.current("wheelbase")
+    return 0.0, math.inf
+
+
+def default_range(setup: Setup, key: str, keys: list[str]) -> tuple[float, float]:
+    """The key's plausible range, widened to hold its current value; its :func:`domain`
+    for a key without one (to the largest plausible wheelbase for G's distance from an
+    axle when the wheelbase is adjusted too)."""
+    current = setup.current(key)
+    low, high = KEYS[key].plausible or domain(setup, key, keys)
+    if math.isinf(high):
+        high = (KEYS["wheelbase"].plausible or (0.0, 2 * current))[1]
+    return min(low, current), max(high, current)
+
+
+def clipped(
+    setup: Setup, key: str, keys: list[str], low: float, high: float, option: str
+) -> tuple[float, float]:
+    """``low`` to ``high`` (SI) within the key's :func:`domain`.
+
+    Raises
+    ------
+    InputError
+        Naming ``option`` when no value of the range makes a kart.
+    """
+    bottom, top = domain(setup, key, keys)
+    if high < bottom or low > top:
+        where = f"from {_key_shown(key, bottom)}"
+        if math.isfinite(top):
+            where += f" to {_key_shown(key, top)}"
+        raise InputError(f"{option}: no {key} in it makes a kart; {key} is {where}")
+    return max(low, bottom), min(high, top)
+
+
+# ---- one figure, one key ----------------------------------------------------------------------
+
+
+def solve_one(setup: Setup, goal: Goal, unknown: Unknown) -> Answer:
+    """Every value of the key in its range that gives the figure its target.
+
+    Raises
+    ------
+    NotComputableError
+        When no value in the range reaches the target (saying which values the
+        range reaches), or the figure does not depend on the key.
+    """
+    key, figure, target = unknown.key, goal.figure, goal.target
+
+    def evaluate(p: Array) -> Array:
+        return setup.figure(figure, {key: np.asarray(p, dtype=float)})
+
+    scan = _scan(unknown)
+    F = evaluate(scan)
+    defined = ~np.isnan(F)
+    if np.count_nonzero(defined) > 2 and _constant(F[defined]):
+        value = F[defined][0]
+        raise NotComputableError(
+            f"{figure.label} does not depend on {key}: it is {_shown(figure, value)} for every "
+            f"{key} from {_key_shown(key, unknown.low)} to {_key_shown(key, unknown.high)}"
+        )
+    scale = _scale(target, evaluate(np.array([unknown.current]))[0], F)
+    closed = _closed_form(setup, goal, unknown)
+    warnings: list[str] = []
+    if closed is not None:
+        candidates, degree = closed
+        method = f"closed form (a polynomial of degree {degree} in {key})"
+    else:
+        candidates, flats = _bracketed(evaluate, scan, target, scale)
+        method = f"bracketing ({SCAN:,} points, bisection)"
+        warnings = [
+            f"{figure.label} is {_shown(figure, target)} for every {key} from "
+            f"{_key_shown(key, low)} to {_key_shown(key, high)}; the solutions are its ends"
+            for low, high in flats
+        ]
+    found: list[tuple[float, float]] = []  # (root, |F − T|)
+    for candidate in candidates:
+        root = _polish(evaluate, candidate, target, unknown)
+        error = abs(float(evaluate(np.array([root]))[0]) - target)
+        if error <= TOLERANCE * scale and unknown.low <= root <= unknown.high:
+            found.append((root, error))
+    roots = _distinct(found, evaluate, target, TOLERANCE * scale, unknown)
+    if not roots:
+        raise NotComputableError(_unreachable(figure, target, unknown, scan, F))
+    roots.sort(key=lambda r: (abs(r - unknown.current), r))
+    solutions = [Solution((r,), (float(evaluate(np.array([r]))[0]),)) for r in roots]
+    return Answer(solutions, method, warnings)
+
+
+def _distinct(
+    found: list[tuple[float, float]],
+    evaluate: Callable[[Array], Array],
+    target: float,
+    tolerance: float,
+    unknown: Unknown,
+) -> list[float]:
+    """One root for each place F meets T: two close candidates between which F stays
+    within the tolerance of T are the same root (a double root splits into two by
+    rounding); the better of them is kept."""
+    roots: list[tuple[float, float]] = []
+    span = unknown.high - unknown.low
+    for root, error in sorted(found):
+        if roots:
+            last, last_error = roots[-1]
+            between = np.linspace(last, root, 9)
+            flat = np.all(np.abs(evaluate(between) - target) <= tolerance)
+            if root - last <= 1e-6 * span and flat:
+                if error < last_error:
+                    roots[-1] = (root, error)
+                continue
+        roots.append((root, error))
+    return [root for root, _error in roots]
+
+
+def _scan(unknown: Unknown) -> Array:
+    low, high = unknown.low, unknown.high
+    if low > 0 and high / low >= 10:
+        return np.geomspace(low, high, SCAN)
+    return np.linspace(low, high, SCAN)
+
+
+def _constant(values: Array) -> bool:
+    spread = float(np.max(values) - np.min(values))
+    return spread <= 1e-13 * float(np.max(np.abs(values)))
+
+
+def _scale(target: float, current: float, F: Array) -> float:
+    """What "relative" means for the tolerance: the target, or the figure's size if it is 0."""
+    if target != 0:
+        return abs(target)
+    if math.isfinite(current) and current != 0:
+        return abs(current)
+    finite = np.abs(F[np.isfinite(F) & (F != 0)])
+    return float(np.min(finite)) if finite.size else 1.0
+
+
+def _closed_form(setup: Setup, goal: Goal, unknown: Unknown) -> tuple[list[float], int] | None:
+    """Candidate roots from the rational form, None where no form reproduces the figure."""
+    from numpy.polynomial import Polynomial
+
+    centre = (unknown.low + unknown.high) / 2
+    half = (unknown.high - unknown.low) / 2
+    variable = Polynomial([centre, half])
+    symbols = _symbols(setup, unknown.key, variable)
+    if symbols is None:
+        return None
+    figure = goal.figure
+    form = rational_form(figure.name, figure.manoeuvre, dict(figure.point), symbols)
+    if form is None:
+        return None
+    numerator = _polynomial(form.numerator)
+    denominator = _polynomial(form.denominator)
+    # the form must give the registry figure where the figure exists
+    nodes = np.cos(np.pi * (np.arange(CHECKS) + 0.5) / CHECKS)
+    F = setup.figure(figure, {unknown.key: centre + half * nodes})
+    with np.errstate(all="ignore"):
+        ratio = numerator(nodes) / denominator(nodes)
+        powered = F**form.power
+    exists = ~np.isnan(F)
+    if not exists.any():
+        return None
+    if not np.all(np.abs(powered[exists] - ratio[exists]) <= AGREEMENT * np.abs(ratio[exists])):
+        return None
+    equation = numerator - goal.target**form.power * denominator
+    xs = real_roots(equation.coef)
+    inside = [x for x in xs if -1 - 1e-9 <= x <= 1 + 1e-9]
+    roots = [float(np.clip(centre + half * x, unknown.low, unknown.high)) for x in inside]
+    return roots, len(_trimmed(equation.coef)) - 1
+
+
+def _polynomial(term: Any) -> Any:
+    from numpy.polynomial import Polynomial
+
+    return term if isinstance(term, Polynomial) else Polynomial([float(term)])
+
+
+def _symbols(setup: Setup, key: str, variable: Any) -> Symbols | None:
+    """The model's symbols with ``key`` as ``variable``, as :func:`config.assembled` builds
+    them; None when a stiffness comes from a tyre block (it moves with the load) or the
+    key is one the symbols do not know (added since this was written)."""
+    known = {
+        "mass",
+        "yaw_inertia",
+        "wheelbase",
+        "rear_track",
+        *WAYS,
+        *PER_TYRE,
+        *CG_PLACEMENTS,
+    }
+    if key not in known or setup.tyres:
+        return None
+    values: dict[str, Any] = {**setup.base, key: variable}
+    for tyre, axle in PER_TYRE.items():
+        if tyre in values:
+            values[axle] = 2.0 * values[tyre]
+    l = values["wheelbase"]  # noqa: E741 - the wheelbase is l in docs/model.md
+    if "rear_weight_fraction" in values:
+        a = values["rear_weight_fraction"] * l
+        b = l - a
+    elif "cg_to_front_axle" in values:
+        a = values["cg_to_front_axle"]
+        b = l - a
+    else:
+        b = values["cg_to_rear_axle"]
+        a = l - b
+    return Symbols(
+        m=values["mass"],
+        J=values["yaw_inertia"],
+        a=a,
+        b=b,
+        t2=values["rear_track"],
+        C1=values["front_cornering_stiffness"],
+        C2=values["rear_cornering_stiffness"],
+        Cx2=values["rear_slip_stiffness"],
+    )
+
+
+def _trimmed(coefficients: Array) -> Array:
+    """The coefficients without the highest-order ones that are rounding (below 1e-14 of
+    the largest): they only move roots far outside [−1, 1]."""
+    coefficients = np.asarray(coefficients, dtype=float)
+    size = float(np.max(np.abs(coefficients))) if coefficients.size else 0.0
+    keep = np.flatnonzero(np.abs(coefficients) > 1e-14 * size)
+    return coefficients[: keep[-1] + 1] if keep.size else coefficients[:0]
+
+
+def real_roots(coefficients: Array) -> list[float]:
+    """The real roots of ``Σ c_i x^i`` (coefficients lowest first), a double root once.
+
+    Degree 1 and 2 in closed form (the quadratic formula without cancellation),
+    higher degrees as eigenvalues of the companion matrix, keeping those whose
+    imaginary part is rounding (a double root splits into a close complex pair).
+    """
+    c = _trimmed(coefficients)
+    degree = len(c) - 1
+    if degree < 1:
+        return []
+    if degree == 1:
+        return [-c[0] / c[1]]
+    if degree == 2:
+        C, B, A = c
+        discriminant = B * B - 4 * A * C
+        if discriminant < -1e-12 * (B * B + abs(4 * A * C)):
+            return []
+        root = math.sqrt(max(discriminant, 0.0))
+        q = -(B + math.copysign(root, B)) / 2
+        first = q / A
+        second = C / q if q != 0 else first
+        return sorted({first, second})
+    from numpy.polynomial import polynomial
+
+    found = polynomial.polyroots(c)
+    real = found[np.abs(found.imag) <= 1e-6 * np.maximum(1.0, np.abs(found.real))].real
+    return sorted(float(x) for x in real)
+
+
+def _bracketed(
+    evaluate: Callable[[Array], Array], scan: Array, target: float, scale: float
+) -> tuple[list[float], list[tuple[float, float]]]:
+    """Candidate roots of ``F − T`` over ``scan``, and the stretches where F equals T.
+
+    Its sign changes are bisected, and its local extremes in size refined by
+    golden-section search (a root where F only touches T), kept where ``|F − T|``
+    falls to within ``TOUCH × scale`` there. Scanned points where F is exactly T
+    are roots; a run of them is a stretch where F stays at T (an overshoot that
+    stays 0), whose ends, found by bisection, stand for it.
+    """
+
+    def g(p: Array) -> Array:
+        return evaluate(p) - target
+
+    values = g(scan)
+    defined = ~np.isnan(values)
+    sign = np.sign(values)
+    exact = (defined & (values == 0)).astype(np.int8)
+    edges = np.diff(np.concatenate([[0], exact, [0]]))
+    candidates: list[float] = []
+    flats: list[tuple[float, float]] = []
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    for first, last in zip(starts, ends, strict=True):
+        if first == last:
+            candidates.append(float(scan[first]))
+            continue
+        begins = float(scan[first]) if first == 0 else _edge(g, scan[first - 1], scan[first])
+        stops = float(scan[last]) if last == len(scan) - 1 else _edge(g, scan[last + 1], scan[last])
+        candidates += [begins, stops]
+        flats.append((begins, stops))
+    pairs = np.flatnonzero(defined[:-1] & defined[1:] & (sign[:-1] * sign[1:] < 0))
+    if pairs.size:
+        low, high = scan[pairs].copy(), scan[pairs + 1].copy()
+        sign_low = sign[pairs]
+        for _ in range(200):
+            middle = (low + high) / 2
+            if np.all((middle == low) | (middle == high)):
+                break
+            # a NaN in between (a pole, or where F does not exist) moves the upper end
+            same = np.sign(g(middle)) == sign_low
+            low = np.where(same, middle, low)
+            high = np.where(same, high, middle)
+        candidates += [float(x) for x in (low + high) / 2]
+    size = np.abs(values)
+    inner = np.arange(1, len(values) - 1)
+    valleys = inner[
+        defined[inner - 1]
+        & defined[inner]
+        & defined[inner + 1]
+        & (size[inner] <= size[inner - 1])
+        & (size[inner] <= size[inner + 1])
+        & (sign[inner - 1] == sign[inner + 1])
+        & (size[inner] > 0)  # an exact root already, taken above
+    ]
+    if valleys.size:
+        # every point of a plateau (an overshoot that stays 0) is such an extreme: only
+        # those where F comes close to T can be roots, the rest are not polished
+        lowest = _golden(g, scan[valleys - 1], scan[valleys + 1])
+        candidates += [float(x) for x in lowest[np.abs(g(lowest)) <= TOUCH * scale]]
+    return candidates, flats
+
+
+def _edge(g: Callable[[Array], Array], outside: float, inside: float) -> float:
+    """Where ``g`` stops being exactly 0, between ``outside`` (not 0) and ``inside`` (0),
+    by bisection: the last value at which it is 0."""
+    for _ in range(200):
+        middle = (outside + inside) / 2
+        if middle in (outside, inside):
+            break
+        if g(np.array([middle]))[0] == 0:
+            inside = middle
+        else:
+            outside = middle
+    return float(inside)
+
+
+def _golden(g: Callable[[Array], Array], low: Array, high: Array) -> Array:
+    """The points of least ``|g|`` between each ``low`` and ``high`` (golden-section
+    search), all intervals at once: one evaluation of ``g`` per step, not one per interval."""
+    ratio = (math.sqrt(5) - 1) / 2
+    a, b = np.array(low, dtype=float), np.array(high, dtype=float)
+    for _ in range(200):
+        c = b - ratio * (b - a)
+        d = a + ratio * (b - a)
+        active = (a < c) & (c < d) & (d < b)
+        if not active.any():
+            break
+        fc, fd = np.abs(g(np.concatenate([c, d]))).reshape(2, -1)
+        left = (fc <= fd) | np.isnan(fd)
+        b = np.where(active & left, d, b)
+        a = np.where(active & ~left, c, a)
+    middle: Array = (a + b) / 2
+    return middle
+
+
+def _polish(
+    evaluate: Callable[[Array], Array], root: float, target: float, unknown: Unknown
+) -> float:
+    """Newton steps on the registry figure, with central differences, while they help."""
+    best, best_error = root, abs(float(evaluate(np.array([root]))[0]) - target)
+    span = unknown.high - unknown.low
+    for _ in range(6):
+        if not math.isfinite(best_error) or best_error == 0:
+            break
+        h = 1e-7 * max(abs(best), 1e-3 * span)
+        F = evaluate(np.array([best, best - h, best + h]))
+        slope = (F[2] - F[1]) / (2 * h)
+        if not (math.isfinite(slope) and slope != 0):
+            break
+        step = best - (F[0] - target) / slope
+        step = min(max(step, unknown.low), unknown.high)
+        error = abs(float(evaluate(np.array([step]))[0]) - target)
+        if not error < best_error:
+            break
+        best, best_error = step, error
+    return best
+
+
+def _unreachable(figure: FigureAt, target: float, unknown: Unknown, scan: Array, F: Array) -> str:
+    """The error line: which values of the figure the range reaches, and where."""
+    key = unknown.key
+    head = (
+        f"no {key} from {_key_shown(key, unknown.low)} to {_key_shown(key, unknown.high)} "
+        f"gives {figure.label} = {_shown(figure, target)}"
+    )
+    defined = ~np.isnan(F)
+    if not defined.any():
+        return f"{head}: {figure.label} does not exist anywhere in that range"
+    runs = []
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], defined.astype(np.int8), [0]])))
+    for start, stop in zip(edges[::2], edges[1::2], strict=True):
+        part = F[start:stop]
+        runs.append(
+            f"{_shown(figure, float(part.min()))} to {_shown(figure, float(part.max()))} "
+            f"(for {key} {_key_shown(key, float(scan[start]))} to "
+            f"{_key_shown(key, float(scan[stop - 1]))})"
+        )
+    missing = "" if defined.all() else f"; elsewhere {figure.label} does not exist"
+    return f"{head}; it reaches {' and '.join(runs)}{missing}"
+
+
+def _shown(figure: FigureAt, value: float) -> str:
+    return engineering(figure.column, value)
+
+
+def _key_shown(key: str, value: float) -> str:
+    return engineering(key, value)
+
+
+# ---- several figures, as many keys --------------------------------------------------------
+
+
+def solve_many(setup: Setup, goals: list[Goal], unknowns: list[Unknown]) -> Answer:
+    """The values of the keys that give every figure its target, by damped Newton.
+
+    Raises
+    ------
+    NotComputableError
+        For a singular system (the figures cannot be set independently with
+        these keys) or when no start converges to a solution in the box.
+    """
+    n = len(unknowns)
+    centre = np.array([(u.low + u.high) / 2 for u in unknowns])
+    half = np.array([(u.high - u.low) / 2 for u in unknowns])
+    targets = np.array([g.target for g in goals])
+    current_x = (np.array([u.current for u in unknowns]) - centre) / half
+
+    def values_at(x: Array) -> Array:
+        """The figures (points × goals) at scaled points (points × keys)."""
+        free = {u.key: centre[i] + half[i] * x[:, i] for i, u in enumerate(unknowns)}
+        return np.stack([setup.figure(g.figure, free) for g in goals], axis=-1)
+
+    current_F = values_at(current_x[None, :])[0]
+    scales = np.array(
+        [_scale(t, float(f), np.array([f])) for t, f in zip(targets, current_F, strict=True)]
+    )
+
+    def residual(x: Array) -> Array:
+        scaled: Array = (values_at(x) - targets) / scales
+        return scaled
+
+    def jacobian(x: Array) -> Array:
+        h = 1e-6
+        columns = []
+        for j in range(n):
+            step = np.zeros(n)
+            step[j] = h
+            columns.append((residual(x + step) - residual(x - step)) / (2 * h))
+        return np.stack(columns, axis=-1)  # points × goals × keys
+
+    axis = np.linspace(-0.8, 0.8, STARTS_PER_AXIS)
+    grid = np.stack(np.meshgrid(*[axis] * n, indexing="ij"), axis=-1).reshape(-1, n)
+    starts = np.vstack([current_x[None, :], grid])
+    _check_singular(jacobian(starts), goals, unknowns)
+    x = starts.copy()
+    r = residual(x)
+    norm = np.max(np.abs(r), axis=1)
+    active = np.isfinite(norm)
+    lambdas = 0.5 ** np.arange(12)
+    for _ in range(60):
+        if not active.any():
+            break
+        J = jacobian(x[active])
+        with np.errstate(all="ignore"):
+            try:
+                delta = np.linalg.solve(J, -r[active][..., None])[..., 0]
+            except np.linalg.LinAlgError:
+                delta = np.stack([_lstsq(j, -v) for j, v in zip(J, r[active], strict=True)])
+        trial = np.clip(x[active][:, None, :] + lambdas[None, :, None] * delta[:, None, :], -1, 1)
+        trial_r = residual(trial.reshape(-1, n)).reshape(len(delta), len(lambdas), -1)
+        trial_norm = np.max(np.abs(trial_r), axis=2)
+        trial_norm = np.where(np.isfinite(trial_norm), trial_norm, np.inf)
+        better = trial_norm < norm[active][:, None]
+        choice = np.argmax(better, axis=1)
+        improved = better[np.arange(len(choice)), choice]
+        indices = np.flatnonzero(active)
+        moved = indices[improved]
+        x[moved] = trial[improved, choice[improved]]
+        r[moved] = trial_r[improved, choice[improved]]
+        norm[moved] = trial_norm[improved, choice[improved]]
+        active[indices[~improved]] = False
+        active &= norm > 1e-14
+    found: list[Solution] = []
+    converged = np.flatnonzero(norm <= TOLERANCE)
+    for i in converged[np.argsort(norm[converged])]:
+        point = x[i]
+        if any(np.max(np.abs(point - other)) <= 1e-6 for other in _xs(found, centre, half)):
+            continue
+        J = jacobian(point[None, :])[0]
+        if np.linalg.cond(J) > 1e10:
+            raise NotComputableError(
+                f"{_names(goals)} with {_keys(unknowns)}: the system is singular at a solution "
+                "(the solutions form a line, not points); fix one of the keys"
+            )
+        values = centre + half * point
+        found.append(Solution(tuple(float(v) for v in values), tuple(values_at(point[None])[0])))
+    if not found:
+        best = int(np.argmin(np.where(np.isfinite(norm), norm, np.inf)))
+        reached = values_at(x[best][None])[0]
+        closest = ", ".join(
+            f"{g.figure.label} = {_shown(g.figure, float(v))}"
+            for g, v in zip(goals, reached, strict=True)
+        )
+        at = ", ".join(
+            f"{u.key} = {_key_shown(u.key, float(centre[i] + half[i] * x[best][i]))}"
+            for i, u in enumerate(unknowns)
+        )
+        wanted = ", ".join(f"{g.figure.label} = {_shown(g.figure, g.target)}" for g in goals)
+        raise NotComputableError(
+            f"no {_keys(unknowns)} within their ranges give {wanted}; the closest found: "
+            f"{closest} (at {at})"
+        )
+    current = np.array([u.current for u in unknowns])
+    found.sort(key=lambda s: float(np.sqrt(np.sum(((np.array(s.values) - current) / half) ** 2))))
+    return Answer(found, f"Newton's method from {len(starts)} starts")
+
+
+def _xs(found: list[Solution], centre: Array, half: Array) -> list[Array]:
+    return [(np.array(s.values) - centre) / half for s in found]
+
+
+def _lstsq(J: Array, b: Array) -> Array:
+    return np.asarray(np.linalg.lstsq(J, b, rcond=None)[0], dtype=float)
+
+
+def _names(goals: list[Goal]) -> str:
+    return " and ".join(g.figure.label for g in goals)
+
+
+def _keys(unknowns: list[Unknown]) -> str:
+    return " and ".join(u.key for u in unknowns)
+
+
+def _check_singular(J: Array, goals: list[Goal], unknowns: list[Unknown]) -> None:
+    """Refuse a system whose Jacobian is singular wherever it exists: a key that no figure
+    depends on, a figure that depends on no key, figures that only move together."""
+    finite = J[np.all(np.isfinite(J), axis=(1, 2))]
+    if not len(finite):
+        return  # nowhere defined at the starts: the search will say so
+    sizes = np.linalg.svd(finite, compute_uv=False)
+    regular = sizes[:, -1] > 1e-9 * sizes[:, 0]
+    if regular.any():
+        return
+    size = np.max(np.abs(finite), axis=0)  # goals × keys
+    scale = float(np.max(size)) or 1.0
+    for j, unknown in enumerate(unknowns):
+        if np.all(size[:, j] <= 1e-12 * scale):
+            raise NotComputableError(
+                f"singular system: neither {goals[0].figure.label} nor {goals[1].figure.label} "
+                f"depends on {unknown.key}"
+                if len(goals) == 2
+                else f"singular system: no figure depends on {unknown.key}"
+            )
+    for i, goal in enumerate(goals):
+        if np.all(size[i, :] <= 1e-12 * scale):
+            raise NotComputableError(
+                f"singular system: {goal.figure.label} depends on none of {_keys(unknowns)}"
+            )
+    raise NotComputableError(
+        f"singular system: {_names(goals)} change together with {_keys(unknowns)} (their "
+        "Jacobian is singular), so they cannot be set independently"
+    )

@@ -1,0 +1,601 @@
+"""``kartcli check``: setups against a requirements file, a gate for CI.
+
+The requirements file is read and checked whole by :mod:`kartcli.analysis.requirements`
+before anything is computed. Each requirement is evaluated once for all the
+configs together (their karts stacked into one array kart, over all its
+operating values), for each model it names. A figure that does not exist is
+judged by what its absence means (:class:`kartcli.analysis.figures.Absence`).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from kartcli.analysis.result import Result, Value
+from kartcli.cli.options import Format, FormatOption, Output, Sets, emit, load, precheck, warn
+from kartcli.errors import CheckFailed, InputError
+from kartcli.manoeuvre import OPERATING_DIMENSIONS
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+
+    from kartcli.analysis.requirements import Requirement, Spec
+    from kartcli.dynamics import Kart
+    from kartcli.inputs.karts import KartConfig
+
+#: The operating variables come from kartcli.manoeuvre, so that one added there
+#: (with its column) is a field of requirements and a column here.
+CHECK_COLUMNS = (
+    "config",
+    "requirement",
+    "figure",
+    "model",
+    "manoeuvre",
+    *OPERATING_DIMENSIONS,
+    "value",
+    "unit",
+    "min",
+    "max",
+    "equals",
+    "passed",
+    "note",
+)
+#: Failing values a one-line message lists before "and N more".
+LISTED = 5
+
+
+def command(
+    spec: Annotated[
+        str,
+        typer.Argument(
+            metavar="SPEC", help="Requirements file (YAML): configs and the requirements they meet."
+        ),
+    ],
+    junit: Annotated[
+        Path | None,
+        typer.Option(
+            "--junit",
+            metavar="FILE",
+            help="Also write the results as JUnit XML, a test suite per config (complete or "
+            "not at all).",
+            show_default=False,
+        ),
+    ] = None,
+    sets: Sets = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Check configs against the requirements of SPEC: exit 0 when all hold, 4 when any fails.
+
+    One row per config, requirement, model and operating value (SI); the
+    table shows a line per requirement and config with its worst value. With
+    GITHUB_ACTIONS=true, each failure is also a workflow error annotation on
+    the requirement's line.
+    """
+    precheck(output)
+    precheck(junit, "--junit")
+    from kartcli.cli.destination import check_distinct
+
+    check_distinct(("-o", output), ("--junit", junit))
+    from kartcli.analysis.requirements import SpecError, read_spec
+
+    github = os.environ.get("GITHUB_ACTIONS") == "true"
+    try:
+        parsed = read_spec(spec, warn=lambda message: warn([message]))
+    except SpecError as error:
+        if github:
+            for line, problem in error.problems:
+                _annotate(spec, line, "kartcli check: bad requirements file", problem)
+        raise
+    checked = judge(parsed, _configs(parsed, sets, github))
+    emit(checked.result, fmt.value, output)
+    if junit is not None:
+        from kartcli.cli.destination import write_text
+
+        write_text(junit_report(parsed, checked), junit, "--junit")
+    failed = [v for v in checked.verdicts if not v.passed]
+    if github:
+        for verdict in failed:
+            title = f"{verdict.config}: {verdict.requirement.name}"
+            _annotate(spec, verdict.requirement.line, title, message(verdict))
+    if failed:
+        listed = "; ".join(f"{v.config}: {v.requirement.name}" for v in failed[:LISTED])
+        more = f"; and {len(failed) - LISTED} more" if len(failed) > LISTED else ""
+        raise CheckFailed(f"check: {len(failed)} of {len(checked.verdicts)} failed: {listed}{more}")
+
+
+def _configs(spec: Spec, sets: list[str] | None, github: bool) -> list[KartConfig]:
+    """Every config the file names, with ``--set``; the problems of all of them at once."""
+    from kartcli.inputs.karts import distinct_labels
+
+    loaded, problems = [], []
+    for name in spec.configs:
+        try:
+            loaded += load([name], sets)
+        except InputError as error:
+            problems.append(str(error))
+    if problems:
+        problems = list(dict.fromkeys(problems))
+        if github:
+            for problem in problems:
+                _annotate(None, None, "kartcli check: bad config", problem)
+        raise InputError("\n".join(problems))
+    return distinct_labels(loaded)
+
+
+@dataclass
+class Verdict:
+    """One requirement for one config: its rows (every model and point) and the worst of each
+    model's, the value nearest to failing or furthest past its limit."""
+
+    config: str
+    source: str  #: the config as named
+    requirement: Requirement
+    rows: list[dict[str, Value]]
+    worst: dict[str, dict[str, Value]]  #: model → row
+    time: float  #: s: this config's share of the requirement's evaluation
+
+    @property
+    def failed(self) -> list[dict[str, Value]]:
+        """The rows (models and operating points) that do not meet the requirement."""
+        return [row for row in self.rows if not row["passed"]]
+
+    @property
+    def passed(self) -> bool:
+        """Whether every row meets the requirement."""
+        return all(row["passed"] for row in self.rows)
+
+
+@dataclass
+class Checked:
+    """What ``check`` found: the rows of every requirement, and the verdict of each on each
+    config."""
+
+    result: Result
+    verdicts: list[Verdict]  #: config by config, requirements in file order
+
+
+def rows(spec: Spec, configs: list[KartConfig]) -> Result:
+    """A row per config, requirement, model and operating point (SI)."""
+    return judge(spec, configs).result
+
+
+def judge(spec: Spec, configs: list[KartConfig]) -> Checked:
+    """Every requirement on every config: one array evaluation per requirement and model."""
+    import time
+
+    from kartcli.limits import MAX_CHECK_ROWS
+
+    total = len(configs) * sum(len(r.models) * r.points for r in spec.requirements)
+    if total > MAX_CHECK_ROWS:
+        raise InputError(
+            f"{spec.source}: {total:,} rows (configs × models × operating points); at most "
+            f"{MAX_CHECK_ROWS:,} allowed: use coarser ranges, or kartcli sweep for a sweep"
+        )
+    # configs with one differential stack into one kart of arrays; a differential is one
+    # per kart, so each is judged apart and its rows put back in the configs' order
+    groups: dict[str, list[int]] = {}
+    for i, config in enumerate(configs):
+        groups.setdefault(config.kart.differential.value, []).append(i)
+    stacks = {kind: _stacked([configs[i].kart for i in at]) for kind, at in groups.items()}
+    by_config: list[list[Verdict]] = [[] for _ in configs]
+    for requirement in spec.requirements:
+        started = time.perf_counter()
+        judged = {
+            model: _merged(
+                [
+                    (at, _judged_group(requirement, stacks[kind], model, [configs[i] for i in at]))
+                    for kind, at in groups.items()
+                ],
+                len(configs),
+            )
+            for model in requirement.models
+        }
+        share = (time.perf_counter() - started) / len(configs)
+        for c, config in enumerate(configs):
+            found: list[dict[str, Value]] = []
+            worst = {}
+            for model, points in judged.items():
+                model_rows = _rows(config.label, requirement, model, points, c)
+                worst[model] = model_rows[int(points.margin[c].argmin())]
+                found += model_rows
+            by_config[c].append(
+                Verdict(config.label, config.source, requirement, found, worst, share)
+            )
+    verdicts = [verdict for group in by_config for verdict in group]
+    rows = [row for verdict in verdicts for row in verdict.rows]
+    result = Result(
+        f"Requirements of {spec.source}",
+        CHECK_COLUMNS,
+        rows,
+        notes=[_summary(verdicts, len(configs), len(spec.requirements))],
+        warnings=_beyond_small_angles(rows),
+    )
+    result.layout = lambda colour: _table(result, verdicts, colour=colour)
+    return Checked(result, verdicts)
+
+
+def _beyond_small_angles(rows: list[dict[str, Value]]) -> list[str]:
+    """The warnings of a steer angle or a slip-angle difference (the handling-line
+    intercept) beyond the small-angle range of the model, as sweep gives them."""
+    from kartcli.analysis.result import largest_magnitude
+    from kartcli.analysis.validity import small_angle_warnings
+
+    intercepts = [r for r in rows if r["figure"] == "intercept"]
+    return small_angle_warnings(
+        largest_magnitude(rows, "steer_angle"), largest_magnitude(intercepts, "value")
+    )
+
+
+def _stacked(karts: list[Kart]) -> Kart:
+    """The karts, of one differential, as one kart of column arrays (config i in row i),
+    broadcasting over points."""
+    import dataclasses
+
+    import numpy as np
+
+    from kartcli.dynamics import Kart
+
+    return Kart(
+        **{
+            f.name: np.array([float(getattr(k, f.name)) for k in karts])[:, np.newaxis]
+            for f in dataclasses.fields(Kart)
+            if f.name != "differential"
+        },
+        differential=karts[0].differential,
+    )
+
+
+def _judged_group(
+    requirement: Requirement, kart: Kart, model: str, configs: list[KartConfig]
+) -> _Points:
+    """:func:`_judged` for configs of one differential; a figure their differential cannot
+    give without a point on its handling line is a one-line error naming them."""
+    from kartcli import dynamics
+
+    try:
+        return _judged(requirement, kart if model == "kart" else kart.ordinary(), len(configs))
+    except dynamics.OperatingPointError as error:
+        names = ", ".join(c.label for c in configs)
+        raise InputError(
+            f"requirement {requirement.figure} on {names}: {error}; give it "
+            f"lateral_acceleration and {requirement.manoeuvre.held}"
+        ) from None
+
+
+def _merged(parts: list[tuple[list[int], _Points]], n_configs: int) -> _Points:
+    """The points of groups of configs (their indices, their points) in the configs' order."""
+    import numpy as np
+
+    if len(parts) == 1:
+        return parts[0][1]
+    first = parts[0][1]
+    merged = {}
+    for name in ("value", "passed", "margin", "notes"):
+        columns = getattr(first, name).shape[1:]
+        kind = np.result_type(*(getattr(points, name).dtype for _at, points in parts))
+        array = np.empty((n_configs, *columns), dtype=kind)
+        for at, points in parts:
+            array[at] = getattr(points, name)
+        merged[name] = array
+    return _Points(first.grid, merged["value"], merged["passed"], merged["margin"], merged["notes"])
+
+
+@dataclass
+class _Points:
+    """A requirement's figure for every config (rows) and operating point (columns)."""
+
+    grid: dict[str, npt.NDArray[np.float64]]
+    value: npt.NDArray[np.generic]  #: what the figure is (NaN where it does not exist)
+    passed: npt.NDArray[np.bool_]
+    margin: npt.NDArray[np.float64]  #: how far inside the limits; below zero when failing
+    notes: npt.NDArray[np.object_]
+
+
+def _judged(requirement: Requirement, kart: Kart, n_configs: int) -> _Points:
+    import numpy as np
+
+    from kartcli import dynamics
+    from kartcli.analysis.figures import FIGURES, Evaluation
+    from kartcli.analysis.requirements import EQUALS_RTOL
+    from kartcli.inputs.units import KMH
+
+    figure = FIGURES[requirement.figure]
+    grid = requirement.grid()
+    evaluation = Evaluation(
+        kart, {k: v[np.newaxis, :] for k, v in grid.items()}, requirement.manoeuvre
+    )
+    shape = (n_configs, requirement.points)
+    computed = np.broadcast_to(np.asarray(figure.compute(evaluation)), shape)
+    notes = np.full(shape, None, dtype=object)
+    if figure.boolean:
+        value = computed.astype(bool)
+        passed = value == requirement.equals
+        margin = np.where(passed, 0.0, -1.0)
+    else:
+        value = computed.astype(float)
+        value = np.where(np.isfinite(value), value, np.nan)
+        counted = value.copy()
+        missing = np.isnan(value)
+        if missing.any():
+            for absence in figure.absent:
+                hit = missing & np.broadcast_to(absence.where(evaluation), shape)
+                counted[hit] = absence.counts_as
+                notes[hit] = _absent(requirement.figure, absence.reason, absence.counts_as)
+                missing &= ~hit
+            notes[missing] = "none (the figure does not exist here)"
+        passed = np.ones(shape, dtype=bool)
+        margin = np.full(shape, np.inf)
+        with np.errstate(invalid="ignore"):
+            if requirement.minimum is not None:
+                passed &= counted >= requirement.minimum
+                margin = np.minimum(margin, counted - requirement.minimum)
+            if requirement.maximum is not None:
+                passed &= counted <= requirement.maximum
+                margin = np.minimum(margin, requirement.maximum - counted)
+            if isinstance(requirement.equals, float):
+                passed &= np.isclose(counted, requirement.equals, rtol=EQUALS_RTOL, atol=0.0)
+                margin = np.where(passed, 0.0, -np.abs(counted - requirement.equals))
+        margin = np.where(np.isnan(margin), np.where(passed, 0.0, -np.inf), margin)
+    if figure.of_steady_turn(requirement.manoeuvre):
+        # above the critical speed a steady turn exists on paper only (docs/model.md,
+        # "Steady states beyond the critical speed"): nothing of it can be held to a limit
+        beyond = ~np.broadcast_to(
+            dynamics.steady_state_exists(kart, evaluation.grid["speed"]), shape
+        )
+        if beyond.any():
+            u_cr = np.broadcast_to(np.asarray(dynamics.critical_speed(kart), dtype=float), shape)
+            for c, p in zip(*np.nonzero(beyond), strict=True):
+                notes[c, p] = (
+                    f"no steady turn at or above the critical speed ({u_cr[c, p] * KMH:.4g} km/h)"
+                )
+            passed = passed & ~beyond
+            margin = np.where(beyond, -np.inf, margin)
+    return _Points(grid, value, passed, margin, notes)
+
+
+def _absent(figure: str, reason: str, counts_as: float) -> str:
+    import math
+
+    from kartcli.analysis.requirements import shown
+
+    if math.isnan(counts_as):
+        return f"none ({reason})"
+    infinite = {math.inf: "+∞", -math.inf: "−∞"}
+    value = infinite.get(counts_as) or shown(figure, counts_as)
+    return f"none ({reason}): counts as {value}"
+
+
+def _rows(
+    config: str, requirement: Requirement, model: str, points: _Points, c: int
+) -> list[dict[str, Value]]:
+    from kartcli.analysis.result import clean
+    from kartcli.inputs.columns import COLUMNS
+
+    fixed: dict[str, Value] = {
+        "config": config,
+        "requirement": requirement.name,
+        "figure": requirement.figure,
+        "model": model,
+        "manoeuvre": requirement.manoeuvre.value if requirement.shows_manoeuvre else None,
+        "unit": COLUMNS[requirement.figure].si_unit,
+        "min": requirement.minimum,
+        "max": requirement.maximum,
+        "equals": requirement.equals,
+    }
+    grid = {name: values.tolist() for name, values in points.grid.items()}
+    value, passed, notes = points.value[c].tolist(), points.passed[c].tolist(), points.notes[c]
+    found = []
+    for p in range(len(value)):
+        row = dict(fixed)
+        for name in OPERATING_DIMENSIONS:
+            row[name] = grid[name][p] if name in grid else None
+        row["value"] = clean(value[p])
+        row["passed"] = bool(passed[p])
+        row["note"] = notes[p]
+        found.append({column: row[column] for column in CHECK_COLUMNS})
+    return found
+
+
+def _summary(verdicts: list[Verdict], n_configs: int, n_requirements: int) -> str:
+    passed = sum(v.passed for v in verdicts)
+    configs = f"{n_configs} config{'s' * (n_configs != 1)}"
+    requirements = f"{n_requirements} requirement{'s' * (n_requirements != 1)}"
+    return f"{passed} passed, {len(verdicts) - passed} failed ({configs} × {requirements})"
+
+
+# -- what people read: the table, the failure messages --------------------------------------
+
+
+def _table(result: Result, verdicts: list[Verdict], *, colour: bool) -> str:
+    """A line per config, requirement and model: the worst value and where it is.
+
+    The model column is left out when every requirement is of the kart alone,
+    the condition column when every requirement's name is made of its fields
+    (and so says it).
+    """
+    from rich.text import Text
+
+    from kartcli.analysis.requirements import condition, default_name
+    from kartcli.cli.render import WIDTH, fitted_text
+    from kartcli.inputs.columns import KEY
+
+    requirements = {id(v.requirement): v.requirement for v in verdicts}.values()
+    models = any(r.models != ("kart",) for r in requirements)
+    conditions = any(r.name != default_name(r) for r in requirements)
+    # (header, shown, rank: what a narrow terminal gives up first, see kartcli.cli.render.fit)
+    columns = [
+        (name, rank)
+        for name, shown, rank in (
+            ("config", True, KEY),
+            ("requirement", True, KEY),
+            ("model", models, 2),
+            ("condition", conditions, 0),
+            ("value (worst)", True, 1),
+            ("at", True, 1),
+            ("result", True, KEY),
+        )
+        if shown
+    ]
+    lines: list[list[str | Text]] = []
+    for verdict in verdicts:
+        for model, row in verdict.worst.items():
+            model_rows = [r for r in verdict.rows if r["model"] == model]
+            failing = sum(not r["passed"] for r in model_rows)
+            if failing:
+                of = f" at {failing} of {len(model_rows)} points" if len(model_rows) > 1 else ""
+                outcome = Text(f"FAILED{of}", style="bold red")
+            else:
+                outcome = Text("passed", style="green")
+            # a yes/no figure that holds everywhere has no worst point: it holds over the span
+            at = (
+                _span(model_rows) if isinstance(row["value"], bool) and not failing else _point(row)
+            )
+            cells: list[str | Text] = [verdict.config, verdict.requirement.name]
+            cells += [model] if models else []
+            cells += [condition(verdict.requirement)] if conditions else []
+            cells += [_value(row), at or "—", outcome]
+            lines.append(cells)
+    return fitted_text(
+        result.title,
+        [name for name, _ in columns],
+        lines,
+        names=[name for name, _ in columns],
+        ranks=[rank for _, rank in columns],
+        right=[False] * len(columns),
+        notes=result.notes,
+        colour=colour,
+        width=WIDTH.get(),
+    )
+
+
+def _span(rows: list[dict[str, Value]]) -> str:
+    """``speed 18–144 km/h``: the operating values of rows, from lowest to highest."""
+    from kartcli.analysis.requirements import shown
+
+    spans = []
+    for name in OPERATING_DIMENSIONS:
+        given = [v for r in rows if isinstance(v := r[name], float)]
+        if given:
+            low, high = shown(name, min(given)), shown(name, max(given))
+            if low == high:
+                spans.append(f"{name} {low}")
+            else:
+                unit = f" {low.rpartition(' ')[2]}" if low and " " in low else ""
+                spans.append(f"{name} {str(low).removesuffix(unit)}–{high}")
+    return ", ".join(spans)
+
+
+def _value(row: dict[str, Value]) -> str:
+    """The row's value as tables show it, with why it is missing or cannot count."""
+    from kartcli.analysis.requirements import shown
+
+    note = row["note"]
+    value = row["value"]
+    if value is None:
+        return str(note) if note else "none"
+    text = shown(str(row["figure"]), value)
+    return f"{text}; {note}" if note else str(text)
+
+
+def _point(row: dict[str, Value]) -> str:
+    """``speed 54 km/h``: the operating point of a row in table units."""
+    from kartcli.analysis.requirements import shown
+
+    return ", ".join(
+        f"{name} {shown(name, v)}"
+        for name in OPERATING_DIMENSIONS
+        if isinstance(v := row[name], float)
+    )
+
+
+def message(verdict: Verdict) -> str:
+    """One line for a failed requirement: the failing values, the limits, their units."""
+    from kartcli.analysis.requirements import condition
+
+    requirement = verdict.requirement
+    failed = verdict.failed
+    several_models = len(requirement.models) > 1
+    got = []
+    for row in failed[:LISTED]:
+        where = _point(row)
+        text = _value(row) + (f" at {where}" if where else "")
+        got.append(text + (f" ({row['model']})" if several_models else ""))
+    points = len(verdict.rows)
+    more = f", and {len(failed) - LISTED} more" if len(failed) > LISTED else ""
+    of = f" of {' and '.join(requirement.models)}" if several_models else ""
+    count = f" ({len(failed)} of {points} points{of})" if points > 1 else ""
+    required = condition(requirement).removeprefix("= ")
+    return f"{requirement.figure} must be {required}; got {', '.join(got)}{more}{count}"
+
+
+def _details(spec: Spec, verdict: Verdict) -> str:
+    """Where the requirement is, then every failing point on a line of its own, in table
+    units and SI. (The JUnit schema CI tools validate against has no line attribute.)"""
+    from kartcli.analysis.requirements import condition
+
+    lines = [f"{spec.source}:{verdict.requirement.line}: {verdict.requirement.name}"]
+    for row in verdict.failed:
+        where = _point(row)
+        value = row["value"]
+        si = f" ({value!r} {row['unit']})".replace(" )", ")") if isinstance(value, float) else ""
+        lines.append(
+            f"{verdict.config} ({row['model']}){' at ' + where if where else ''}: "
+            f"{row['figure']} {_value(row)}{si}; required {condition(verdict.requirement)}"
+        )
+    return "\n".join(lines) + "\n"
+
+
+# -- what CI reads: JUnit XML and GitHub annotations ----------------------------------------
+
+
+def junit_report(spec: Spec, checked: Checked) -> str:
+    """JUnit XML: a test suite per config, a test case per requirement."""
+    from kartcli.cli.junit import Failure, TestCase, TestSuite, to_xml
+
+    suites: dict[str, TestSuite] = {}
+    for verdict in checked.verdicts:
+        suite = suites.get(verdict.config)
+        if suite is None:
+            properties = {"config": verdict.source, "requirements": spec.source}
+            suite = suites[verdict.config] = TestSuite(verdict.config, [], spec.source, properties)
+        failure = None
+        if not verdict.passed:
+            failure = Failure(message(verdict), _details(spec, verdict), "requirement not met")
+        suite.cases.append(
+            TestCase(verdict.requirement.name, verdict.config, verdict.time, failure)
+        )
+    return to_xml(f"kartcli check {spec.source}", list(suites.values()))
+
+
+def _annotate(spec: str | None, line: int | None, title: str, text: str) -> None:
+    """A GitHub Actions ``::error`` workflow command on stderr, at ``line`` of ``spec``."""
+    place = f"file={_property(_in_workspace(spec))}," if spec else ""
+    place += f"line={line}," if spec and line else ""
+    sys.stderr.write(f"::error {place}title={_property(title)}::{_data(text)}\n")
+
+
+def _in_workspace(spec: str) -> str:
+    """``spec`` relative to the checkout (``GITHUB_WORKSPACE``), where GitHub looks for an
+    annotation's file; as given when it lies outside it or the variable is unset."""
+    workspace = os.environ.get("GITHUB_WORKSPACE")
+    if not workspace:
+        return spec
+    path, top = Path(spec).resolve(), Path(workspace).resolve()
+    return path.relative_to(top).as_posix() if path.is_relative_to(top) else spec
+
+
+def _data(text: str) -> str:
+    """Text escaped as GitHub's workflow commands unescape it."""
+    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+
+def _property(text: str) -> str:
+    return _data(text).replace(":", "%3A").replace(",", "%2C")

@@ -1,0 +1,183 @@
+"""``kartcli sensitivity``: derivatives and elasticities of the key figures to each parameter.
+
+The parameters are those a race engineer changes one at a time, with the
+wheelbase and the rear weight fraction as the two coordinates of G (so a
+longer wheelbase keeps the weight split). The elasticity is the percent
+change of the figure per percent change of the parameter, ``(p / F) dF/dp``.
+
+Every derivative is analytic (kartcli/dynamics/derivatives.py): exact to rounding
+up to the stability boundary, where a difference stencil would cross
+``det A = 0``. Those of the yaw-rate response differentiate its crossing, peak
+and roots implicitly through the transfer function's coefficients. A viscous
+coupling or a clutch adds its own parameters (the rolling radius and the
+coefficient or the preload); a clutch needs ``--lateral-acceleration`` to know
+whether K is the locked or the slipping line's there.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from kartcli.analysis.result import Result, Value, clean
+from kartcli.cli.options import (
+    Config,
+    Format,
+    FormatOption,
+    Output,
+    Sets,
+    emit,
+    load,
+    precheck,
+    ramp_time,
+    value,
+)
+from kartcli.errors import InputError
+from kartcli.inputs.units import KMH
+
+if TYPE_CHECKING:
+    from kartcli.inputs.karts import KartConfig
+
+SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
+
+#: The figures reported, as named by kartcli.dynamics.derivatives.sensitivities; those
+#: at the speed U carry it in their row name.
+FIGURES = (
+    "understeer_gradient",
+    "understeer_gradient_ordinary",
+    "neutral_steer_speed",
+    "critical_speed",
+    "damping_ratio",
+)
+#: The transient figures reported, as named by kartcli.dynamics.derivatives.transient_sensitivities,
+#: all at the speed U.
+TRANSIENT_FIGURES = (
+    "yaw_rate_response_time",
+    "yaw_rate_overshoot",
+    "yaw_rate_peak_ratio",
+    "yaw_rate_phase_1hz",
+    "yaw_rate_bandwidth",
+)
+AT_SPEED = ("understeer_gradient", "damping_ratio", *TRANSIENT_FIGURES)
+
+
+def command(
+    config: Config,
+    speed: Annotated[
+        str,
+        typer.Option(help="Speed for K (constant speed), the damping ratio and the yaw response."),
+    ] = "15 m/s",
+    ramp: Annotated[
+        str,
+        typer.Option(
+            "--ramp-time", help="Steer ramp of the step-steer response time and overshoot."
+        ),
+    ] = "0.1s",
+    lateral_acceleration: Annotated[
+        str | None,
+        typer.Option(
+            help="Where on the constant-speed line K is taken, e.g. 0.4g; needed for a clutch "
+            "differential, locked or slipping there."
+        ),
+    ] = None,
+    sets: Sets = None,
+    fmt: FormatOption = Format.table,
+    output: Output = None,
+) -> None:
+    """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
+    at = value(speed, "speed", "--speed")
+    T = ramp_time(ramp)
+    along = None
+    if lateral_acceleration is not None:
+        along = value(lateral_acceleration, "acceleration", "--lateral-acceleration")
+    precheck(output)
+    (kart,) = load([config], sets)
+    emit(rows(kart, at, T, along), fmt.value, output)
+
+
+def rows(
+    config: KartConfig,
+    speed: float,
+    ramp: float = 0.1,
+    lateral_acceleration: float | None = None,
+) -> Result:
+    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|.
+
+    A figure that does not exist (the critical speed of an understeering kart)
+    has neither; a parameter at zero (no locked axle) has elasticity zero.
+
+    Raises
+    ------
+    InputError
+        Naming ``--lateral-acceleration`` for a clutch differential without it.
+    """
+    import math
+
+    import numpy as np
+
+    from kartcli import dynamics
+    from kartcli.analysis.figure_points import label
+    from kartcli.analysis.validity import NoSteadyState, UnreachableTurns
+    from kartcli.dynamics import derivatives
+
+    p = derivatives.parameter_values(config.kart)
+    parameters = (
+        *derivatives.PARAMETERS,
+        *derivatives.DIFFERENTIAL_PARAMETERS[config.kart.differential],
+    )
+    # An extreme speed (1e-200 m/s) overflows to inf and NaN, shown as missing values;
+    # numpy's sums would also warn of it on stderr, from outside kartcli's modules.
+    with np.errstate(all="ignore"):
+        try:
+            computed = derivatives.sensitivities(
+                config.kart, speed, parameters, lateral_acceleration=lateral_acceleration
+            )
+        except dynamics.OperatingPointError as error:
+            raise InputError(f"{config.label}: {error}; give --lateral-acceleration") from None
+        computed.update(
+            derivatives.transient_sensitivities(config.kart, speed, parameters, ramp_time=ramp)
+        )
+    found: list[dict[str, Value]] = []
+    for figure in (*FIGURES, *TRANSIENT_FIGURES):
+        partials = computed[figure]
+        F = float(partials.value)
+        name = label(figure, {"speed": speed}) if figure in AT_SPEED else figure
+        block: list[dict[str, Value]] = []
+        for parameter in parameters:
+            derivative = clean(partials[parameter]) if math.isfinite(F) else None
+            elasticity: Value = None
+            if isinstance(derivative, float) and F != 0:
+                # + 0.0: a parameter at zero has elasticity 0, never −0
+                elasticity = clean(derivative * float(p[parameter]) / F + 0.0)
+            block.append(
+                {
+                    "parameter": parameter,
+                    "figure": name,
+                    "value": clean(F),
+                    "derivative": derivative,
+                    "elasticity": elasticity,
+                    "method": "analytic",
+                }
+            )
+        block.sort(key=_ranking)
+        found += block
+    beyond = UnreachableTurns("understeer gradients")
+    with_radius = None if lateral_acceleration is None else speed**2 / lateral_acceleration
+    beyond.add(config.label, config.kart, speed, radius=with_radius)
+    missing = NoSteadyState("the yaw-rate response figures are empty there")
+    missing.add(config.label, config.kart, speed)
+    title = f"Sensitivity at {speed * KMH:g} km/h"
+    notes = [
+        "elasticity: % change of the figure per % change of the parameter; derivative in "
+        "SI units of the figure per SI unit of the parameter, analytic (exact to rounding)."
+    ]
+    return Result(
+        title, SENSITIVITY_COLUMNS, found, notes, warnings=beyond.warnings() + missing.warnings()
+    )
+
+
+def _ranking(row: dict[str, Value]) -> float:
+    """Largest |elasticity| first; rows without one last."""
+    elasticity = row["elasticity"]
+    return -abs(elasticity) if isinstance(elasticity, float) else 1.0

@@ -1,0 +1,126 @@
+"""``kartcli sweep``: figures over a grid of parameters, speeds, radii or steer angles.
+
+The grid, its chunks and its writers are :mod:`kartcli.analysis.sweep`; this module is
+the command line over them.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Annotated
+
+import typer
+
+from kartcli.cli.options import (
+    Configs,
+    Output,
+    Sets,
+    columns,
+    emit,
+    load,
+    nonzero,
+    output_format,
+    precheck,
+    ramp_time,
+    strict,
+    warn,
+)
+from kartcli.errors import InputError
+from kartcli.limits import MAX_POINTS
+from kartcli.manoeuvre import Manoeuvre, ModelChoice
+
+
+class SweepFormat(StrEnum):
+    """The formats of a sweep: the table of the shared formats, and Parquet."""
+
+    table = "table"
+    csv = "csv"
+    json = "json"
+    parquet = "parquet"
+
+
+def command(
+    configs: Configs,
+    vary: Annotated[
+        list[str] | None,
+        typer.Option(
+            metavar="NAME=SPEC",
+            help="A key, speed, radius or steer_angle and its values: START:STOP:STEP or V1,V2,... "
+            "(repeatable: the grid is the cartesian product).",
+        ),
+    ] = None,
+    figures: Annotated[
+        str | None,
+        typer.Option(help="Comma-separated figures (default: all that the grid allows)."),
+    ] = None,
+    manoeuvre: Annotated[
+        Manoeuvre, typer.Option("--manoeuvre", "-m", help="Manoeuvre for understeer_gradient.")
+    ] = Manoeuvre.CONSTANT_SPEED,
+    model: Annotated[ModelChoice, typer.Option(help="Which vehicle(s) to report.")] = (
+        ModelChoice.both
+    ),
+    max_points: Annotated[
+        int, typer.Option(help="Refuse grids with more points than this, per config.")
+    ] = MAX_POINTS,
+    ramp: Annotated[
+        str | None,
+        typer.Option(
+            "--ramp-time",
+            help="Steer ramp of the step-steer figures (default 0.1s; 0 is an ideal step).",
+        ),
+    ] = None,
+    lateral_acceleration: Annotated[
+        str | None,
+        typer.Option(help="Steady lateral acceleration of the step test, for tb_factor (4m/s2)."),
+    ] = None,
+    sets: Sets = None,
+    fmt: Annotated[
+        SweepFormat,
+        typer.Option(
+            "--format",
+            "-f",
+            help="table, csv, json or parquet (SI); by default the -o suffix's, else table.",
+        ),
+    ] = SweepFormat.table,
+    output: Output = None,
+) -> None:
+    """Evaluate figures over a grid of parameters, speeds, radii or steer angles."""
+    from kartcli.analysis import sweep
+    from kartcli.analysis.figures import DEFAULT_TEST, Transient
+    from kartcli.cli.destination import is_stdout
+
+    test = Transient(
+        ramp_time(ramp) if ramp is not None else DEFAULT_TEST.ramp_time,
+        nonzero(lateral_acceleration, "acceleration", "--lateral-acceleration")
+        if lateral_acceleration is not None
+        else DEFAULT_TEST.lateral_acceleration,
+    )
+    chosen = output_format(fmt, output) or "table"
+    plan = sweep.plan(
+        vary or [], figures, manoeuvre, model.value, max_points=max_points, fmt=chosen, test=test
+    )
+    warn(list(plan.warnings))
+    for option, given, uses in (
+        ("--ramp-time", ramp, sweep.STEP_FIGURES),
+        ("--lateral-acceleration", lateral_acceleration, ("tb_factor",)),
+    ):
+        if given is not None and not set(plan.figures) & set(uses):
+            raise InputError(f"{option} applies to the figures {', '.join(uses)} only")
+    if chosen == "parquet" and is_stdout(output):
+        raise InputError("--format parquet needs -o FILE (Parquet is not written to stdout)")
+    precheck(output)
+    karts = load(configs, sets)
+    if chosen == "table":
+        from kartcli.cli.render import check_table_size
+
+        rows = plan.points * len(plan.models) * len(karts)
+        check_table_size(rows, "use --format csv or parquet with -o FILE")
+        emit(sweep.table(plan, karts), "table", output)
+        return
+    plan = sweep.fit(plan, karts)  # the figures every config's differential can compute
+    chosen_columns = columns(plan.columns)
+    if strict():  # the rows stream out: their warnings must be known before
+        warn(sweep.warnings(plan, karts))
+    from kartcli.cli.writers import write_sweep
+
+    warn(write_sweep(plan, karts, chosen, output, chosen_columns))

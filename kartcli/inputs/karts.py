@@ -1,0 +1,862 @@
+"""Kart parameter files: YAML in, a validated :class:`~kartcli.dynamics.Kart` out.
+
+One kart per file, a mapping of the keys of :data:`kartcli.inputs.keys.KEYS`. Values are SI
+numbers or strings with a unit. Every problem becomes an :class:`InputError`
+whose message names the file (or ``--set``), the key and what was expected.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import functools
+import math
+import sys
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from kartcli.dynamics import (
+    CG_PLACEMENTS,
+    KEY_OF_SYMBOL,
+    ArrayLike,
+    Differential,
+    Kart,
+    ParameterError,
+    Violation,
+    assemble,
+)
+
+__all__ = [
+    "CG_PLACEMENTS",
+    "KEYS",
+    "NOT_KARTS",
+    "NUMERIC_KEYS",
+    "SHIPPED_DIR",
+    "KartConfig",
+    "load_kart",
+    "shipped_configs",
+]
+from kartcli.errors import InputError, printable, suggest
+from kartcli.inputs.keys import DIFFERENTIALS, KEYS, NUMERIC_KEYS
+from kartcli.inputs.shipped import NOT_KARTS, SHIPPED_DIR, is_vehicle_file, shipped_configs
+from kartcli.inputs.tyre_keys import (
+    BLOCKS,
+    GRAVITY,
+    NAMES,
+    PER_TYRE,
+    STIFFNESS_KEYS,
+    TYRE_KEY,
+    WAYS,
+    TyreBlock,
+    TyreStiffness,
+    parse_block,
+    without_other_ways,
+)
+from kartcli.inputs.units import DIMENSIONS, UnitError, describe, parse_quantity, split_quantity
+from kartcli.limits import MAX_FILE_BYTES
+
+#: The keys that make a kart its ordinary counterpart, no slip stiffness on a locked
+#: axle and an open differential (docs/model.md, "The ordinary vehicle").
+ORDINARY: dict[str, object] = {"rear_slip_stiffness": 0.0, "differential": Differential.OPEN.value}
+
+#: Keys of which a kart gives exactly one of a group: G's placement and each stiffness.
+ALTERNATIVES: dict[str, tuple[str, ...]] = {
+    key: group for group in (CG_PLACEMENTS, *WAYS.values()) for key in group
+}
+
+
+class Origin(NamedTuple):
+    """Where a key's value came from, for messages and for ``show``."""
+
+    where: str  #: ``kart.yaml: mass`` or ``--set mass``: how messages name it
+    raw: object  #: the value as written
+    override: bool = False  #: given by ``--set`` (or a library override), not the file
+
+
+@dataclass(frozen=True)
+class KartConfig:
+    """A loaded kart file.
+
+    Attributes
+    ----------
+    label : str
+        The file's stem, used in the ``config`` column of every output (see
+        :func:`distinct_labels`).
+    source : str
+        The file as the user named it, for messages.
+    values : dict
+        Every numeric key given (after ``--set``), in SI.
+    text : dict
+        ``name`` and ``description`` when given.
+    origins : dict
+        Where each key given came from.
+    tyres : dict
+        The tyre blocks that give a stiffness, by key (``front_tyre``).
+    linearised : tuple
+        Each stiffness taken from a Magic Formula tyre, with its load: from the
+        tyre blocks, or from a fastest-lap vehicle file.
+    sources : dict
+        For a file of another tool, the element each key was read from.
+
+    The model parameters, :attr:`kart`, are built from ``values``, ``tyres``
+    and the differential, so that the two can never disagree: a changed kart
+    is a config with changed keys (:func:`overridden`).
+    """
+
+    label: str
+    source: str
+    values: dict[str, float]
+    text: dict[str, str]
+    origins: dict[str, Origin] = field(default_factory=dict)
+    tyres: dict[str, TyreBlock] = field(default_factory=dict)
+    linearised: tuple[TyreStiffness, ...] = ()
+    sources: dict[str, str] = field(default_factory=dict)
+
+    @functools.cached_property
+    def kart(self) -> Kart:
+        """The validated model parameters of the keys (:func:`build` has checked them)."""
+        return kart_of(self.values, self.tyres, self.differential)[0]
+
+    def models(self) -> Iterator[tuple[str, Kart]]:
+        """The kart and its ordinary counterpart, named as in the ``model`` column."""
+        yield "kart", self.kart
+        yield "ordinary", self.kart.ordinary()
+
+    def ordinary(self) -> KartConfig:
+        """The ordinary counterpart as a kart file gives it: the keys of :data:`ORDINARY` set
+        as ``--set`` sets them, so that a rear tyre block no longer gives the slip stiffness.
+        Its :attr:`kart` is ``self.kart.ordinary()``."""
+        return overridden(self, ORDINARY, via="ordinary counterpart:")
+
+    @property
+    def differential(self) -> str:
+        """What joins the rear wheels: ``locked`` unless the file or ``--set`` says."""
+        return self.text.get("differential", Differential.LOCKED.value)
+
+    def unused(self, key: str) -> bool:
+        """Whether the model ignores ``key``'s value for this kart (its differential's
+        keys for another differential; ``front_track``, ``cg_height`` always)."""
+        spec = KEYS[key]
+        return not spec.used or (
+            bool(spec.required_for) and self.differential not in spec.required_for
+        )
+
+
+def without_alternatives(
+    key: str, values: dict[str, float], tyres: dict[str, TyreBlock]
+) -> tuple[dict[str, float], dict[str, TyreBlock]]:
+    """``values`` and ``tyres`` less the other ways of giving what ``key`` gives (G's
+    placement, or a stiffness): for a ``--set``, ``--vary``, ``--tolerance`` or
+    ``--adjust`` of ``key``, which replaces the way the file gives it. ``key`` itself
+    stays; any other key leaves both as they are."""
+    if key in CG_PLACEMENTS:
+        values = {k: v for k, v in values.items() if k == key or k not in CG_PLACEMENTS}
+    return without_other_ways(key, values, tyres)
+
+
+def check_alternatives(keys: Iterable[str], option: str, verb: str) -> None:
+    """Refuse two of ``keys`` that are alternatives (:data:`ALTERNATIVES`): two ways of
+    placing G, or of giving one stiffness. ``verb`` says what to do with one of them.
+
+    Raises
+    ------
+    InputError
+        ``--vary: rear_weight_fraction and cg_to_rear_axle both place G; vary only one``.
+    """
+    groups: dict[tuple[str, ...], list[str]] = {}
+    for key in keys:
+        if key in ALTERNATIVES:
+            groups.setdefault(ALTERNATIVES[key], []).append(key)
+    for group, given in groups.items():
+        if len(given) > 1:
+            what = "place G" if group == CG_PLACEMENTS else f"give {group[0]}"
+            raise InputError(f"{option}: {' and '.join(given)} both {what}; {verb} only one")
+
+
+def given_directly(
+    config: KartConfig, keys: Iterable[str]
+) -> tuple[dict[str, float], dict[str, TyreBlock]]:
+    """The config's values and tyre blocks with each of ``keys`` given as a value of its own.
+
+    A key the file gives another way (G placed by another key, a stiffness per
+    tyre, per axle or from a tyre block) takes the kart's value, and the other
+    way is dropped, as a ``--set`` of that key would drop it: what a sampler or
+    a solver then changes is the key itself.
+    """
+    values: dict[str, float] = dict(config.values)
+    tyres: dict[str, TyreBlock] = dict(config.tyres)
+    derived = geometry(config.kart) | stiffnesses(config.kart)
+    derived |= {tyre: derived[axle] / 2 for tyre, axle in PER_TYRE.items()}
+    for key in keys:
+        if key in values:
+            continue
+        values, tyres = without_alternatives(key, values, tyres)
+        if key in derived:
+            values[key] = derived[key]
+    return values, tyres
+
+
+def freed(
+    config: KartConfig, keys: Iterable[str], option: str
+) -> tuple[dict[str, float], dict[str, TyreBlock]]:
+    """What a sampler or a solver changes ``keys`` in: the values the model uses, each of
+    ``keys`` among them (:func:`given_directly`), and the tyre blocks.
+
+    Raises
+    ------
+    InputError
+        Naming ``option`` (``--tolerance``) for a key the config does not give.
+    """
+    values, tyres = given_directly(config, keys)
+    used = {key: value for key, value in values.items() if KEYS[key].used}
+    for key in keys:
+        if key not in used:
+            raise InputError(
+                f"{option} {key}: {config.source} gives no {key}; give it there or "
+                f"with --set {key}=VALUE"
+            )
+    return used, tyres
+
+
+def geometry(kart: Kart) -> dict[str, float]:
+    """Where G is, all three ways, with the wheelbase (SI): what a file may give only one of."""
+    return {
+        "wheelbase": float(kart.l),
+        "cg_to_front_axle": float(kart.a),
+        "cg_to_rear_axle": float(kart.b),
+        "rear_weight_fraction": float(kart.rear_weight_fraction),
+    }
+
+
+def stiffnesses(kart: Kart) -> dict[str, float]:
+    """The three axle stiffnesses of a kart (SI), however its file gave them."""
+    return {
+        "front_cornering_stiffness": float(kart.C1),
+        "rear_cornering_stiffness": float(kart.C2),
+        "rear_slip_stiffness": float(kart.Cx2),
+    }
+
+
+def distinct_labels(configs: list[KartConfig]) -> list[KartConfig]:
+    """``configs`` labelled by the path as given when two different paths share a stem.
+
+    ``setups/monday/kart.yaml`` and ``setups/tuesday/kart.yaml`` would both be
+    ``kart``, and their rows could not be told apart; then every config of the
+    run is labelled by its path (a shipped config's is its name), so that two
+    labels are equal exactly when the configs were named alike.
+    """
+    sources: dict[str, set[str]] = {}
+    for config in configs:
+        sources.setdefault(config.label, set()).add(config.source)
+    if all(len(named) == 1 for named in sources.values()):
+        return configs
+    return [replace(config, label=config.source) for config in configs]
+
+
+def implausible(config: KartConfig) -> list[str]:
+    """Warnings for the values outside their key's plausible range, in file order.
+
+    For a bare number, the accepted units that would bring it into the range
+    are suggested (``wheelbase: 1045`` -> ``'1045 mm' or '1045 cm'``). An exact 0
+    is 0 in every unit, so no unit mistake, and is not warned of: where the model
+    takes it, it means what it says (``rear_slip_stiffness: 0``, the ordinary
+    counterpart; no coupling; no preload), and where it does not, :func:`build`
+    has refused it.
+    """
+    found = []
+    for key, (where, raw, _override) in config.origins.items():
+        spec, si = KEYS[key], config.values.get(key)
+        if spec.plausible is None or spec.dimension is None or si is None:
+            continue
+        low, high = spec.plausible
+        if low <= si <= high or si == 0:
+            continue
+        unit = DIMENSIONS[spec.dimension].si_unit
+        quantity = f"{_number(si)} {unit}" if unit else _number(si)  # a ratio has no unit
+        message = f"{where}: {quantity} is outside {plausible_range(key)}"
+        number = _bare_number(raw)
+        if number is not None:
+            units = DIMENSIONS[spec.dimension].units.items()
+            meant = [f"'{number:g} {u}'" for u, f in units if low <= number * f <= high]
+            if meant:
+                message += f"; did you mean {' or '.join(meant)}?"
+        found.append(message)
+    for linear in config.linearised:
+        block = next((b for b, gives in BLOCKS.items() if linear.key in gives), "")
+        low, high = KEYS[linear.key].plausible or (0.0, math.inf)
+        if block in config.tyres and not low <= linear.axle <= high:
+            unit = DIMENSIONS[_dim(linear.key)].si_unit
+            found.append(
+                f"{config.origins[block].where}: gives {linear.key} {_number(linear.axle)} {unit}, "
+                f"outside {plausible_range(linear.key)} (at {linear.load:.1f} N per tyre)"
+            )
+    return found
+
+
+def plausible_range(key: str) -> str:
+    """``"0.3 to 15 m"``: a key's plausible range as people read it."""
+    spec = KEYS[key]
+    assert spec.plausible is not None and spec.dimension is not None
+    low, high = spec.plausible
+    return f"{_number(low)} to {_number(high)} {DIMENSIONS[spec.dimension].si_unit}".rstrip()
+
+
+def _number(x: float) -> str:
+    """``10,000,000`` rather than ``1e+07`` for the magnitudes of kart parameters."""
+    return f"{x:,.0f}" if 1e3 <= abs(x) < 1e9 and float(x).is_integer() else f"{x:g}"
+
+
+def _bare_number(raw: object) -> float | None:
+    """The number of a value given without a unit; None when it has one."""
+    if isinstance(raw, int | float) and not isinstance(raw, bool):
+        return float(raw)
+    parsed = split_quantity(raw) if isinstance(raw, str) else None
+    return parsed[0] if parsed is not None and not parsed[1] else None
+
+
+#: The CONFIG that stands for standard input, and the label it gets.
+STDIN, STDIN_LABEL = "-", "stdin"
+
+
+def shipped_config(name: str) -> Path | None:
+    """The file of the shipped config called ``name``, if there is one."""
+    path = SHIPPED_DIR / f"{name}.yaml"
+    looks_like_name = Path(name).name == name and not Path(name).suffix
+    return path if looks_like_name and name not in NOT_KARTS and path.is_file() else None
+
+
+def resolve(spec: str) -> Path:
+    """A config argument as a path: an existing file (a FIFO too, as process substitution
+    gives), or the name of a shipped config."""
+    path = Path(spec)
+    if path.is_file():
+        return path
+    if path.is_dir():
+        raise InputError(f"{spec}: is a directory; expected a YAML kart file")
+    if path.exists():
+        return path  # a FIFO or a device: read as it comes
+    looks_like_name = path.name == spec and not path.suffix
+    shipped_path = shipped_config(spec)
+    if shipped_path is not None:
+        return shipped_path
+    shipped = ", ".join(shipped_configs())
+    hint = f", and no shipped config is called that (shipped: {shipped})" if looks_like_name else ""
+    raise InputError(f"{spec}: no such file{hint}")
+
+
+def read_stdin() -> bytes:
+    """Standard input, for the CONFIG ``-``: at most :data:`MAX_FILE_BYTES` and one byte."""
+    if sys.stdin is None:
+        raise InputError("-: standard input is closed; expected a YAML kart file there")
+    try:
+        return sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
+    except OSError as error:
+        raise InputError(f"-: cannot read standard input: {error.strerror or error}") from None
+
+
+def read_document(spec: str, data: bytes | None = None) -> tuple[Path, dict[str, Any]]:
+    """Read a kart file (``-``: standard input, or ``data`` when given) and return its
+    top-level mapping, refusing anything unsafe."""
+    if spec == STDIN:
+        path = Path(STDIN_LABEL)
+        text = decoded(spec, read_stdin() if data is None else data)
+    else:
+        path = resolve(spec)
+        text = read_text(spec, path)
+    document = _parse_yaml(spec, text)
+    if document is None:
+        raise InputError(f"{spec}: file is empty; expected a mapping of kart parameters")
+    if not isinstance(document, dict):
+        kind = {list: "a list"}.get(type(document), "a single value")
+        raise InputError(f"{spec}: top level is {kind}; expected a mapping of kart parameters")
+    return path, document
+
+
+def read_text(spec: str, path: Path, kind: str = "kart file") -> str:
+    """The text of a YAML file of ``kind``, at most :data:`MAX_FILE_BYTES`, UTF-8.
+
+    A FIFO (``<(…)``) has no size until read: it is read to one byte past the limit.
+    """
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise InputError(
+                f"{spec}: file is {size:,} bytes; a {kind} is at most {MAX_FILE_BYTES:,} bytes"
+            )
+        with path.open("rb") as file:
+            raw = file.read(MAX_FILE_BYTES + 1)
+    except OSError as error:
+        raise InputError(f"{spec}: cannot read file: {error.strerror or error}") from None
+    return decoded(spec, raw, kind)
+
+
+def decoded(spec: str, raw: bytes, kind: str = "kart file") -> str:
+    """``raw`` as UTF-8 text, refusing more than :data:`MAX_FILE_BYTES`."""
+    if len(raw) > MAX_FILE_BYTES:
+        raise InputError(
+            f"{spec}: file has more than {MAX_FILE_BYTES:,} bytes; a {kind} is at most "
+            f"{MAX_FILE_BYTES:,} bytes"
+        )
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as error:
+        raise InputError(
+            f"{spec}: not a UTF-8 text file (byte {error.start}); expected a YAML {kind}"
+        ) from None
+
+
+def _parse_yaml(spec: str, text: str) -> Any:
+    import yaml
+
+    with yaml_errors(spec, text):
+        return yaml.load(text, Loader=_loader_class())
+
+
+def yaml_node(spec: str, text: str) -> Any:
+    """The node tree of a YAML document (None when empty), read by the kart files' safe loader.
+
+    Nodes keep what loading loses: each scalar as written (``5:40:1``, not YAML
+    1.1's base-60 integer 20401), its resolved tag and its line. Nothing is
+    constructed, so the caller checks tags and duplicate keys itself.
+    """
+    import yaml
+
+    with yaml_errors(spec, text):
+        return yaml.compose(text, Loader=_loader_class())
+
+
+@contextlib.contextmanager
+def yaml_errors(spec: str, text: str) -> Iterator[None]:
+    """YAML's errors while reading ``text`` as one-line input errors at their mark."""
+    import yaml
+
+    try:
+        yield
+    except _DuplicateKey as error:
+        raise InputError(f"{spec}:{error.line}: key {error.key!r} appears twice") from None
+    except yaml.constructor.ConstructorError as error:
+        where = _mark(spec, error.problem_mark)
+        problem = str(error.problem or "")
+        if "constructor for the tag" in problem:
+            tag = problem.rpartition(" ")[2].strip("'").replace("tag:yaml.org,2002:", "!!")
+            raise InputError(
+                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)"
+            ) from None
+        raise InputError(f"{where}: YAML error: {problem}") from None
+    except yaml.reader.ReaderError as error:
+        line = text.count("\n", 0, error.position) + 1
+        column = error.position - (text.rfind("\n", 0, error.position) + 1) + 1
+        raise InputError(
+            f"{spec}:{line}:{column}: YAML syntax error: character #x{error.character:04x} "
+            "is not allowed in YAML"
+        ) from None
+    except yaml.MarkedYAMLError as error:
+        raise InputError(
+            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}"
+        ) from None
+    except yaml.YAMLError as error:
+        raise InputError(f"{spec}: YAML error: {_first_line(str(error))}") from None
+    except RecursionError:
+        raise InputError(f"{spec}: YAML nested too deeply; expected a flat mapping") from None
+
+
+def _mark(spec: str, mark: Any) -> str:
+    return f"{spec}:{mark.line + 1}:{mark.column + 1}" if mark is not None else spec
+
+
+def _first_line(text: str) -> str:
+    return text.strip().splitlines()[0] if text.strip() else "unreadable"
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, key: object, line: int) -> None:
+        self.key = key
+        self.line = line
+
+
+@functools.cache
+def _loader_class() -> Any:
+    """A safe loader that also refuses duplicate keys (PyYAML keeps the last silently)."""
+    import yaml
+
+    base: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+    class KartLoader(base):  # type: ignore[misc]
+        def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+            seen: set[object] = set()
+            for key_node, _value in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                try:
+                    duplicate = key in seen
+                except TypeError:
+                    continue  # unhashable: the base constructor reports it with a mark
+                if duplicate:
+                    raise _DuplicateKey(key, key_node.start_mark.line + 1)
+                seen.add(key)
+            return super().construct_mapping(node, deep)
+
+    return KartLoader
+
+
+def parse_value(key: str, value: object, where: str) -> float:
+    """One numeric key's value in SI, or an :class:`InputError` saying ``where`` it was."""
+    dimension = KEYS[key].dimension
+    assert dimension is not None
+    try:
+        si = parse_quantity(value, dimension)
+    except UnitError as error:
+        raise InputError(f"{where}: {error}") from None
+    if dimension == "fraction" and 1 < si <= 100 and not isinstance(value, str):
+        raise InputError(
+            f"{where}: expected {describe(dimension)}, got {value} (did you mean '{value} %'?)"
+        )
+    return si
+
+
+def load_kart(
+    spec: str,
+    overrides: Mapping[str, object] | None = None,
+    *,
+    via: str = "--set",
+    data: bytes | None = None,
+) -> KartConfig:
+    """Load, check and build one kart.
+
+    Parameters
+    ----------
+    spec : str
+        A path to a YAML file, or the name of a shipped config.
+    overrides : mapping, optional
+        Values by key (``--set``), numbers in SI or text with units. Setting one
+        way of placing G replaces the way the file uses.
+    via : str
+        How messages name an override: ``--set`` names ``--set mass``.
+    data : bytes, optional
+        What standard input held, for ``spec`` ``-`` read before (it is read once).
+    """
+    if spec != STDIN and is_vehicle_file(spec):
+        return _load_vehicle(spec, overrides, via)
+    path, document = read_document(spec, data)
+    return from_mapping(document, spec, path.stem, overrides, via=via)
+
+
+def _load_vehicle(spec: str, overrides: Mapping[str, object] | None, via: str) -> KartConfig:
+    """A fastest-lap vehicle file as the kart file ``kartcli import`` writes from it."""
+    from kartcli.inputs.fastest_lap import read_vehicle
+
+    vehicle = read_vehicle(spec)
+    document = {key: imported.value for key, imported in vehicle.keys.items()}
+    config = from_mapping(document, spec, Path(spec).stem, overrides, via=via)
+    elements = {key: i.element for key, i in vehicle.keys.items() if i.element}
+    origins = {
+        key: origin._replace(where=f"{spec}: {elements[key]}")
+        if key in elements and not origin.override
+        else origin
+        for key, origin in config.origins.items()
+    }
+    given = [s for s in vehicle.stiffnesses if not config.origins[s.key].override]
+    return replace(
+        config,
+        origins=origins,
+        linearised=tuple(given),
+        sources={k: e for k, e in elements.items() if not config.origins[k].override},
+    )
+
+
+def from_mapping(
+    document: Mapping[Any, object],
+    spec: str,
+    label: str,
+    overrides: Mapping[str, object] | None = None,
+    *,
+    via: str = "--set",
+) -> KartConfig:
+    """Build one kart from the keys of a kart file; ``spec`` names it in messages.
+
+    Raises
+    ------
+    InputError
+        For an unknown key, a value of the wrong kind or unit, a missing key,
+        or a value outside what the model is defined for.
+    """
+    values: dict[str, float] = {}
+    text: dict[str, str] = {}
+    origins: dict[str, Origin] = {}
+    tyres: dict[str, TyreBlock] = {}
+    for key, value in document.items():
+        if not isinstance(key, str) or key not in KEYS:
+            hint = suggest(str(key), list(KEYS))
+            raise InputError(f"{spec}: unknown key '{printable(key)}'{hint}")
+        _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
+    values, tyres = _override(overrides or {}, via, values, text, origins, tyres)
+    return build(spec, label, values, text, origins, tyres)
+
+
+def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str) -> KartConfig:
+    """``config`` with ``overrides`` given as :func:`load_kart` gives them (``--set``): each
+    replaces the other ways of giving its key, and the kart is checked again.
+
+    What a file of another tool linearised, or where it gave a key, is kept for the keys
+    it still gives.
+    """
+    values, text, origins = dict(config.values), dict(config.text), dict(config.origins)
+    values, tyres = _override(overrides, via, values, text, origins, dict(config.tyres))
+    built = build(config.source, config.label, values, text, origins, tyres)
+
+    def kept(key: str) -> bool:
+        return (key in values or key in text) and not origins[key].override
+
+    return replace(
+        built,
+        linearised=built.linearised or tuple(s for s in config.linearised if kept(s.key)),
+        sources={key: element for key, element in config.sources.items() if kept(key)},
+    )
+
+
+def _override(
+    overrides: Mapping[str, object],
+    via: str,
+    values: dict[str, float],
+    text: dict[str, str],
+    origins: dict[str, Origin],
+    tyres: dict[str, TyreBlock],
+) -> tuple[dict[str, float], dict[str, TyreBlock]]:
+    """The keys with ``overrides`` stored in ``text`` and ``origins`` and returned in
+    ``values`` and ``tyres``: a way of placing G or giving a stiffness replaces the
+    file's."""
+    for key, value in overrides.items():
+        if key not in KEYS:
+            raise InputError(f"{via} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
+        if key in BLOCKS:
+            raise InputError(_no_block_override(via, key))
+        values, tyres = without_alternatives(key, values, tyres)
+        _store(key, Origin(f"{via} {key}", value, override=True), values, text, origins, tyres)
+    return values, tyres
+
+
+def _no_block_override(via: str, key: str) -> str:
+    keys = [TYRE_KEY[axle] for axle in BLOCKS[key]] + list(BLOCKS[key])
+    return f"{via} {key}: a tyre block is given in the kart file; set {' or '.join(keys)} instead"
+
+
+def _store(
+    key: str,
+    origin: Origin,
+    values: dict[str, float],
+    text: dict[str, str],
+    origins: dict[str, Origin],
+    tyres: dict[str, TyreBlock],
+) -> None:
+    origins[key] = origin
+    value = origin.raw
+    if key in BLOCKS:
+        tyres[key] = parse_block(key, value, origin.where)
+    elif KEYS[key].dimension is None:
+        if isinstance(value, bool) or not isinstance(value, str | int | float):
+            raise InputError(f"{origin.where}: expected text, got {type(value).__name__}")
+        if key == "differential" and str(value).strip().lower() not in DIFFERENTIALS:
+            raise InputError(
+                f"{origin.where}: expected one of {', '.join(DIFFERENTIALS)}, got "
+                f"{printable(value)!r}{suggest(str(value), DIFFERENTIALS)}"
+            )
+        text[key] = str(value).strip().lower() if key == "differential" else str(value)
+    else:
+        values[key] = parse_value(key, value, origin.where)
+
+
+def build(
+    spec: str,
+    label: str,
+    values: dict[str, float],
+    text: dict[str, str],
+    origins: dict[str, Origin],
+    tyres: dict[str, TyreBlock] | None = None,
+) -> KartConfig:
+    """Check completeness and physical ranges, and make the :class:`KartConfig`."""
+    tyres = tyres or {}
+    given = {
+        axle: [way for way in WAYS[axle] if way in values or axle in _gives(tyres, way)]
+        for axle in STIFFNESS_KEYS
+    }
+    missing = [
+        f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))})"
+        for k, s in KEYS.items()
+        if s.required and k not in values
+    ]
+    missing += [
+        f"'{axle}' ({KEYS[axle].meaning}, {describe(_dim(axle))}; or '{TYRE_KEY[axle]}' for "
+        f"one tyre, or a '{WAYS[axle][2]}' block)"
+        for axle, ways in given.items()
+        if not ways
+    ]
+    differential = text.get("differential", Differential.LOCKED.value)
+    missing += [
+        f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))}; needed for differential: {differential})"
+        for k, s in KEYS.items()
+        if differential in s.required_for and k not in values
+    ]
+    if missing:
+        raise InputError(
+            f"{spec}: missing key{'s' if len(missing) > 1 else ''} {', '.join(missing)}"
+        )
+    placements = [k for k in CG_PLACEMENTS if k in values]
+    if len(placements) != 1:
+        found = " and ".join(placements) if placements else "none of them"
+        raise InputError(
+            f"{spec}: G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}; "
+            f"the file gives {found}"
+        )
+    for axle, ways in given.items():
+        if len(ways) > 1:
+            raise InputError(
+                f"{spec}: {NAMES[axle]} must be given by exactly one of "
+                f"{', '.join(WAYS[axle])}; the file gives {' and '.join(ways)}"
+            )
+    try:
+        kart, linearised = kart_of(values, tyres, differential)
+    except ParameterError as error:
+        # A rule on a derived symbol (b from a, say) is reported on the key given.
+        key = error.key
+        if key not in origins:
+            key = TYRE_KEY.get(key, key) if TYRE_KEY.get(key) in values else placements[0]
+        where, raw, _override = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
+        got = "" if key in tyres else f", got {str(raw)[:40]!r}"
+        raise InputError(f"{where}: {error.rule}{got}") from None
+    config = KartConfig(label, spec, values, text, origins, tyres, linearised)
+    config.__dict__["kart"] = kart  # the cached_property's value: this kart, just checked
+    return config
+
+
+def _gives(tyres: Mapping[str, TyreBlock], name: str) -> tuple[str, ...]:
+    block = tyres.get(name)
+    return block.gives if block is not None else ()
+
+
+def kart_of(
+    values: Mapping[str, ArrayLike],
+    tyres: Mapping[str, TyreBlock],
+    differential: str = Differential.LOCKED.value,
+) -> tuple[Kart, tuple[TyreStiffness, ...]]:
+    """The model kart from key values in SI (arrays broadcast), with how its tyres were linearised.
+
+    A one-tyre stiffness is half the axle's; a tyre block is linearised at its
+    tyre's static load, the axle's share of the weight halved. ``differential``
+    is the text of the ``differential`` key (:attr:`KartConfig.differential`).
+
+    Raises
+    ------
+    ParameterError
+        Naming the key (or tyre block) whose value is outside the model's range.
+    """
+    import numpy as np
+
+    built = assembled(values, tyres, differential)
+    for violation in built.violations:
+        if np.any(violation.where):
+            if violation.key in tyres:
+                raise _block_error(built, violation)
+            raise ParameterError(violation.key, violation.rule)
+    return built.kart, built.linearised
+
+
+class Assembled(NamedTuple):
+    """A kart of key values, unchecked, with every rule and where its elements break it."""
+
+    kart: Kart
+    violations: list[Violation]
+    linearised: tuple[TyreStiffness, ...]
+    per_tyre: dict[str, Any]  #: each block-given stiffness per tyre, by axle key
+    loads: dict[str, Any]  #: the static load per tyre it was taken at, N
+
+
+def assembled(
+    values: Mapping[str, ArrayLike],
+    tyres: Mapping[str, TyreBlock],
+    differential: str = Differential.LOCKED.value,
+) -> Assembled:
+    """What :func:`kart_of` builds, element by element: the kart whole, and the rules its
+    elements break (in the order :func:`kart_of` reports them) rather than an error, so that
+    a sampler can replace the elements that break one and keep the rest. ``differential``
+    as for :func:`kart_of` (:attr:`KartConfig.differential`)."""
+    model: dict[str, Any] = {k: v for k, v in values.items() if KEYS[k].used and k not in PER_TYRE}
+    model["differential"] = differential
+    for tyre_key, axle in PER_TYRE.items():
+        if tyre_key in values:
+            model[axle] = 2 * values[tyre_key]
+    from_blocks = {axle: block for block in tyres.values() for axle in block.gives}
+    model.update(dict.fromkeys(from_blocks, 1.0))  # until the loads are known
+    kart, violations = assemble(**model)
+    if not from_blocks:
+        return Assembled(kart, violations, (), {}, {})
+    import numpy as np
+
+    from kartcli.dynamics.tyres import static_axle_loads
+
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        front, rear = static_axle_loads(kart.m, kart.a, kart.b, GRAVITY)
+    symbol = {key: symbol for symbol, key in KEY_OF_SYMBOL.items()}
+    linearised = []
+    axles: dict[str, ArrayLike] = {}
+    per_tyres: dict[str, Any] = {}
+    loads: dict[str, Any] = {}
+    found = list(violations)  # the stand-in 1.0 of a block's stiffness breaks no rule
+    for axle, block in from_blocks.items():
+        load = np.divide(front if axle.startswith("front") else rear, 2)
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            per_tyre = np.asarray(block.per_tyre(axle, load), dtype=float)
+        bad = ~(np.isfinite(per_tyre) & (per_tyre > 0))
+        found.append(Violation(block.name, f"{block.describe(axle)} give no positive {axle}", bad))
+        per_tyres[axle], loads[axle] = per_tyre, load
+        axles[symbol[axle]] = _scalar(2 * per_tyre)
+        if per_tyre.ndim == 0:
+            linearised.append(TyreStiffness(axle, float(per_tyre), float(load), block.name))
+    kart = replace(kart, **axles)
+    # the model's rules once more, on the stiffnesses the blocks gave
+    found += kart.violations()
+    return Assembled(kart, found, tuple(linearised), per_tyres, loads)
+
+
+def _block_error(built: Assembled, violation: Violation) -> ParameterError:
+    """kart_of's error for a tyre block that gives no positive stiffness: its first such
+    value and the load it was taken at."""
+    import numpy as np
+
+    block_axles = [a for a in built.per_tyre if violation.rule.endswith(f"give no positive {a}")]
+    axle = block_axles[0]
+    per_tyre = built.per_tyre[axle]
+    bad = np.flatnonzero(np.broadcast_to(violation.where, np.shape(per_tyre)))
+    worst = float(per_tyre.ravel()[bad[0]])
+    at = float(np.broadcast_to(built.loads[axle], per_tyre.shape).ravel()[bad[0]])
+    description = violation.rule.removesuffix(f" give no positive {axle}")
+    return ParameterError(
+        violation.key,
+        f"{description} give a {KEYS[axle].dimension} of {worst:g} "
+        f"{DIMENSIONS[_dim(axle)].si_unit} per tyre at Fz = {at:.1f} N; expected a "
+        "positive one",
+    )
+
+
+def _scalar(array: Any) -> ArrayLike:
+    return float(array) if getattr(array, "ndim", 0) == 0 else array
+
+
+def _dim(key: str) -> str:
+    dimension = KEYS[key].dimension
+    assert dimension is not None
+    return dimension
+
+
+def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
+    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key."""
+    key, sep, value = item.partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} mass=170kg")
+    if key not in KEYS:
+        raise InputError(f"{option} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
+    if key in BLOCKS:
+        raise InputError(_no_block_override(option, key))
+    if KEYS[key].dimension is not None and split_quantity(value) is None:
+        raise InputError(f"{option} {key}: expected {describe(_dim(key))}, got {value!r}")
+    return key, value.strip()
