@@ -217,6 +217,14 @@ def main() -> None:
             )
         )
         results.append(compare_instructions(version, bare_typer, 1.2))
+        # The help lists every command: typer's rich help formatting is most of it
+        helped = [*KARTCLI, "--help"]
+        results.append(
+            compare(
+                "1a. kartcli --help  vs  python -c 'import typer'", helped, bare_typer, runs, 2.5
+            )
+        )
+        results.append(compare_instructions(helped, bare_typer, 2.5))
         # What a TAB costs: completing a config after the command is named
         complete = {
             "_KARTCLI_COMPLETE": "complete_bash",

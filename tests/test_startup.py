@@ -58,14 +58,35 @@ def test_typer_is_a_release_without_pydantic() -> None:
 
 
 def test_the_entry_point_builds_only_the_command_asked_for() -> None:
-    from kartcli.cli.app import app, app_for
+    from kartcli.cli.app import COMMANDS, app_for
 
     names = {c.name for c in app_for(["stability", "reference"]).registered_commands}
     assert names == {"stability"}
     assert app_for(["critical-speed"]).registered_commands[0].name == "critical-speed"
     assert app_for(["--version"]).registered_commands == []
     for args in ([], ["--help"], ["--version", "--help"], ["critical"]):
-        assert app_for(args) is app
+        listed = app_for(args)
+        assert [c.name for c in listed.registered_commands] == list(COMMANDS)
+        assert all(c.callback.__doc__ for c in listed.registered_commands if c.callback)
+
+
+@pytest.mark.parametrize(
+    "args", [["--help"], [], ["critical"], ["--version", "--help"], ["--nope"]]
+)
+def test_the_index_of_commands_answers_as_the_whole_app(args) -> None:
+    """What ``kartcli`` says with no command, a misspelt one or ``--help`` comes from the
+    index of commands (no options converted): it must be what the whole app says."""
+    from typer.testing import CliRunner
+
+    from kartcli.cli.app import app, index
+
+    runner = CliRunner()
+    whole, listed = runner.invoke(app, args), runner.invoke(index(), args)
+    assert (listed.exit_code, listed.stdout, listed.stderr) == (
+        whole.exit_code,
+        whole.stdout,
+        whole.stderr,
+    )
 
 
 def test_a_command_imports_its_own_module_only() -> None:

@@ -99,6 +99,29 @@ def build(names: tuple[str, ...] = COMMANDS, *, completion: bool = True) -> type
     return built
 
 
+def index() -> typer.Typer:
+    """The app as its own help lists it: every command by name and help text, each
+    registered without its options.
+
+    ``kartcli --help``, a misspelt command and a TAB on the command's name need no
+    more, and typer then converts no command's signature (fifteen conversions are
+    a fifth of the instructions of ``kartcli --help``). Running a command always
+    goes through :func:`build`, with its real options.
+    """
+    listed = typer.Typer(**SETTINGS, add_completion=True)
+    listed.callback()(_root)
+    for name in COMMANDS:
+        command = importlib.import_module(f"kartcli.cli.commands.{_module_name(name)}").command
+
+        def entry() -> None:
+            """Stands for a command in the list; never run (app_for builds the real one)."""
+            raise AssertionError("an index entry is never run")
+
+        entry.__doc__ = command.__doc__
+        listed.command(name, cls=KartcliCommand)(entry)
+    return listed
+
+
 if TYPE_CHECKING:
     #: The whole app, every command registered; built on first use.
     app: typer.Typer
@@ -159,11 +182,12 @@ def app_for(args: list[str], *, completing: bool = False) -> typer.Typer:
     loop calling one command pays for that one, and so does a TAB after the
     command's name (``completing``: only then is shell completion set up for
     a named command). Anything else (no command, ``--help``, a misspelt name)
-    gets the whole app, with ``--install-completion`` and ``--show-completion``.
+    gets the :func:`index` of every command, with ``--install-completion`` and
+    ``--show-completion``.
     """
     name = next((a for a in args if not a.startswith("-")), None)
     if name in COMMANDS:
         return build((name,), completion=completing)
     if name is None and "--version" in args and "--help" not in args and not completing:
         return build((), completion=False)
-    return whole_app()
+    return index()
