@@ -35,6 +35,8 @@ if TYPE_CHECKING:
     import numpy.typing as npt
     import polars as pl
 
+    from kartcli.inputs.values import Values
+
 __all__ = ["Kart", "Stability", "load", "sweep"]
 
 
@@ -322,7 +324,7 @@ def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
 
 def sweep(
     configs: Iterable[str | os.PathLike[str] | Kart],
-    vary: Mapping[str, str | Sequence[float]],
+    vary: Mapping[str, str | Sequence[float] | ArrayLike],
     figures: Sequence[str] | None = None,
     *,
     manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED,
@@ -338,7 +340,7 @@ def sweep(
     vary : mapping
         Each variable (a numeric kart-file key, ``speed``, ``radius`` or
         ``steer_angle``) and its values: a spec as on the command line
-        (``"5:40:1"``, ``"20:140:20km/h"``) or a sequence of SI numbers.
+        (``"5:40:1"``, ``"20:140:20km/h"``), or SI numbers (a sequence or an array).
     figures : sequence of str, optional
         Figure names; default every figure the grid allows.
     manoeuvre : Manoeuvre or str
@@ -359,16 +361,16 @@ def sweep(
 
     if model not in ("kart", "ordinary", "both"):
         raise ValueError(f"unknown model {model!r}; expected 'kart', 'ordinary' or 'both'")
-    specs = [f"{name}={_spec(values)}" for name, values in vary.items()]
+    limit = MAX_POINTS if max_points is None else max_points
+    axes = {name: _axis(name, values, limit) for name, values in vary.items()}
     plan = analysis_sweep.plan(
-        specs,
-        ",".join(figures) if figures is not None else None,
+        axes,
+        None if figures is None else list(figures),
         Manoeuvre.parse(manoeuvre),
         model,
-        max_points=MAX_POINTS if max_points is None else max_points,
+        max_points=limit,
         fmt="parquet",
     )
-    _warn(list(plan.warnings))
     listed = list(configs)
     if not listed:
         raise ValueError("sweep needs at least one config")
@@ -380,13 +382,23 @@ def sweep(
     return cast("pl.DataFrame", frame)
 
 
-def _spec(values: str | Sequence[float]) -> str:
+def _axis(name: str, values: str | Sequence[float] | ArrayLike, max_points: int) -> Values:
+    """One ``vary`` axis in SI: a spec with units read as the command line reads it
+    (``"20:140:20km/h"``, warned of when its bare numbers are implausible), or numbers."""
+    from kartcli.inputs.values import grid_axis, unknown_variable
+
+    said = f"vary[{printable(name)!r}]"
     if isinstance(values, str):
-        return values
-    numbers = [float(v) for v in values]
-    if not numbers:
-        raise InputError("vary: every variable needs at least one value")
-    return ",".join(repr(v) for v in numbers)  # repr round-trips every float exactly
+        axis, warning = grid_axis(
+            name, values, said=said, max_points=max_points, limit_option="max_points"
+        )
+        _warn([warning] if warning else [], stacklevel=4)
+        return axis
+    unknown_variable(name, said)
+    try:
+        return np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{said}: expected numbers in SI or a spec such as '5:40:5'") from None
 
 
 def _checked(config: KartConfig) -> Kart:

@@ -8,6 +8,8 @@ are also :class:`ValueError`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from enum import IntEnum
 
 
@@ -86,3 +88,41 @@ def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
 
     close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+@dataclass(frozen=True)
+class Spelling:
+    """How a message names an argument, one of its entries or its value.
+
+    The library spells them as Python does (``vary['speed']``, ``max_points=0``); the
+    command line passes its option names (``--vary speed``, ``--max-points 0``), so that
+    one analysis serves both and each caller reads its own words.
+
+    Attributes
+    ----------
+    options : mapping of str to str
+        Each argument's option on the command line; empty for the Python spelling.
+    """
+
+    options: Mapping[str, str] = field(default_factory=dict)
+
+    def __call__(self, argument: str, *, key: str | None = None, value: object = None) -> str:
+        """``vary``, ``vary['speed']``, ``max_points=0``; ``--vary``, ``--vary speed``, …"""
+        option = self.options.get(argument)
+        if option is None:
+            if key is not None:
+                return f"{argument}[{printable(key)!r}]"
+            return argument if value is None else f"{argument}={value!r}"
+        said = key if key is not None else value
+        return option if said is None else f"{option} {printable(said)}"
+
+    def entry(self, argument: str, key: str, example: str) -> str:
+        """How to give ``key`` an entry: ``--vary speed=5:40:5``, ``vary={'speed': …}``."""
+        option = self.options.get(argument)
+        if option is None:
+            return f"{argument}={{{key!r}: {example!r}}}"
+        return f"{option} {key}={example}"
+
+
+#: The Python library's spelling of arguments (:class:`Spelling`).
+PYTHON = Spelling()

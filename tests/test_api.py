@@ -273,3 +273,73 @@ def test_the_ordinary_counterpart_is_the_same_in_a_sweep_as_in_its_figures(name:
         assert same(float(ordinary.yaw_rate_gain(speed)), row["yaw_rate_gain"])
         assert same(float(ordinary.understeer_gradient(speed=speed)), row["understeer_gradient"])
         assert same(ordinary.critical_speed(), row["critical_speed"])
+
+
+@pytest.mark.parametrize(
+    ("arguments", "error", "message"),
+    [
+        (
+            {"vary": {"sped": [10.0]}},
+            kartcli.InputError,
+            r"^vary\['sped'\]: not a variable; expected a numeric kart-file key or speed, "
+            r"radius, steer_angle, lateral_acceleration \(did you mean 'speed'\?\)$",
+        ),
+        ({"vary": {"speed": [10.0]}, "max_points": 0}, ValueError, r"^max_points=0: must be"),
+        ({"vary": {"speed": []}}, kartcli.InputError, r"^vary\['speed'\]: expected a list of one"),
+        (
+            {"vary": {"speed": 10.0}},
+            kartcli.InputError,
+            r"^vary\['speed'\]: expected a list of one",
+        ),
+        (
+            {"vary": {"speed": [[10.0, 20.0]]}},
+            kartcli.InputError,
+            r"^vary\['speed'\]: expected a list of one",
+        ),
+        (
+            {"vary": {"speed": [10.0, -1.0]}},
+            kartcli.InputError,
+            r"^vary\['speed'\]: every speed must be greater than zero$",
+        ),
+        (
+            {"vary": {"speed": "5:40:5", "mass": "100:200:10"}, "max_points": 50},
+            kartcli.InputError,
+            r"^vary: the grid has 88 points; at most 50 allowed \(raise max_points\)$",
+        ),
+        (
+            {"vary": {"cg_to_rear_axle": [0.4], "rear_weight_fraction": [0.6]}},
+            kartcli.InputError,
+            r"^vary: cg_to_rear_axle and rear_weight_fraction both place G; vary only one$",
+        ),
+        (
+            {"vary": {"speed": [10.0]}, "figures": ["yaw"]},
+            kartcli.InputError,
+            r"^figures\['yaw'\]: unknown figure",
+        ),
+        (
+            {"vary": {"speed": [10.0]}, "figures": ["intercept"], "manoeuvre": "constant-steer"},
+            kartcli.NotComputableError,
+            r"^figures\['intercept'\]: needs steer_angle for manoeuvre='constant-steer'; add "
+            r"vary=\{'steer_angle': '...'\}, e.g. vary=\{'steer_angle': '1:3:1deg'\}$",
+        ),
+        (
+            {"vary": {"speed": "5:40:5 kg"}},
+            kartcli.InputError,
+            r"^vary\['speed'\]",
+        ),
+    ],
+)
+def test_sweep_errors_name_the_python_arguments(arguments, error, message) -> None:
+    """The library's errors speak of its own arguments, not of the command line's options
+    (`--vary sped`), which `kartcli sweep` keeps (tests/test_cli_sweep.py)."""
+    with pytest.raises(error, match=message):
+        kartcli.sweep(["reference"], **arguments)
+
+
+def test_sweep_takes_arrays_of_si_values_as_they_are() -> None:
+    """Numbers are taken as SI values, without a round trip through text."""
+    speeds = np.array([0.1 + 0.2, 1 / 3])  # no short decimal spelling
+    table = kartcli.sweep(["reference"], {"speed": speeds}, ["yaw_rate_gain"], model="kart")
+    assert table["speed"].to_list() == speeds.tolist()
+    expected = kartcli.load("reference").yaw_rate_gain(speeds)
+    np.testing.assert_array_equal(table["yaw_rate_gain"].to_numpy(), expected)

@@ -9,7 +9,7 @@ written by polars (CSV, JSON, Parquet), imported only here.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection, Iterator, Sequence
+from collections.abc import Callable, Collection, Iterator, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, TypeAlias
 
@@ -27,17 +27,16 @@ from kartcli.analysis.validity import (
     small_angle_warnings,
     values_of,
 )
-from kartcli.errors import InputError, NotComputableError, printable, suggest
+from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling, suggest
 from kartcli.inputs.karts import (
     KEYS,
-    NUMERIC_KEYS,
     KartConfig,
     check_alternatives,
     kart_of,
     without_alternatives,
 )
 from kartcli.inputs.tyre_keys import TYRE_KEY
-from kartcli.inputs.values import Values, implausible, parse_spec
+from kartcli.inputs.values import GRID_VARIABLES, LinearRange, Values, unknown_variable
 from kartcli.interrupts import raise_if_stopped, stops_deferred
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
@@ -58,7 +57,7 @@ STEP_FIGURES = (
     ),
     "tb_factor",
 )
-VARIABLES = (*NUMERIC_KEYS, *OPERATING)
+VARIABLES = GRID_VARIABLES
 #: A --vary of each operating variable, for messages.
 EXAMPLES = {"speed": "5:40:5", "radius": "10,20,40", "steer_angle": "1:3:1deg"}
 
@@ -81,9 +80,7 @@ class Plan:
     models: tuple[str, ...]
     fmt: str = "csv"  #: output format, which sets the chunk size
     test: Transient = DEFAULT_TEST  #: the step-steer test of the step metrics
-    explicit: bool = False  #: the figures were named with --figures, not taken by default
-    #: Bare numbers of ``--vary`` implausible in SI but plausible in another unit.
-    warnings: tuple[str, ...] = ()
+    explicit: bool = False  #: the figures were named, not taken by default
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -102,75 +99,78 @@ class Plan:
 
 
 def plan(
-    vary: list[str],
-    figures: str | None,
+    vary: Mapping[str, Values | Sequence[float]],
+    figures: Sequence[str] | None,
     manoeuvre: Manoeuvre,
     model: str,
     *,
     max_points: int,
     fmt: str = "csv",
     test: Transient = DEFAULT_TEST,
+    spelling: Spelling = PYTHON,
 ) -> Plan:
-    """Parse and check ``--vary``, ``--figures`` and ``--model`` before anything is read."""
+    """Check a sweep's axes, figures and models before anything is read.
+
+    Parameters
+    ----------
+    vary : mapping
+        Each variable (a numeric kart-file key, ``speed``, ``radius``, ``steer_angle``
+        or ``lateral_acceleration``) and its SI values, in the order of the grid's axes:
+        an array, a sequence of floats or a lazy range (:func:`kartcli.inputs.values.axis`
+        reads them from text).
+    figures : sequence of str, optional
+        Figure names; None for every figure the grid allows.
+    manoeuvre : Manoeuvre
+        The manoeuvre of ``understeer_gradient`` and ``intercept``.
+    model : str
+        ``"kart"``, ``"ordinary"`` or ``"both"``.
+    max_points : int
+        The most grid points allowed per config.
+    fmt : str
+        The output format, which sets the size of the chunks (:data:`CHUNK_POINTS`).
+    test : Transient
+        The step-steer test of the step metrics.
+    spelling : Spelling
+        How messages name the arguments (the command line passes its options).
+
+    Raises
+    ------
+    InputError
+        For an unknown variable, a speed or radius that is not positive, two ways of
+        giving one quantity, too many points or a bad figure.
+    NotComputableError
+        For a figure that needs a variable the grid does not vary.
+    """
     if max_points < 1:
-        raise InputError(f"--max-points {max_points}: must be at least 1")
+        raise InputError(f"{spelling('max_points', value=max_points)}: must be at least 1")
     axes: list[Axis] = []
-    warnings: list[str] = []
-    for item in vary:
-        name, _, spec = item.partition("=")
-        name = name.strip()
-        if name not in VARIABLES:
+    for name, given in vary.items():
+        unknown_variable(name, spelling("vary", key=name))
+        values = given if isinstance(given, LinearRange) else np.asarray(given, dtype=float)
+        if (isinstance(values, np.ndarray) and values.ndim != 1) or len(values) == 0:
+            raise InputError(f"{spelling('vary', key=name)}: expected a list of one or more values")
+        # a range is monotonic: its ends bound it
+        bounds = (
+            values
+            if isinstance(values, np.ndarray)
+            else values.take(np.array([0, len(values) - 1]))
+        )
+        if name in ("speed", "radius") and not (bounds > 0).all():
             raise InputError(
-                f"--vary {printable(name)}: not a variable; expected a numeric kart-file key or "
-                f"speed, radius, steer_angle, lateral_acceleration{suggest(name, list(VARIABLES))}"
+                f"{spelling('vary', key=name)}: every {name} must be greater than zero"
             )
-        if any(a.name == name for a in axes):
-            raise InputError(f"--vary {name}: given twice; list every value in one SPEC")
-        if not spec.strip():
-            raise InputError(f"--vary {item!r}: expected NAME=SPEC, e.g. --vary speed=5:40:5")
-        option = f"--vary {name}"
-        if name in OPERATING:
-            values = parse_spec(
-                spec, OPERATING[name], option, max_points=max_points, limit_option="--max-points"
-            )
-            # a range is monotonic: its ends bound it
-            bounds = (
-                values
-                if isinstance(values, np.ndarray)
-                else values.take(np.array([0, len(values) - 1]))
-            )
-            if name in ("speed", "radius") and not (bounds > 0).all():
-                raise InputError(f"{option}: every {name} must be greater than zero")
-            warning = implausible(spec, values, OPERATING[name], option)
-        else:
-            dimension = KEYS[name].dimension
-            assert dimension is not None
-            values = parse_spec(
-                spec, dimension, option, max_points=max_points, limit_option="--max-points"
-            )
-            plausible = KEYS[name].plausible
-            warning = plausible and implausible(spec, values, dimension, option, plausible)
-        if warning:
-            warnings.append(warning)
         axes.append(Axis(name, values))
-    check_alternatives([a.name for a in axes], "--vary", "vary")
+    check_alternatives([a.name for a in axes], spelling("vary"), "vary")
     result = Plan(tuple(axes), (), manoeuvre, _models(model), fmt, test)
     if result.points > max_points:
         raise InputError(
-            f"--vary: the grid has {result.points:,} points; at most {max_points:,} allowed "
-            "(raise --max-points)"
+            f"{spelling('vary')}: the grid has {result.points:,} points; at most {max_points:,} "
+            f"allowed (raise {spelling('max_points')})"
         )
     varied = {a.name for a in axes}
-    chosen = _figures(figures, varied, manoeuvre)
+    chosen = _figures(figures, varied, manoeuvre, spelling)
     return Plan(
-        result.axes,
-        chosen,
-        manoeuvre,
-        result.models,
-        fmt,
-        test,
-        explicit=figures is not None,
-        warnings=tuple(warnings),
+        result.axes, chosen, manoeuvre, result.models, fmt, test, explicit=figures is not None
     )
 
 
@@ -178,32 +178,34 @@ def _models(model: str) -> tuple[str, ...]:
     return ("kart", "ordinary") if model == "both" else (model,)
 
 
-def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[str, ...]:
-    if text is None:
+def _figures(
+    names: Sequence[str] | None, varied: set[str], manoeuvre: Manoeuvre, spelling: Spelling
+) -> tuple[str, ...]:
+    if names is None:
         # a transient figure solves a step-steer test per point: only when named
         names = [
             n for n, f in FIGURES.items() if not f.transient and set(f.needs(manoeuvre)) <= varied
         ]
         return tuple(names)
-    names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
-        raise InputError("--figures: expected a comma-separated list of figures")
+        raise InputError(f"{spelling('figures')}: expected one or more figures")
     for name in names:
         if name not in FIGURES:
             raise InputError(
-                f"--figures {printable(name)}: unknown figure{suggest(name, list(FIGURES))}; "
-                f"expected some of {', '.join(FIGURES)}"
+                f"{spelling('figures', key=name)}: unknown figure"
+                f"{suggest(name, list(FIGURES))}; expected some of {', '.join(FIGURES)}"
             )
         missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
         if missing:
             needs = {FIGURES[name].needs(m) for m in Manoeuvre}
-            said = f" for --manoeuvre {manoeuvre.value}" if len(needs) > 1 else ""
+            said = f" for {spelling('manoeuvre', value=manoeuvre.value)}" if len(needs) > 1 else ""
             raise NotComputableError(
-                f"--figures {name}: needs {missing[0]}{said}; add --vary {missing[0]}=..., "
-                f"e.g. --vary {missing[0]}={EXAMPLES[missing[0]]}"
+                f"{spelling('figures', key=name)}: needs {missing[0]}{said}; add "
+                f"{spelling.entry('vary', missing[0], '...')}, e.g. "
+                f"{spelling.entry('vary', missing[0], EXAMPLES[missing[0]])}"
             )
     if len(set(names)) != len(names):
-        raise InputError("--figures: a figure is listed twice")
+        raise InputError(f"{spelling('figures')}: a figure is listed twice")
     return tuple(names)
 
 

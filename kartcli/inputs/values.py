@@ -18,7 +18,8 @@ import numpy as np
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-from kartcli.errors import InputError
+from kartcli.errors import InputError, suggest
+from kartcli.inputs.keys import KEYS, NUMERIC_KEYS
 from kartcli.inputs.units import (
     DIMENSIONS,
     FACTORS,
@@ -30,6 +31,7 @@ from kartcli.inputs.units import (
     split_number,
 )
 from kartcli.limits import MAX_POINTS
+from kartcli.manoeuvre import OPERATING_DIMENSIONS
 
 #: The SI range of each operating quantity for any vehicle kartcli models, a
 #: child's kart to a truck with a locked axle: speeds to 360 km/h, steer angles
@@ -306,3 +308,35 @@ def _has_unit(part: str) -> bool:
 def _show(x: float) -> str:
     shown = f"{x:.4g}"
     return f"{x:.0f}" if "e+" in shown else shown
+
+
+#: What a grid can vary: the numeric kart-file keys and the operating variables.
+GRID_VARIABLES = (*NUMERIC_KEYS, *OPERATING_DIMENSIONS)
+
+
+def unknown_variable(name: str, said: str) -> None:
+    """Refuse ``name`` unless it is a variable of the grid; ``said`` names it in the message."""
+    if name not in GRID_VARIABLES:
+        raise InputError(
+            f"{said}: not a variable; expected a numeric kart-file key or "
+            f"speed, radius, steer_angle, lateral_acceleration{suggest(name, list(GRID_VARIABLES))}"
+        )
+
+
+def grid_axis(
+    name: str, spec: str, *, said: str, max_points: int, limit_option: str
+) -> tuple[Values, str | None]:
+    """The SI values of one axis written as text (``5:40:5``, ``20:140:20km/h``, ``1,2,3``),
+    and the warning for its bare numbers if they are implausible in SI; ``said`` names the
+    axis in messages (``--vary speed``), ``limit_option`` the limit on points."""
+    unknown_variable(name, said)
+    if name in OPERATING_DIMENSIONS:
+        values = parse_spec(
+            spec, OPERATING_DIMENSIONS[name], said, max_points=max_points, limit_option=limit_option
+        )
+        return values, implausible(spec, values, OPERATING_DIMENSIONS[name], said)
+    dimension = KEYS[name].dimension
+    assert dimension is not None
+    values = parse_spec(spec, dimension, said, max_points=max_points, limit_option=limit_option)
+    plausible = KEYS[name].plausible
+    return values, (plausible and implausible(spec, values, dimension, said, plausible)) or None

@@ -1,13 +1,14 @@
 """``kartcli sweep``: figures over a grid of parameters, speeds, radii or steer angles.
 
-The grid, its chunks and its writers are :mod:`kartcli.analysis.sweep`; this module is
-the command line over them.
+The grid and its chunks are :mod:`kartcli.analysis.sweep`, its writers
+:mod:`kartcli.cli.writers`; this module reads the options into typed values and hands
+them over.
 """
 
 from __future__ import annotations
 
 from enum import StrEnum
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -25,9 +26,12 @@ from kartcli.cli.options import (
     strict,
     warn,
 )
-from kartcli.errors import InputError
+from kartcli.errors import InputError, Spelling, printable
 from kartcli.limits import MAX_POINTS
 from kartcli.manoeuvre import Manoeuvre, ModelChoice
+
+if TYPE_CHECKING:
+    from kartcli.inputs.values import Values
 
 
 class SweepFormat(StrEnum):
@@ -96,10 +100,19 @@ def command(
         else DEFAULT_TEST.lateral_acceleration,
     )
     chosen = output_format(fmt, output) or "table"
+    if max_points < 1:
+        raise InputError(f"--max-points {max_points}: must be at least 1")
+    axes = grid_axes(vary or [], max_points)
     plan = sweep.plan(
-        vary or [], figures, manoeuvre, model.value, max_points=max_points, fmt=chosen, test=test
+        axes,
+        _names(figures),
+        manoeuvre,
+        model.value,
+        max_points=max_points,
+        fmt=chosen,
+        test=test,
+        spelling=SPELLING,
     )
-    warn(list(plan.warnings))
     for option, given, uses in (
         ("--ramp-time", ramp, sweep.STEP_FIGURES),
         ("--lateral-acceleration", lateral_acceleration, ("tb_factor",)),
@@ -124,3 +137,48 @@ def command(
     from kartcli.cli.writers import write_sweep
 
     warn(write_sweep(plan, karts, chosen, output, chosen_columns))
+
+
+def grid_axes(items: list[str], max_points: int) -> dict[str, Values]:
+    """The ``--vary NAME=SPEC`` options as the SI values of each axis, in order; the
+    warnings for bare numbers implausible in SI are printed as they are read."""
+    from kartcli.inputs.values import grid_axis
+
+    axes: dict[str, Values] = {}
+    for item in items:
+        name, _, spec = item.partition("=")
+        name = name.strip()
+        said = f"--vary {printable(name)}"
+        if name in axes:
+            raise InputError(f"{said}: given twice; list every value in one SPEC")
+        if not spec.strip() and name:
+            grid_axis(name, "1", said=said, max_points=max_points, limit_option="--max-points")
+        if not spec.strip():
+            raise InputError(f"--vary {item!r}: expected NAME=SPEC, e.g. --vary speed=5:40:5")
+        values, warning = grid_axis(
+            name, spec, said=said, max_points=max_points, limit_option="--max-points"
+        )
+        warn([warning] if warning else [])
+        axes[name] = values
+    return axes
+
+
+def _names(figures: str | None) -> list[str] | None:
+    """``--figures a,b`` as a list of names (None when not given)."""
+    if figures is None:
+        return None
+    names = [n.strip() for n in figures.split(",") if n.strip()]
+    if not names:
+        raise InputError("--figures: expected a comma-separated list of figures")
+    return names
+
+
+#: The names of :func:`kartcli.analysis.sweep.plan`'s arguments in messages: its options.
+SPELLING = Spelling(
+    {
+        "vary": "--vary",
+        "figures": "--figures",
+        "manoeuvre": "--manoeuvre",
+        "max_points": "--max-points",
+    }
+)
