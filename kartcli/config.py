@@ -39,7 +39,7 @@ __all__ = [
 ]
 from kartcli.errors import InputError, printable
 from kartcli.limits import MAX_FILE_BYTES
-from kartcli.shipped import NOT_KARTS, SHIPPED_DIR, shipped_configs
+from kartcli.shipped import NOT_KARTS, SHIPPED_DIR, shipped_configs, shipped_file
 from kartcli.tyre_keys import (
     BLOCKS,
     GRAVITY,
@@ -445,7 +445,8 @@ def shipped_config(name: str) -> Path | None:
 
 def resolve(spec: str) -> Path:
     """A config argument as a path: an existing file (a FIFO too, as process substitution
-    gives), or the name of a shipped config."""
+    gives), the file name of a shipped file (:func:`kartcli.shipped.shipped_file`), or the
+    name of a shipped config."""
     path = Path(spec)
     if path.is_file():
         return path
@@ -453,6 +454,9 @@ def resolve(spec: str) -> Path:
         raise InputError(f"{spec}: is a directory; expected a YAML kart file")
     if path.exists():
         return path  # a FIFO or a device: read as it comes
+    example = shipped_file(spec)  # an example input of the documentation, by its file name
+    if example is not None:
+        return example
     looks_like_name = path.name == spec and not path.suffix
     shipped_path = shipped_config(spec)
     if shipped_path is not None:

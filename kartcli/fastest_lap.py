@@ -44,6 +44,7 @@ from kartcli.config import is_vehicle_file, suggest
 from kartcli.core.tyres import static_axle_loads
 from kartcli.errors import InputError, printable
 from kartcli.limits import MAX_FILE_BYTES
+from kartcli.shipped import shipped_file
 from kartcli.tyre_keys import COEFFICIENTS, WHAT, TyreBlock, TyreStiffness
 
 if TYPE_CHECKING:
@@ -196,6 +197,8 @@ def read_vehicle(spec: str) -> Vehicle:
         is not a readable fastest-lap kart.
     """
     path = Path(spec)
+    if not path.exists():
+        path = shipped_file(spec) or path  # an example input of the documentation
     if not path.is_file():
         what = "is not a file" if path.exists() else "no such file"
         raise InputError(f"{spec}: {what}; expected a fastest-lap vehicle file (XML)")

@@ -36,6 +36,7 @@ from kartcli.figures import FIGURES
 from kartcli.limits import MAX_POINTS
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 from kartcli.options import ModelChoice, values
+from kartcli.shipped import shipped_file
 from kartcli.units import UnitError
 
 if TYPE_CHECKING:
@@ -154,6 +155,8 @@ def read_spec(source: str) -> Spec:
         With every problem of the file, each on its line.
     """
     path = Path(source)
+    if not path.exists():
+        path = shipped_file(source) or path  # an example of the documentation, or the shipped one
     if not path.is_file():
         what = "is not a file" if path.exists() else "no such file"
         raise InputError(f"{source}: {what}; expected a YAML requirements file")

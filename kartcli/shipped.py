@@ -27,3 +27,29 @@ NOT_KARTS = frozenset({"requirements"})
 def shipped_configs() -> list[str]:
     """Names of the configs installed with kartcli."""
     return sorted(p.stem for p in SHIPPED_DIR.glob("*.yaml") if p.stem not in NOT_KARTS)
+
+
+def _examples_dir() -> Path:
+    """Where the documentation's example inputs are: in the installed package, where the
+    wheel puts the repository's ``docs/examples/``, or in that directory itself when run
+    from a source tree."""
+    package = Path(__file__).parent
+    installed = package / "docs" / "examples"
+    return installed if installed.is_dir() else package.parent / "docs" / "examples"
+
+
+EXAMPLES_DIR = _examples_dir()
+
+
+def shipped_file(name: str) -> Path | None:
+    """The file shipped with kartcli that ``name``, a bare file name with its suffix
+    (``club-kart.xml``, ``requirements.yaml``), names: one of the documentation's example
+    inputs, else a file of the shipped configs directory. None when ``name`` has a
+    directory part or no suffix, or nothing shipped is called that. Callers ask only once
+    no file of that name exists, so a file of one's own always comes first."""
+    if Path(name).name != name or not Path(name).suffix:
+        return None
+    for directory in (EXAMPLES_DIR, SHIPPED_DIR):
+        if (directory / name).is_file():
+            return directory / name
+    return None
