@@ -1,6 +1,6 @@
 # Handling requirements every shipped kart setup meets, checked on every change:
 #   kartcli check configs/requirements.yaml --junit kartcli-check.xml
-# (see the README, "check"). Config names, paths and globs are relative to
+# (see docs/commands/check.md). Config names, paths and globs are relative to
 # this file; bare numbers are SI, as everywhere in kartcli.
 configs: [reference, seat-forward, narrow-rear, oversteer]
 requirements:

@@ -730,22 +730,24 @@ def test_github_annotations_for_a_bad_file_and_their_escapes(cli, tmp_path, monk
     assert f"::error file={path},line=5,title=oversteer%3A 50%25%2C or%3A more::" in run.stderr
 
 
-# -- the README -------------------------------------------------------------------------------
+# -- the documentation: docs/commands/check.md and docs/ci.md --------------------------------
 
 
-README = (ROOT / "README.md").read_text()
+PAGES = (ROOT / "docs" / "commands" / "check.md").read_text() + (
+    ROOT / "docs" / "ci.md"
+).read_text()
 
 
 def between(marker: str) -> str:
-    return README.split(f"<!-- {marker} -->\n")[1].split(f"<!-- /{marker} -->")[0]
+    return PAGES.split(f"<!-- {marker} -->\n")[1].split(f"<!-- /{marker} -->")[0]
 
 
-def test_the_readme_shows_the_shipped_requirements_file_as_it_is() -> None:
+def test_the_docs_show_the_shipped_requirements_file_as_it_is() -> None:
     shown = between("requirements.yaml").removeprefix("```yaml\n").removesuffix("```\n")
     assert shown == (ROOT / "configs" / "requirements.yaml").read_text()
 
 
-def test_the_readme_shows_the_errors_of_the_bad_example_as_they_are(cli, monkeypatch) -> None:
+def test_the_docs_show_the_errors_of_the_bad_example_as_they_are(cli, monkeypatch) -> None:
     monkeypatch.chdir(ROOT)
     block = between("check-errors").removeprefix("```text\n").removesuffix("```\n")
     command, _, shown = block.partition("\n")
@@ -753,7 +755,7 @@ def test_the_readme_shows_the_errors_of_the_bad_example_as_they_are(cli, monkeyp
     assert run.exit_code == 2 and run.stderr == shown
 
 
-def test_the_readme_ci_jobs_run_what_ci_runs() -> None:
+def test_the_docs_ci_jobs_run_what_ci_runs() -> None:
     command = "kartcli check configs/requirements.yaml --junit kartcli-check.xml"
     for marker in ("github-actions", "gitlab-ci"):
         job = yaml.safe_load(between(marker).removeprefix("```yaml\n").removesuffix("```\n"))
