@@ -94,23 +94,23 @@ def check_plots(paths: list[str]) -> int:
 
 def main(paths: list[str]) -> int:
     failed = total = 0
-    with tempfile.TemporaryDirectory() as work:
-        for path in paths:
-            for command, expected in examples(Path(path).read_text()):
-                total += 1
-                args = shlex.split(command, comments=True)
-                declared = re.search(r"#\s*exits (\d+)\s*$", command)
-                status = int(declared[1]) if declared else 0
+    for path in paths:
+        for command, expected in examples(Path(path).read_text()):
+            total += 1
+            args = shlex.split(command, comments=True)
+            declared = re.search(r"#\s*exits (\d+)\s*$", command)
+            status = int(declared[1]) if declared else 0
+            with tempfile.TemporaryDirectory() as work:  # each example in an empty one
                 code, stdout, stderr = on_a_terminal(args, work)
-                if code != status or stdout != expected:
-                    failed += 1
-                    name = Path(path).name
-                    print(f"{name}: example differs: $ {command} (exit {code})")
-                    print(stderr, end="")
-                    diff = difflib.unified_diff(
-                        expected.splitlines(), stdout.splitlines(), name, "wheel", lineterm=""
-                    )
-                    print("\n".join(diff))
+            if code != status or stdout != expected:
+                failed += 1
+                name = Path(path).name
+                print(f"{name}: example differs: $ {command} (exit {code})")
+                print(stderr, end="")
+                diff = difflib.unified_diff(
+                    expected.splitlines(), stdout.splitlines(), name, "wheel", lineterm=""
+                )
+                print("\n".join(diff))
     print(f"{total - failed} of {total} examples of {len(paths)} pages match the installed kartcli")
     return 1 if failed or not total else 0
 
