@@ -43,6 +43,7 @@ from kartcli.inputs.units import UnitError
 from kartcli.inputs.values import checked_values
 from kartcli.limits import MAX_POINTS
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre, ModelChoice
+from kartcli.inputs.shipped import shipped_file
 
 if TYPE_CHECKING:
     import numpy as np
@@ -161,6 +162,8 @@ def read_spec(source: str, warn: Callable[[str], None] | None = None) -> Spec:
         With every problem of the file, each on its line.
     """
     path = Path(source)
+    if not path.exists():
+        path = shipped_file(source) or path  # an example of the documentation, or the shipped one
     if not path.is_file():
         what = "is not a file" if path.exists() else "no such file"
         raise InputError(f"{source}: {what}; expected a YAML requirements file")

@@ -45,6 +45,7 @@ from kartcli.errors import InputError, printable, suggest
 from kartcli.inputs.shipped import is_vehicle_file
 from kartcli.inputs.tyre_keys import COEFFICIENTS, WHAT, TyreBlock, TyreStiffness
 from kartcli.limits import MAX_FILE_BYTES
+from kartcli.inputs.shipped import shipped_file
 
 if TYPE_CHECKING:
     from xml.parsers.expat import XMLParserType
@@ -196,6 +197,8 @@ def read_vehicle(spec: str) -> Vehicle:
         is not a readable fastest-lap kart.
     """
     path = Path(spec)
+    if not path.exists():
+        path = shipped_file(spec) or path  # an example input of the documentation
     if not path.is_file():
         what = "is not a file" if path.exists() else "no such file"
         raise InputError(f"{spec}: {what}; expected a fastest-lap vehicle file (XML)")
