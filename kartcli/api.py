@@ -323,7 +323,7 @@ def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
 
 
 def sweep(
-    configs: Iterable[str | os.PathLike[str] | Kart],
+    configs: str | os.PathLike[str] | Kart | Iterable[str | os.PathLike[str] | Kart],
     vary: Mapping[str, str | Sequence[float] | ArrayLike],
     figures: Sequence[str] | None = None,
     *,
@@ -335,8 +335,8 @@ def sweep(
 
     Parameters
     ----------
-    configs : iterable
-        Kart files, shipped config names or :class:`Kart` objects.
+    configs : str, path, Kart or iterable of them
+        A kart file, shipped config name or :class:`Kart`, or several.
     vary : mapping
         Each variable (a numeric kart-file key, ``speed``, ``radius`` or
         ``steer_angle``) and its values: a spec as on the command line
@@ -371,7 +371,9 @@ def sweep(
         max_points=limit,
         fmt="parquet",
     )
-    listed = list(configs)
+    listed: list[str | os.PathLike[str] | Kart] = (
+        [configs] if isinstance(configs, str | os.PathLike | Kart) else list(configs)
+    )
     if not listed:
         raise ValueError("sweep needs at least one config")
     named = [load(c).config for c in listed if not isinstance(c, Kart)]

@@ -343,3 +343,17 @@ def test_sweep_takes_arrays_of_si_values_as_they_are() -> None:
     assert table["speed"].to_list() == speeds.tolist()
     expected = kartcli.load("reference").yaw_rate_gain(speeds)
     np.testing.assert_array_equal(table["yaw_rate_gain"].to_numpy(), expected)
+
+
+def test_sweep_takes_one_config_as_it_takes_a_list() -> None:
+    """A path string is one config, not an iterable of one-letter names."""
+    one = kartcli.sweep("reference", {"speed": [10.0]}, ["yaw_rate_gain"])
+    listed = kartcli.sweep(["reference"], {"speed": [10.0]}, ["yaw_rate_gain"])
+    assert one.equals(listed)
+    kart = kartcli.load("reference")
+    assert kartcli.sweep(kart, {"speed": [10.0]}, ["yaw_rate_gain"]).equals(listed)
+
+
+def test_dir_lists_only_the_public_names() -> None:
+    assert dir(kartcli) == sorted(kartcli.__all__)
+    assert {"Any", "TYPE_CHECKING", "annotations"}.isdisjoint(dir(kartcli))
