@@ -196,6 +196,7 @@ def command_columns_table() -> str:
 def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
+    from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
         check,
         compare,
@@ -211,7 +212,6 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         turn,
         understeer,
     )
-    from kartcli.analysis.figures import FIGURES
 
     return {
         "show": [("", show.SHOW_COLUMNS)],

@@ -39,11 +39,11 @@ from kartcli.inputs.karts import (
     shipped_configs,
     yaml_node,
 )
+from kartcli.inputs.shipped import shipped_file
 from kartcli.inputs.units import UnitError
 from kartcli.inputs.values import checked_values
 from kartcli.limits import MAX_POINTS
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre, ModelChoice
-from kartcli.inputs.shipped import shipped_file
 
 if TYPE_CHECKING:
     import numpy as np

@@ -42,10 +42,9 @@ from typing import TYPE_CHECKING, NoReturn
 
 from kartcli.dynamics.tyres import static_axle_loads
 from kartcli.errors import InputError, printable, suggest
-from kartcli.inputs.shipped import is_vehicle_file
+from kartcli.inputs.shipped import is_vehicle_file, shipped_file
 from kartcli.inputs.tyre_keys import COEFFICIENTS, WHAT, TyreBlock, TyreStiffness
 from kartcli.limits import MAX_FILE_BYTES
-from kartcli.inputs.shipped import shipped_file
 
 if TYPE_CHECKING:
     from xml.parsers.expat import XMLParserType
