@@ -7,6 +7,7 @@ import math
 import re
 import textwrap
 import xml.etree.ElementTree as ET
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ import pytest
 import yaml
 
 from kartcli import dynamics
-from kartcli.analysis.figures import FIGURES, Figure, evaluate
+from kartcli.analysis.figures import FIGURES, evaluate
 from kartcli.inputs.karts import SHIPPED_DIR, load_kart
 from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
@@ -343,10 +344,10 @@ def test_a_steering_wheel_angle_gradient_without_a_steering_ratio_says_so(cli, t
 def test_a_figure_without_a_declared_absence_fails_where_it_does_not_exist(
     cli, tmp_path, monkeypatch
 ) -> None:
-    needs = FIGURES["trace"].needs
-    monkeypatch.setitem(
-        FIGURES, "trace", Figure(lambda e: np.full(np.shape(e.grid["speed"]), np.nan), needs)
+    nowhere = replace(
+        FIGURES["trace"], compute=lambda e: np.full(np.shape(e.grid["speed"]), np.nan)
     )
+    monkeypatch.setitem(FIGURES, "trace", nowhere)
     run, rows = check_csv(
         cli, spec(tmp_path, "  - figure: trace\n    speed: 10\n    max: 0\n", "[reference]")
     )
@@ -387,11 +388,7 @@ def test_one_array_evaluation_per_requirement_and_model_whatever_the_configs(
             calls[name] = calls.get(name, 0) + 1
             return original.compute(e)
 
-        monkeypatch.setitem(
-            FIGURES,
-            name,
-            Figure(counted, original.needs, original.steady, original.boolean, original.absent),
-        )
+        monkeypatch.setitem(FIGURES, name, replace(original, compute=counted))
     configs = []
     for i in range(20):
         path = tmp_path / f"setup-{i}.yaml"

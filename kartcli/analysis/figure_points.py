@@ -3,29 +3,48 @@
 ``kartcli montecarlo`` and ``kartcli target`` evaluate figures of
 :data:`kartcli.analysis.figures.FIGURES` at given speeds, radii or steer angles, for
 the kart or its ordinary counterpart. A :class:`FigureAt` is one of them,
-named as ``compare`` names its rows: the speed (m/s) after ``@u=``, the
-radius (m) after ``@R=``, the steer angle (rad) after ``@delta=``.
-``understeer_gradient_ordinary`` is K0, the constant-radius gradient.
+named as ``compare`` names its rows (the registry's label grammar,
+:data:`kartcli.analysis.figures.SUFFIXES`): the speed (m/s) after ``@u=``,
+the radius (m) after ``@R=``, the steer angle (rad) after ``@delta=``; an
+alias of the registry (``understeer_gradient_ordinary``, K0) is a name too.
+This module reads such names as the options give them (:func:`figure_at`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from kartcli.errors import InputError, NotComputableError, printable
+from kartcli.analysis.figures import (
+    ALIASES,
+    DIGITS,
+    FIGURES,
+    SUFFIXES,
+    Evaluation,
+    Figure,
+    at_text,
+    column_of,
+    label,
+    named,
+)
+from kartcli.errors import InputError, NotComputableError, printable, suggest
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
     from kartcli import dynamics
     from kartcli.dynamics import OperatingPointError
 
-#: Row names of the operating variables, as ``compare`` writes them (SI values); the
-#: lateral acceleration places a point along a line that a differential bends.
-SUFFIXES = {"speed": "u", "radius": "R", "steer_angle": "delta", "lateral_acceleration": "ay"}
-#: The name under which K0 is reported: the constant-radius understeer gradient.
-ORDINARY_GRADIENT = "understeer_gradient_ordinary"
+__all__ = [
+    "FigureAt",
+    "column_of",
+    "distinct",
+    "figure_at",
+    "label",
+    "missing_point",
+    "registry_name",
+    "written_variables",
+]
 
 
 @dataclass(frozen=True)
@@ -53,6 +72,11 @@ class FigureAt:
     taken: tuple[str, ...] = ()
 
     @property
+    def figure(self) -> Figure:
+        """Its figure of the registry."""
+        return FIGURES[self.name]
+
+    @property
     def column(self) -> str:
         """The :data:`kartcli.inputs.columns.COLUMNS` entry that gives its units."""
         return self.name
@@ -60,28 +84,12 @@ class FigureAt:
     @property
     def steady(self) -> bool:
         """Whether it describes a steady turn at its speed (none above the critical speed)."""
-        from kartcli.analysis.figures import FIGURES
-
-        return FIGURES[self.name].of_steady_turn(self.manoeuvre)
+        return self.figure.of_steady_turn(self.manoeuvre)
 
     @property
     def boolean(self) -> bool:
-        """Whether it is a yes/no figure (``stable``): its value for a plain kart tells."""
-        import numpy as np
-
-        from kartcli import dynamics
-
-        kart = dynamics.kart_from_keys(
-            mass=165.0,
-            yaw_inertia=25.0,
-            wheelbase=1.045,
-            cg_to_rear_axle=0.4,
-            rear_track=1.2,
-            front_cornering_stiffness=25000.0,
-            rear_cornering_stiffness=42000.0,
-            rear_slip_stiffness=24000.0,
-        )
-        return bool(np.asarray(self.compute(kart)).dtype == bool)
+        """Whether it is a yes/no figure (``stable``), as the registry declares."""
+        return self.figure.boolean
 
     @property
     def speed(self) -> float | None:
@@ -90,30 +98,11 @@ class FigureAt:
 
     def compute(self, kart: dynamics.Kart) -> Any:
         """The figure of ``kart`` (arrays allowed), SI; NaN where it does not exist."""
-        from kartcli.analysis.figures import FIGURES, Evaluation
-
-        if self.label == ORDINARY_GRADIENT:
-            # K0 itself: a viscous coupling's constant-radius gradient is not K0
-            from kartcli import dynamics
-
-            return dynamics.understeer_gradient_ordinary(kart)
+        if self.label in ALIASES:
+            # an alias with no point written in has its own value (K0 itself)
+            return ALIASES[self.label][1].compute(kart)
         grid: dict[str, Any] = dict(self.point)
-        return FIGURES[self.name].compute(Evaluation(kart, grid, self.manoeuvre))
-
-
-def label(name: str, point: Mapping[str, float]) -> str:
-    """``damping_ratio@u=15``: the row name of a figure at an operating point (SI), the
-    variables in the order of :data:`SUFFIXES` (``@u=15@ay=4``), each to
-    :data:`DIGITS` significant digits."""
-    return name + "".join(_at(k, point[k]) for k in SUFFIXES if k in point)
-
-
-#: Significant digits of an operating value in a row name.
-DIGITS = 6
-
-
-def _at(variable: str, value: float) -> str:
-    return f"@{SUFFIXES[variable]}={value:.{DIGITS}g}"
+        return self.figure.compute(Evaluation(kart, grid, self.manoeuvre))
 
 
 def distinct(values: Sequence[float], variable: str, option: str, text: str) -> list[float]:
@@ -130,7 +119,7 @@ def distinct(values: Sequence[float], variable: str, option: str, text: str) -> 
     unit = DIMENSIONS[OPERATING_DIMENSIONS[variable]].si_unit
     seen: dict[str, float] = {}
     for value in values:
-        shown = _at(variable, value)
+        shown = at_text(variable, value)
         if shown not in seen:
             seen[shown] = value
             continue
@@ -154,7 +143,7 @@ def figure_at(
 ) -> FigureAt:
     """One figure by name, at the operating point it needs.
 
-    ``text`` is a registry name, ``understeer_gradient_ordinary`` (K0), a
+    ``text`` is a registry name, an alias (``understeer_gradient_ordinary``, K0), a
     figure that depends on the manoeuvre named with one
     (``understeer_gradient_constant_steer``, overriding ``manoeuvre``), or any
     of them with its operating point written in
@@ -168,25 +157,22 @@ def figure_at(
     NotComputableError
         When the figure needs an operating variable that was not given.
     """
-    from kartcli.analysis.figures import FIGURES
-
     name, *written = (part.strip() for part in text.split("@"))
     if name not in FIGURES:
-        name, manoeuvre = _of_manoeuvre(name, manoeuvre)
+        name, manoeuvre = named(name, manoeuvre)
     if name not in FIGURES:
-        from kartcli.errors import suggest
-
-        names = [*FIGURES, ORDINARY_GRADIENT]
+        names = [*FIGURES, *ALIASES]
         raise InputError(
             f"{option} {printable(name)}: unknown figure{suggest(name, names)}; "
             f"expected one of {', '.join(names)}"
         )
+    figure = FIGURES[name]
     point = {**given, **_written_point(written, text, option)}
-    needed = FIGURES[name].needs(manoeuvre)
+    needed = figure.needs(manoeuvre)
     missing = [n for n in needed if point.get(n) is None]
     if missing:
         flag = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}[missing[0]]
-        shown = _shown(name, manoeuvre)
+        shown = figure.shown(manoeuvre)
         raise NotComputableError(
             f"{option} {shown}: needs {missing[0]} for --manoeuvre {manoeuvre.value}; "
             f"give {flag} or write {shown}@{SUFFIXES[missing[0]]}=VALUE"
@@ -204,37 +190,13 @@ def figure_at(
                 at[n] = float(v)
     ordered = {n: at[n] for n in SUFFIXES if n in at}
     taken = tuple(n for n in ordered if n not in extra)
-    return FigureAt(
-        name, manoeuvre, tuple(ordered.items()), label(_shown(name, manoeuvre), at), taken
-    )
+    return FigureAt(name, manoeuvre, tuple(ordered.items()), figure.label(manoeuvre, at), taken)
 
 
-def column_of(label: str) -> str:
-    """The :data:`kartcli.inputs.columns.COLUMNS` entry of a row name (:attr:`FigureAt.label`):
-    ``understeer_gradient`` for ``understeer_gradient_constant_steer@u=15``, and for K0."""
-    name = label.split("@")[0].strip()
-    return _of_manoeuvre(name, Manoeuvre.CONSTANT_SPEED)[0]
-
-
-def _depends_on_manoeuvre(name: str) -> bool:
-    from kartcli.analysis.figures import FIGURES
-
-    return len({FIGURES[name].needs(m) for m in Manoeuvre}) > 1
-
-
-def _shown(name: str, manoeuvre: Manoeuvre) -> str:
-    """The row name: a figure that depends on the manoeuvre names it, unless at constant
-    speed or when its operating point does (``intercept@R=20``):
-    ``understeer_gradient_constant_steer``; K at constant radius is K0."""
-    from kartcli.analysis.figures import FIGURES
-
-    if manoeuvre is Manoeuvre.CONSTANT_SPEED or not _depends_on_manoeuvre(name):
-        return name
-    if FIGURES[name].needs(manoeuvre):
-        return name
-    if name == "understeer_gradient" and manoeuvre is Manoeuvre.CONSTANT_RADIUS:
-        return ORDINARY_GRADIENT
-    return f"{name}_{manoeuvre.value.replace('-', '_')}"
+def resolved(text: str, manoeuvre: Manoeuvre) -> Figure | None:
+    """The registry figure a name as written stands for (``stable``,
+    ``understeer_gradient_constant_steer@u=15``), its point unread; None for none."""
+    return FIGURES.get(registry_name(text, manoeuvre)[0])
 
 
 def missing_point(label: str, error: OperatingPointError, option: str) -> InputError:
@@ -246,21 +208,7 @@ def missing_point(label: str, error: OperatingPointError, option: str) -> InputE
 
 def registry_name(text: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
     """The registry name and manoeuvre of a figure as written (``K_constant_steer@u=15``)."""
-    return _of_manoeuvre(text.split("@")[0].strip(), manoeuvre)
-
-
-def _of_manoeuvre(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
-    """``understeer_gradient_constant_steer`` → the registry's name and its manoeuvre."""
-    from kartcli.analysis.figures import FIGURES
-
-    if name == ORDINARY_GRADIENT:
-        return "understeer_gradient", Manoeuvre.CONSTANT_RADIUS
-    for m in Manoeuvre:
-        suffix = "_" + m.value.replace("-", "_")
-        stem = name.removesuffix(suffix)
-        if stem != name and stem in FIGURES and _depends_on_manoeuvre(stem):
-            return stem, m
-    return name, manoeuvre
+    return named(text.split("@")[0].strip(), manoeuvre)
 
 
 def written_variables(text: str, option: str) -> set[str]:

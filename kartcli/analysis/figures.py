@@ -1,19 +1,27 @@
-"""The figures kartcli evaluates, by name: one registry for sweeps, setup comparison and checks.
+"""The figures kartcli evaluates, by name: one registry for every command that names them.
 
-Each figure is computed from an :class:`Evaluation`, a kart over a set of
+Each :class:`Figure` declares what it is (a one-line description), its SI
+unit (its column of :data:`kartcli.inputs.columns.COLUMNS` gives the table
+unit), whether it is yes or no, the operating variables it needs per
+manoeuvre (:class:`Needs`), whether it lies on a handling line that a
+differential bends, what its absence means to ``kartcli check``
+(:class:`Absence`), and how rows name it (:meth:`Figure.label`,
+:func:`named`). ``tests/test_figures.py`` checks these declarations against
+evaluations, and that no other module picks a figure out by its name.
+
+A figure is computed from an :class:`Evaluation`, a kart over a set of
 operating points (speed, radius, steer angle, lateral acceleration as numpy
-arrays, SI), and declares which operating variables it needs for a manoeuvre,
-and what it means where it does not exist (:class:`Absence`). A differential
-can need more: where it bends or kinks the handling line, a gradient needs the
-point on it (docs/model.md, "Gradients along a curved line"), and the core
-raises :class:`kartcli.dynamics.OperatingPointError` naming what would place it.
+arrays, SI). A differential can need more: where it bends or kinks the
+handling line, a gradient needs the point on it (docs/model.md, "Gradients
+along a curved line"), and the core raises
+:class:`kartcli.dynamics.OperatingPointError` naming what would place it.
 """
 
 from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any, NamedTuple, TypeAlias
 
@@ -22,6 +30,7 @@ import numpy as np
 from kartcli import dynamics
 from kartcli.dynamics import transient
 from kartcli.dynamics.turn import OPERATING
+from kartcli.inputs.columns import COLUMNS, Column
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
@@ -103,39 +112,145 @@ class Absence:
 
 
 @dataclass(frozen=True)
-class Figure:
-    """A sweep figure: how to compute it (SI) and the operating variables it needs.
+class Needs:
+    """The operating variables a figure needs, per manoeuvre (SI names of
+    :data:`kartcli.manoeuvre.OPERATING_DIMENSIONS`): ``speed`` for a property of
+    straight running at a speed, the held variable for a point on a handling line."""
 
-    ``steady`` marks a property of the steady turn at the point's speed, which
-    does not exist to be held at or above the critical speed. ``boolean``
-    marks a yes/no figure. ``absent`` lists what the figure's absence means,
-    first match first; where none matches, it simply does not exist.
+    constant_speed: tuple[str, ...] = ()
+    constant_radius: tuple[str, ...] = ()
+    constant_steer: tuple[str, ...] = ()
+
+    def __call__(self, manoeuvre: Manoeuvre) -> tuple[str, ...]:
+        """What the figure needs for ``manoeuvre``."""
+        return {
+            Manoeuvre.CONSTANT_SPEED: self.constant_speed,
+            Manoeuvre.CONSTANT_RADIUS: self.constant_radius,
+            Manoeuvre.CONSTANT_STEER: self.constant_steer,
+        }[manoeuvre]
+
+
+#: A figure of the kart alone, at no operating point.
+NOTHING = Needs()
+#: A figure of straight running at a speed, whatever the manoeuvre.
+SPEED = Needs(("speed",), ("speed",), ("speed",))
+#: A gradient of a handling line: the constant-speed line is at a speed, the others are one
+#: line each (docs/model.md, "Steady state").
+SPEED_AT_CONSTANT_SPEED = Needs(constant_speed=("speed",))
+
+
+@dataclass(frozen=True)
+class Alias:
+    """Another name of a figure under one manoeuvre, with its own value where no point is
+    written into the name: ``understeer_gradient_ordinary`` is K0, the constant-radius
+    gradient of a locked axle (a viscous coupling's constant-radius gradient is not K0)."""
+
+    name: str
+    manoeuvre: Manoeuvre
+    compute: Callable[[dynamics.Kart], Any]
+    description: str
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A registry figure: what it is, how to compute it (SI) and what it needs.
+
+    Attributes
+    ----------
+    name : str
+        The registry name, also its column of :data:`kartcli.inputs.columns.COLUMNS`,
+        which gives the table unit and scale.
+    description : str
+        One line: what the figure is.
+    si_unit : str
+        Its unit in rows (CSV, JSON, Parquet); the column's SI unit.
+    compute : callable
+        The figure of an :class:`Evaluation`, SI; NaN where it does not exist.
+    needs : Needs
+        The operating variables it needs, per manoeuvre.
+    steady : bool
+        A property of the steady turn at the point's speed, which does not exist to
+        be held at or above the critical speed.
+    boolean : bool
+        A yes/no figure (its values are numpy booleans).
+    on_line : bool
+        A figure of the handling line: where a viscous coupling or a clutch bends
+        the line, it needs a point on it (docs/model.md, "Gradients along a
+        curved line"), a lateral acceleration with the manoeuvre's held variable.
+    small_angle : bool
+        An angle that the model's small-angle range bounds (the handling-line
+        intercept α1 − α2), warned of beyond it as the steer angle is.
+    absent : tuple of Absence
+        What the figure's absence (NaN) means, first match first; where none
+        matches, it simply does not exist.
+    transient : bool
+        A transient metric: missing at or above the critical speed, and swept only
+        when asked for by name (each point solves a step-steer test).
+    aliases : tuple of Alias
+        Other names of the figure under a manoeuvre.
     """
 
+    name: str
+    description: str
+    si_unit: str
     compute: Callable[[Evaluation], Any]
-    needs: Callable[[Manoeuvre], tuple[str, ...]] = lambda _manoeuvre: ()
+    needs: Needs = NOTHING
     steady: bool = False
     boolean: bool = False
+    on_line: bool = False
+    small_angle: bool = False
     absent: tuple[Absence, ...] = ()
-    #: A transient metric: missing at or above the critical speed, and swept only when
-    #: asked for by name (each point solves a step-steer test).
     transient: bool = False
+    aliases: tuple[Alias, ...] = ()
+
+    @property
+    def column(self) -> Column:
+        """Its column of :data:`kartcli.inputs.columns.COLUMNS`: table unit and scale."""
+        return COLUMNS[self.name]
+
+    @property
+    def table_unit(self) -> str:
+        """Its unit in tables (SI × the column's scale), e.g. ``deg/g``."""
+        return self.column.table_unit
+
+    @property
+    def depends_on_manoeuvre(self) -> bool:
+        """Whether what it needs differs between manoeuvres (so rows name the manoeuvre)."""
+        return len({self.needs(m) for m in Manoeuvre}) > 1
 
     def of_steady_turn(self, manoeuvre: Manoeuvre) -> bool:
         """Whether the figure describes the steady turn at each point's speed."""
         return self.steady and "speed" in self.needs(manoeuvre)
 
+    def shown(self, manoeuvre: Manoeuvre) -> str:
+        """The row name, before any operating point: a figure that depends on the manoeuvre
+        names it (``understeer_gradient_constant_steer``), unless at constant speed, where
+        its point names it (``intercept@R=20``) or where an alias does."""
+        if manoeuvre is Manoeuvre.CONSTANT_SPEED or not self.depends_on_manoeuvre:
+            return self.name
+        if self.needs(manoeuvre):
+            return self.name
+        alias = self.alias(manoeuvre)
+        return alias.name if alias is not None else f"{self.name}_{_suffix(manoeuvre)}"
 
-def _needs_speed(_manoeuvre: Manoeuvre) -> tuple[str, ...]:
-    return ("speed",)
+    def alias(self, manoeuvre: Manoeuvre) -> Alias | None:
+        """Its alias under ``manoeuvre``, if it has one."""
+        return next((a for a in self.aliases if a.manoeuvre is manoeuvre), None)
 
+    def label(self, manoeuvre: Manoeuvre, point: Mapping[str, float]) -> str:
+        """The row name at an operating point (SI): ``understeer_gradient_constant_steer@u=15``."""
+        return label(self.shown(manoeuvre), point)
 
-def _needs_speed_at_constant_speed(manoeuvre: Manoeuvre) -> tuple[str, ...]:
-    return ("speed",) if manoeuvre is Manoeuvre.CONSTANT_SPEED else ()
-
-
-def _of_modes(attribute: str, **declared: Any) -> Figure:
-    return Figure(lambda e: getattr(e.modes, attribute), _needs_speed, **declared)
+    def explained(self, evaluation: Evaluation, missing: Array) -> Iterator[tuple[Array, Absence]]:
+        """Each absence rule with the points of ``missing`` (a boolean array, NaN values of
+        the figure) it explains, first match first; what no rule explains is left out."""
+        left = np.array(missing, dtype=bool)
+        for absence in self.absent:
+            if not left.any():
+                return
+            hit = left & np.broadcast_to(absence.where(evaluation), left.shape)
+            left &= ~hit
+            yield hit, absence
 
 
 def _K0(e: Evaluation) -> Array:
@@ -195,13 +310,33 @@ def _no_peak(output: str) -> Absence:
     )
 
 
+_OUTPUTS = {"yaw_rate": "yaw-rate", "lateral_acceleration": "lateral-acceleration"}
+#: The step-steer metrics (docs/model.md, "Step-steer metrics"): description and SI unit.
+_STEP_METRICS = {
+    "response_time": ("time from half the steer ramp to 90 % of the steady response", "s"),
+    "peak_time": ("time from half the steer ramp to the peak of the response", "s"),
+    "overshoot": ("overshoot of the step-steer response over its steady value", ""),
+}
+#: The frequency-response metrics (docs/model.md, "Frequency response"): description, SI unit.
+_FREQUENCY_METRICS = {
+    "resonance_frequency": ("frequency of the resonance peak of the response", "Hz"),
+    "peak_ratio": ("resonance peak ratio of the response", ""),
+    "phase_1hz": ("phase of the response at 1 Hz", "rad"),
+    "bandwidth": ("frequency at which the response falls to 1/√2 of its steady value", "Hz"),
+}
+
+
 def _of_step(output: str, metric: str) -> Figure:
     """A step-steer metric of yaw rate or lateral acceleration (docs/model.md, "Step-steer
     metrics")."""
     absent = (_NO_STEADY_STATE, _no_peak(output)) if metric == "peak_time" else (_NO_STEADY_STATE,)
+    words, si_unit = _STEP_METRICS[metric]
     return Figure(
+        f"{output}_{metric}",
+        f"{_OUTPUTS[output]} {words}",
+        si_unit,
         lambda e: getattr(getattr(e.step_steer, output), metric),
-        _needs_speed,
+        SPEED,
         absent=absent,
         transient=True,
     )
@@ -220,36 +355,72 @@ def _of_frequency(output: str, metric: str) -> Figure:
     if metric == "bandwidth":
         # |H| stays above |H(0)|/√2 at every frequency: wider than any limit
         absent += (Absence("|H| never falls to |H(0)|/√2", missing, math.inf),)
+    words, si_unit = _FREQUENCY_METRICS[metric]
     return Figure(
+        f"{output}_{metric}",
+        f"{_OUTPUTS[output]} {words}",
+        si_unit,
         lambda e: getattr(getattr(e.frequency_response, output), metric),
-        _needs_speed,
+        SPEED,
         absent=absent,
         transient=True,
     )
 
 
-_OUTPUTS = ("yaw_rate", "lateral_acceleration")
+def _of_modes(name: str, description: str, si_unit: str, **declared: Any) -> Figure:
+    """A property of the state matrix of straight running at a speed (docs/model.md,
+    "Stability")."""
+    return Figure(name, description, si_unit, lambda e: getattr(e.modes, name), SPEED, **declared)
 
 
-FIGURES: dict[str, Figure] = {
-    "understeer_gradient": Figure(
+def _ordinary_gradient(kart: dynamics.Kart) -> Array:
+    return np.asarray(dynamics.understeer_gradient_ordinary(kart))
+
+
+_REGISTRY = (
+    Figure(
+        "understeer_gradient",
+        "understeer gradient K = d(α1 − α2)/d a_y along the handling line",
+        "rad/(m/s²)",
         lambda e: dynamics.understeer_gradient(e.kart, e.manoeuvre, **e.point),
-        _needs_speed_at_constant_speed,
+        SPEED_AT_CONSTANT_SPEED,
         steady=True,
+        on_line=True,
+        aliases=(
+            Alias(
+                "understeer_gradient_ordinary",
+                Manoeuvre.CONSTANT_RADIUS,
+                _ordinary_gradient,
+                "K0, the understeer gradient of the ordinary vehicle (constant radius)",
+            ),
+        ),
     ),
-    "intercept": Figure(
+    Figure(
+        "intercept",
+        "α1 − α2 at a_y = 0 of the handling line",
+        "rad",
         lambda e: dynamics.handling_line_intercept(e.kart, e.manoeuvre, **e.point),
-        lambda m: () if m is Manoeuvre.CONSTANT_SPEED else (m.held,),
+        Needs(constant_radius=("radius",), constant_steer=("steer_angle",)),
+        on_line=True,
+        small_angle=True,
     ),
-    "sideslip_gradient": Figure(
+    Figure(
+        "sideslip_gradient",
+        "sideslip gradient dβ/d a_y along the handling line",
+        "rad/(m/s²)",
         lambda e: dynamics.sideslip_gradient(e.kart, e.manoeuvre, **e.point),
-        _needs_speed_at_constant_speed,
+        SPEED_AT_CONSTANT_SPEED,
         steady=True,
+        on_line=True,
     ),
-    "steering_wheel_angle_gradient": Figure(
+    Figure(
+        "steering_wheel_angle_gradient",
+        "steering-wheel angle gradient along the handling line",
+        "rad/(m/s²)",
         lambda e: dynamics.steering_wheel_angle_gradient(e.kart, e.manoeuvre, **e.point),
-        _needs_speed_at_constant_speed,
+        SPEED_AT_CONSTANT_SPEED,
         steady=True,
+        on_line=True,
         absent=(
             Absence(
                 "no steering_ratio in the kart file",
@@ -257,14 +428,30 @@ FIGURES: dict[str, Figure] = {
             ),
         ),
     ),
-    "locked_axle_coefficient": Figure(
-        lambda e: dynamics.locked_axle_coefficient(e.kart, **e.point)
+    Figure(
+        "locked_axle_coefficient",
+        "locked-axle coefficient KR, as much as the differential passes on",
+        "m",
+        lambda e: dynamics.locked_axle_coefficient(e.kart, **e.point),
+        on_line=True,
     ),
-    "locking_factor": Figure(
-        lambda e: dynamics.locking_factor(e.kart, e.grid["speed"]), _needs_speed
+    Figure(
+        "locking_factor",
+        "share of the locked axle's moment the differential passes on",
+        "",
+        lambda e: dynamics.locking_factor(e.kart, e.grid["speed"]),
+        SPEED,
     ),
-    "lock_radius": Figure(lambda e: dynamics.lock_radius(e.kart)),
-    "critical_speed": Figure(
+    Figure(
+        "lock_radius",
+        "turn radius below which a clutch differential slips",
+        "m",
+        lambda e: dynamics.lock_radius(e.kart),
+    ),
+    Figure(
+        "critical_speed",
+        "speed above which running straight is unstable",
+        "m/s",
         lambda e: dynamics.critical_speed(e.kart),
         absent=(
             # a C1 <= b C2 (docs/model.md, "Critical speed")
@@ -275,45 +462,122 @@ FIGURES: dict[str, Figure] = {
             ),
         ),
     ),
-    "neutral_steer_speed": Figure(
-        lambda e: dynamics.neutral_steer_speed(e.kart), absent=_NEUTRAL_STEER_ABSENT
+    Figure(
+        "neutral_steer_speed",
+        "speed below which the kart understeers",
+        "m/s",
+        lambda e: dynamics.neutral_steer_speed(e.kart),
+        absent=_NEUTRAL_STEER_ABSENT,
     ),
-    "characteristic_speed": Figure(
+    Figure(
+        "characteristic_speed",
+        "speed of the largest yaw-rate gain",
+        "m/s",
         lambda e: dynamics.characteristic_speed(e.kart),
         absent=(
             Absence("the ordinary vehicle does not understeer (K0 <= 0)", lambda e: _K0(e) <= 0),
         ),
     ),
-    "trace": _of_modes("trace"),
-    "determinant": _of_modes("determinant"),
-    "natural_frequency": _of_modes("natural_frequency", absent=_NOT_OSCILLATING),
-    "damping_ratio": _of_modes("damping_ratio", absent=_NOT_OSCILLATING),
-    "stable": _of_modes("stable", boolean=True),
-    "yaw_rate_gain": Figure(
-        lambda e: dynamics.yaw_rate_gain(e.kart, e.grid["speed"]), _needs_speed, steady=True
+    _of_modes("trace", "trace of the state matrix of straight running", "1/s"),
+    _of_modes("determinant", "determinant of the state matrix of straight running", "1/s²"),
+    _of_modes(
+        "natural_frequency",
+        "natural frequency of straight running",
+        "rad/s",
+        absent=_NOT_OSCILLATING,
     ),
-    "lateral_acceleration_gain": Figure(
-        lambda e: dynamics.lateral_acceleration_gain(e.kart, e.grid["speed"]),
-        _needs_speed,
+    _of_modes("damping_ratio", "damping ratio of straight running", "", absent=_NOT_OSCILLATING),
+    _of_modes("stable", "whether straight running is stable", "", boolean=True),
+    Figure(
+        "yaw_rate_gain",
+        "steady yaw-rate gain r/δ",
+        "1/s",
+        lambda e: dynamics.yaw_rate_gain(e.kart, e.grid["speed"]),
+        SPEED,
         steady=True,
     ),
-    **{
-        f"{output}_{metric}": _of_step(output, metric)
-        for output in _OUTPUTS
-        for metric in ("response_time", "peak_time", "overshoot")
-    },
-    "tb_factor": Figure(
+    Figure(
+        "lateral_acceleration_gain",
+        "steady lateral-acceleration gain a_y/δ",
+        "m/s²/rad",
+        lambda e: dynamics.lateral_acceleration_gain(e.kart, e.grid["speed"]),
+        SPEED,
+        steady=True,
+    ),
+    *(_of_step(output, metric) for output in _OUTPUTS for metric in _STEP_METRICS),
+    Figure(
+        "tb_factor",
+        "TB factor: yaw-rate peak time times the steady sideslip",
+        "s·rad",
         lambda e: e.step_steer.tb_factor,
-        _needs_speed,
+        SPEED,
         absent=(_NO_STEADY_STATE, _no_peak("yaw_rate")),
         transient=True,
     ),
-    **{
-        f"{output}_{metric}": _of_frequency(output, metric)
-        for output in _OUTPUTS
-        for metric in ("resonance_frequency", "peak_ratio", "phase_1hz", "bandwidth")
-    },
+    *(_of_frequency(output, metric) for output in _OUTPUTS for metric in _FREQUENCY_METRICS),
+)
+#: Every figure by name, in the order sweeps give them.
+FIGURES: dict[str, Figure] = {figure.name: figure for figure in _REGISTRY}
+#: The aliases by name, each with the name of its figure.
+ALIASES: dict[str, tuple[str, Alias]] = {
+    alias.name: (figure.name, alias) for figure in _REGISTRY for alias in figure.aliases
 }
+
+
+# ---- the label grammar: how rows name a figure at a point ---------------------------------
+
+#: Row names of the operating variables (SI values): ``damping_ratio@u=15``, ``intercept@R=20``,
+#: ``intercept@delta=0.02``; the lateral acceleration places a point along a line that a
+#: differential bends (``understeer_gradient@u=15@ay=4``).
+SUFFIXES = {"speed": "u", "radius": "R", "steer_angle": "delta", "lateral_acceleration": "ay"}
+#: Significant digits of an operating value in a row name.
+DIGITS = 6
+
+
+def label(name: str, point: Mapping[str, float]) -> str:
+    """``damping_ratio@u=15``: the row name of a figure at an operating point (SI), the
+    variables in the order of :data:`SUFFIXES` (``@u=15@ay=4``), each to
+    :data:`DIGITS` significant digits."""
+    return name + "".join(at_text(k, point[k]) for k in SUFFIXES if k in point)
+
+
+def at_text(variable: str, value: float) -> str:
+    """``@u=15``: an operating variable's part of a row name (SI value)."""
+    return f"@{SUFFIXES[variable]}={value:.{DIGITS}g}"
+
+
+def named(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
+    """The registry name and manoeuvre of a row name without its point: an alias
+    (``understeer_gradient_ordinary``), a figure that depends on the manoeuvre named with
+    one (``understeer_gradient_constant_steer``), or else ``name`` under ``manoeuvre``."""
+    if name in ALIASES:
+        figure, alias = ALIASES[name]
+        return figure, alias.manoeuvre
+    for m in Manoeuvre:
+        stem = name.removesuffix("_" + _suffix(m))
+        if stem != name and stem in FIGURES and FIGURES[stem].depends_on_manoeuvre:
+            return stem, m
+    return name, manoeuvre
+
+
+def row_name(name: str, manoeuvre: Manoeuvre, point: Mapping[str, float]) -> str:
+    """The row name of a figure or alias (``understeer_gradient_ordinary``) under
+    ``manoeuvre``, at the variables of ``point`` (SI) it needs: ``damping_ratio@u=15``,
+    ``critical_speed``."""
+    figure_name, manoeuvre = named(name, manoeuvre)
+    figure = FIGURES[figure_name]
+    needed = figure.needs(manoeuvre)
+    return figure.label(manoeuvre, {k: v for k, v in point.items() if k in needed})
+
+
+def column_of(row_name: str) -> str:
+    """The :data:`kartcli.inputs.columns.COLUMNS` entry of a row name: ``understeer_gradient``
+    for ``understeer_gradient_constant_steer@u=15``, and for K0."""
+    return named(row_name.split("@")[0].strip(), Manoeuvre.CONSTANT_SPEED)[0]
+
+
+def _suffix(manoeuvre: Manoeuvre) -> str:
+    return manoeuvre.value.replace("-", "_")
 
 
 def evaluate(

@@ -165,6 +165,29 @@ class Event:
 
 
 @dataclass(frozen=True)
+class EventRule:
+    """A named event of a study (``oversteer``): the registry figure that tells it at each
+    speed of ``--speed``, the :attr:`Event.kind`, and whether its threshold is that speed
+    (m/s; else 0)."""
+
+    figure: str
+    kind: str
+    at_speed: bool = False
+
+    def threshold(self, speed: float) -> float:
+        """The event's threshold at ``speed`` (m/s), in the figure's SI unit."""
+        return speed if self.at_speed else 0.0
+
+
+#: The named events: ``oversteer@u=U`` (K < 0 at U, constant speed) and ``unstable@u=U``
+#: (the critical speed at or below U).
+EVENT_RULES = {
+    "oversteer": EventRule("understeer_gradient", "negative"),
+    "unstable": EventRule("critical_speed", "at_or_below", at_speed=True),
+}
+
+
+@dataclass(frozen=True)
 class Study:
     """A checked Monte Carlo request, independent of the configs it runs on."""
 

@@ -383,8 +383,7 @@ class _Reader:
             return None
         assert models is not None and conditions is not None
         written = {name: self._written(value) for name, (_key, value) in fields.items()}
-        needs = {FIGURES[figure].needs(m) for m in Manoeuvre}
-        shows_manoeuvre = "manoeuvre" in fields or len(needs) > 1
+        shows_manoeuvre = "manoeuvre" in fields or FIGURES[figure].depends_on_manoeuvre
         requirement = Requirement(
             index,
             _line(node),
@@ -440,8 +439,7 @@ class _Reader:
         where: str,
     ) -> dict[str, npt.NDArray[np.float64]]:
         needs = FIGURES[figure].needs(manoeuvre)
-        varies = len({FIGURES[figure].needs(m) for m in Manoeuvre}) > 1
-        at = f" at {manoeuvre.value}" if varies else ""
+        at = f" at {manoeuvre.value}" if FIGURES[figure].depends_on_manoeuvre else ""
         # a lateral acceleration, with the manoeuvre's held value, places the point on a
         # handling line that a viscous or clutch differential bends (docs/model.md,
         # "Gradients along a curved line"): any figure may take them
@@ -614,7 +612,7 @@ def _as_written(requirement: Requirement, name: str) -> str | None:
     if isinstance(requirement.equals, bool) and name == "equals":
         return str(requirement.equals).lower()
     text = requirement.written[name]
-    si_unit = COLUMNS[requirement.figure].si_unit
+    si_unit = FIGURES[requirement.figure].si_unit
     return f"{text} {si_unit}" if si_unit and not _has_unit(text) else text
 
 

@@ -179,6 +179,8 @@ def _models(model: str) -> tuple[str, ...]:
 
 
 def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[str, ...]:
+    """The figures of ``--figures`` (every one the axes give, but the transient ones, by
+    default), each checked to be given what it needs for the manoeuvre by ``varied``."""
     if text is None:
         # a transient figure solves a step-steer test per point: only when named
         names = [
@@ -194,10 +196,10 @@ def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[
                 f"--figures {printable(name)}: unknown figure{suggest(name, list(FIGURES))}; "
                 f"expected some of {', '.join(FIGURES)}"
             )
-        missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
+        figure = FIGURES[name]
+        missing = [n for n in figure.needs(manoeuvre) if n not in varied]
         if missing:
-            needs = {FIGURES[name].needs(m) for m in Manoeuvre}
-            said = f" for --manoeuvre {manoeuvre.value}" if len(needs) > 1 else ""
+            said = f" for --manoeuvre {manoeuvre.value}" if figure.depends_on_manoeuvre else ""
             raise NotComputableError(
                 f"--figures {name}: needs {missing[0]}{said}; add --vary {missing[0]}=..., "
                 f"e.g. --vary {missing[0]}={EXAMPLES[missing[0]]}"
@@ -402,7 +404,7 @@ def warnings(plan: Plan, configs: list[KartConfig]) -> list[str]:
     for config in configs:
         validate(plan, config)
     tally = Tally(plan)
-    needed = replace(plan, figures=tuple(n for n in plan.figures if n == "intercept"))
+    needed = replace(plan, figures=tuple(n for n in plan.figures if FIGURES[n].small_angle))
     for config in configs:
         for _columns in chunks(needed, config, tally):
             pass

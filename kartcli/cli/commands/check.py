@@ -225,12 +225,13 @@ def judge(spec: Spec, configs: list[KartConfig]) -> Checked:
 def _beyond_small_angles(rows: list[dict[str, Value]]) -> list[str]:
     """The warnings of a steer angle or a slip-angle difference (the handling-line
     intercept) beyond the small-angle range of the model, as sweep gives them."""
+    from kartcli.analysis.figures import FIGURES
     from kartcli.analysis.result import largest_magnitude
     from kartcli.analysis.validity import small_angle_warnings
 
-    intercepts = [r for r in rows if r["figure"] == "intercept"]
+    angles = [r for r in rows if FIGURES[str(r["figure"])].small_angle]
     return small_angle_warnings(
-        largest_magnitude(rows, "steer_angle"), largest_magnitude(intercepts, "value")
+        largest_magnitude(rows, "steer_angle"), largest_magnitude(angles, "value")
     )
 
 
@@ -325,8 +326,7 @@ def _judged(requirement: Requirement, kart: Kart, n_configs: int) -> _Points:
         counted = value.copy()
         missing = np.isnan(value)
         if missing.any():
-            for absence in figure.absent:
-                hit = missing & np.broadcast_to(absence.where(evaluation), shape)
+            for hit, absence in figure.explained(evaluation, missing):
                 counted[hit] = absence.counts_as
                 notes[hit] = _absent(requirement.figure, absence.reason, absence.counts_as)
                 missing &= ~hit

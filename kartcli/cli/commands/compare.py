@@ -13,7 +13,6 @@ acceleration (``understeer_gradient@u=15@ay=4.9``).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Annotated
 
@@ -34,20 +33,17 @@ from kartcli.cli.options import (
 from kartcli.cli.options import value as one_value
 from kartcli.errors import InputError
 from kartcli.inputs.columns import COLUMNS
-from kartcli.inputs.units import KMH, STANDARD_GRAVITY
-from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
     from rich.text import Text
 
-    from kartcli import dynamics
+    from kartcli.analysis.compare import Direction, KeyFigure
     from kartcli.inputs.karts import KartConfig
 
 COMPARE_COLUMNS = ("setup", "figure", "value", "delta", "unit")
-#: The step-steer ramp of the compared response time and overshoot unless --ramp-time says, s.
+#: The step-steer ramp of the compared response time and overshoot unless --ramp-time says, s
+#: (kartcli.analysis.compare.DEFAULT_RAMP_TIME, which this module does not import at start-up).
 DEFAULT_RAMP_TIME = 0.1
-#: Differentials whose handling lines are straight, so that no figure needs a point on them.
-_STRAIGHT = ("locked", "open")
 
 
 def command(
@@ -122,218 +118,6 @@ def command(
     emit(found, fmt.value, output)
 
 
-Figure = Callable[["dynamics.Kart"], object]
-#: What an increase and a decrease of a figure mean, in words.
-Direction = tuple[str, str]
-
-UNDERSTEER: Direction = ("towards understeer", "towards oversteer")
-STABLE: Direction = ("stable up to a higher speed", "unstable from a lower speed")
-QUICKER: Direction = ("quicker", "slower")
-
-#: The figures compared at each speed: the registry name, how the table names it at the
-#: speed ``{at}``, and what a rise and a fall mean (the step metrics for --ramp-time's ramp).
-AT_EACH_SPEED: tuple[tuple[str, str, Direction], ...] = (
-    ("yaw_rate_gain", "yaw-rate gain at {at}", ("more responsive", "less responsive")),
-    ("natural_frequency", "natural frequency at {at}", QUICKER),
-    ("damping_ratio", "damping ratio at {at}", ("more damped", "less damped")),
-    (
-        "yaw_rate_response_time",
-        "yaw-rate response time at {at} (step steer)",
-        ("slower", "quicker"),
-    ),
-    (
-        "yaw_rate_overshoot",
-        "yaw-rate overshoot at {at} (step steer)",
-        ("more overshoot", "less overshoot"),
-    ),
-    (
-        "yaw_rate_peak_ratio",
-        "yaw-rate resonance peak ratio at {at}",
-        ("more resonant", "less resonant"),
-    ),
-    ("yaw_rate_phase_1hz", "yaw-rate phase at 1 Hz at {at}", ("less lag", "more lag")),
-    ("yaw_rate_bandwidth", "yaw-rate bandwidth at {at}", QUICKER),
-)
-
-
-@dataclass(frozen=True)
-class KeyFigure:
-    """One compared figure: its row name, the column it is an instance of, how to compute it."""
-
-    name: str
-    column: str  #: the COLUMNS entry giving units and meaning
-    label: str  #: how the table names it
-    compute: Figure
-    direction: Direction | None = None
-
-
-def _of(
-    name: str,
-    manoeuvre: Manoeuvre = Manoeuvre.CONSTANT_SPEED,
-    *,
-    ordinary: bool = False,
-    ramp: float | None = None,
-    **operating_point: float | None,
-) -> Figure:
-    """A figure of the registry, for the kart or its ordinary counterpart, at one point
-    (operating variables given as None are left out); ``ramp`` (s) sets the step-steer
-    test of the step metrics."""
-    point = {k: v for k, v in operating_point.items() if v is not None}
-
-    def compute(kart: dynamics.Kart) -> object:
-        from kartcli.analysis.figures import DEFAULT_TEST, evaluate_at
-
-        test = DEFAULT_TEST if ramp is None else DEFAULT_TEST._replace(ramp_time=ramp)
-        vehicle = kart.ordinary() if ordinary else kart
-        return evaluate_at(name, vehicle, manoeuvre, point, test)
-
-    return compute
-
-
-def _ordinary_gradient(kart: dynamics.Kart) -> object:
-    from kartcli import dynamics
-
-    return dynamics.understeer_gradient_ordinary(kart)
-
-
-def key_figures(
-    speeds: list[float],
-    radii: list[float],
-    ramp: float = DEFAULT_RAMP_TIME,
-    *,
-    lateral_acceleration: float | None = None,
-    at_speeds: bool = False,
-) -> list[KeyFigure]:
-    """The figures a race engineer compares, at the speeds and radii given (SI), the step
-    metrics for a steer ramp of ``ramp`` s.
-
-    ``at_speeds`` gives the constant-steer gradient and the locked-axle
-    coefficient at each speed (a viscous coupling's depend on it), and
-    ``lateral_acceleration`` (m/s²) takes every handling-line figure there.
-    """
-    from kartcli.analysis.figure_points import label
-
-    steer, radius = Manoeuvre.CONSTANT_STEER, Manoeuvre.CONSTANT_RADIUS
-    gradient = "understeer_gradient"
-    at_speeds = at_speeds or lateral_acceleration is not None
-    said = ""
-    ay = {} if lateral_acceleration is None else {"lateral_acceleration": lateral_acceleration}
-    if lateral_acceleration is not None:
-        said = f" at {lateral_acceleration / STANDARD_GRAVITY:.3g} g"
-    figures = [
-        KeyFigure(
-            "understeer_gradient_ordinary",
-            gradient,
-            "K0, ordinary vehicle",
-            _ordinary_gradient,
-            UNDERSTEER,
-        )
-    ]
-    figures += [
-        KeyFigure(
-            label(gradient, {"speed": u, **ay}),
-            gradient,
-            f"K, constant speed {u * KMH:g} km/h{said}",
-            _of(gradient, speed=u, lateral_acceleration=lateral_acceleration),
-            UNDERSTEER,
-        )
-        for u in speeds
-    ]
-    if at_speeds:
-        figures += [
-            KeyFigure(
-                label(f"{gradient}_constant_steer", {"speed": u, **ay}),
-                gradient,
-                f"K, constant steer, at {u * KMH:g} km/h{said}",
-                _of(gradient, steer, speed=u, lateral_acceleration=lateral_acceleration),
-                UNDERSTEER,
-            )
-            for u in speeds
-        ]
-    else:
-        figures.append(
-            KeyFigure(
-                f"{gradient}_constant_steer",
-                gradient,
-                "K, constant steer",
-                _of(gradient, steer),
-                UNDERSTEER,
-            )
-        )
-    figures += [
-        KeyFigure(
-            label("intercept", {"radius": R, **ay}),
-            "intercept",
-            f"α1 − α2 at a_y = 0, radius {R:g} m{said}",
-            _of("intercept", radius, radius=R, lateral_acceleration=lateral_acceleration),
-            UNDERSTEER,
-        )
-        for R in radii
-    ]
-    if at_speeds:
-        figures += [
-            KeyFigure(
-                label("locked_axle_coefficient", {"speed": u, **ay}),
-                "locked_axle_coefficient",
-                f"locked-axle coefficient KR at {u * KMH:g} km/h{said}",
-                _of("locked_axle_coefficient", speed=u, lateral_acceleration=lateral_acceleration),
-            )
-            for u in speeds
-        ]
-    else:
-        figures.append(
-            KeyFigure(
-                "locked_axle_coefficient",
-                "locked_axle_coefficient",
-                "locked-axle coefficient KR",
-                _of("locked_axle_coefficient"),
-            )
-        )
-    figures += [
-        KeyFigure(
-            "neutral_steer_speed",
-            "neutral_steer_speed",
-            "neutral-steer speed",
-            _of("neutral_steer_speed"),
-            ("understeers up to a higher speed", "understeers up to a lower speed"),
-        ),
-        KeyFigure(
-            "critical_speed",
-            "critical_speed",
-            "critical speed, kart",
-            _of("critical_speed"),
-            STABLE,
-        ),
-        KeyFigure(
-            "critical_speed_ordinary",
-            "critical_speed",
-            "critical speed, ordinary vehicle",
-            _of("critical_speed", ordinary=True),
-            STABLE,
-        ),
-        KeyFigure(
-            "characteristic_speed",
-            "characteristic_speed",
-            "characteristic speed",
-            _of("characteristic_speed"),
-            ("peak yaw-rate gain at a higher speed", "peak yaw-rate gain at a lower speed"),
-        ),
-    ]
-    for u in speeds:
-        at = f"{u * KMH:g} km/h"
-        figures += [
-            KeyFigure(
-                label(name, {"speed": u}),
-                name,
-                words.format(at=at),
-                _of(name, ramp=ramp, speed=u),
-                direction,
-            )
-            for name, words, direction in AT_EACH_SPEED
-        ]
-    return figures
-
-
 def parameters(config: KartConfig) -> dict[str, Value]:
     """Every numeric parameter of a setup in SI, the three ways of placing G and the three axle
     stiffnesses (however the file gave them) included, and the differential."""
@@ -388,16 +172,17 @@ def rows(
     if not show_all:
         shown = [k for k in shown if len({p.get(k) for p in params}) > 1]
     from kartcli import dynamics
+    from kartcli.analysis import compare
 
-    curved = any(c.kart.differential not in _STRAIGHT for c in configs)
-    figures = key_figures(
+    curved = any(compare.bends_lines(c.kart) for c in configs)
+    figures = compare.key_figures(
         speeds, radii, ramp, lateral_acceleration=lateral_acceleration, at_speeds=curved
     )
     found: list[dict[str, Value]] = []
     for setup, config, p in zip(setups, configs, params, strict=True):
         entries: dict[str, Value] = {k: p.get(k) for k in shown}
         try:
-            entries.update({f.name: clean(f.compute(config.kart)) for f in figures})
+            entries.update(compare.values(figures, config.kart))
         except dynamics.OperatingPointError as error:
             raise InputError(f"{setup}: {error}; give --lateral-acceleration") from None
         base = found[: len(entries)] if found else None

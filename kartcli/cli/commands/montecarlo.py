@@ -215,6 +215,7 @@ def plan(
         figure_at,
         label,
         registry_name,
+        resolved,
         written_variables,
     )
     from kartcli.manoeuvre import Manoeuvre
@@ -239,20 +240,16 @@ def plan(
     constant_speed = Manoeuvre.CONSTANT_SPEED
     for name in names:
         if name in EVENTS:
+            rule = montecarlo.EVENT_RULES[name]
             for u in speeds:
-                at = figure_at(
-                    "understeer_gradient" if name == "oversteer" else "critical_speed",
-                    constant_speed,
-                    {"speed": u},
-                    "--figures",
+                at = figure_at(rule.figure, constant_speed, {"speed": u}, "--figures")
+                events.append(
+                    montecarlo.Event(label(name, {"speed": u}), at, rule.kind, rule.threshold(u))
                 )
-                kind, threshold = ("negative", 0.0) if name == "oversteer" else ("at_or_below", u)
-                events.append(montecarlo.Event(label(name, {"speed": u}), at, kind, threshold))
             continue
-        from kartcli.analysis.figures import FIGURES
-
-        base, held = registry_name(name, constant_speed)
-        needs_speed = base in FIGURES and "speed" in FIGURES[base].needs(held)
+        figure = resolved(name, constant_speed)
+        held = registry_name(name, constant_speed)[1]
+        needs_speed = figure is not None and "speed" in figure.needs(held)
         # --speed applies unless the point is written in: a speed, or a lateral acceleration
         # with a radius or steer angle (understeer_gradient@ay=4.9 alone takes --speed)
         written = written_variables(name, "--figures")
@@ -382,11 +379,11 @@ def redraw_warnings(summary: Summary) -> list[str]:
 
 def unit_of(label: str) -> tuple[str, float]:
     """The table unit and scale of a row's figure: its column's, or % for an event."""
-    from kartcli.analysis.figure_points import column_of
+    from kartcli.analysis.figures import FIGURES, column_of
     from kartcli.inputs.columns import COLUMNS
 
     base = column_of(label)
-    if base in EVENTS or base == "stable":
+    if base in EVENTS or (base in FIGURES and FIGURES[base].boolean):
         return "%", 100.0
     column = COLUMNS.get(base)
     return (column.table_unit, column.scale) if column is not None else ("", 1.0)

@@ -35,6 +35,7 @@ from kartcli.cli.options import (
 )
 from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
+from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
     from kartcli.inputs.karts import KartConfig
@@ -59,7 +60,6 @@ TRANSIENT_FIGURES = (
     "yaw_rate_phase_1hz",
     "yaw_rate_bandwidth",
 )
-AT_SPEED = ("understeer_gradient", "damping_ratio", *TRANSIENT_FIGURES)
 
 
 def command(
@@ -117,7 +117,7 @@ def rows(
     import numpy as np
 
     from kartcli import dynamics
-    from kartcli.analysis.figure_points import label
+    from kartcli.analysis.figures import row_name
     from kartcli.analysis.validity import NoSteadyState, UnreachableTurns
     from kartcli.dynamics import derivatives
 
@@ -142,7 +142,8 @@ def rows(
     for figure in (*FIGURES, *TRANSIENT_FIGURES):
         partials = computed[figure]
         F = float(partials.value)
-        name = label(figure, {"speed": speed}) if figure in AT_SPEED else figure
+        # those at the speed U (as the registry says) carry it in their row name
+        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed})
         block: list[dict[str, Value]] = []
         for parameter in parameters:
             derivative = clean(partials[parameter]) if math.isfinite(F) else None

@@ -112,7 +112,7 @@ def plan(
     steer: str | None,
 ) -> list[Goal]:
     """The figures and their targets (SI), checked before any config is read."""
-    from kartcli.analysis.figure_points import figure_at
+    from kartcli.analysis.figure_points import figure_at, resolved
     from kartcli.analysis.target import Goal
     from kartcli.cli.options import value as one_value
 
@@ -124,7 +124,9 @@ def plan(
     goals = []
     for text, wanted in zip(figures, values, strict=True):
         name = text.split("@")[0].strip()
-        if name == "stable" or figure_at(text, manoeuvre, given, "--figure").boolean:
+        # a yes/no figure is refused before its point is read: it has no value to reach
+        figure = resolved(text, manoeuvre)
+        if figure is not None and figure.boolean:
             raise InputError(
                 f"--figure {printable(name)}: is yes or no, not a number; target a number such "
                 "as the critical_speed instead"
