@@ -369,7 +369,7 @@ def _of_frequency(output: str, metric: str) -> Figure:
 
 def _of_modes(name: str, description: str, si_unit: str, **declared: Any) -> Figure:
     """A property of the state matrix of straight running at a speed (docs/model.md,
-    "Stability")."""
+    "Stability of straight running")."""
     return Figure(name, description, si_unit, lambda e: getattr(e.modes, name), SPEED, **declared)
 
 
