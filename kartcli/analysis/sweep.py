@@ -179,8 +179,6 @@ def _models(model: str) -> tuple[str, ...]:
 
 
 def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[str, ...]:
-    """The figures of ``--figures`` (every one the axes give, but the transient ones, by
-    default), each checked to be given what it needs for the manoeuvre by ``varied``."""
     if text is None:
         # a transient figure solves a step-steer test per point: only when named
         names = [
@@ -196,10 +194,10 @@ def _figures(text: str | None, varied: set[str], manoeuvre: Manoeuvre) -> tuple[
                 f"--figures {printable(name)}: unknown figure{suggest(name, list(FIGURES))}; "
                 f"expected some of {', '.join(FIGURES)}"
             )
-        figure = FIGURES[name]
-        missing = [n for n in figure.needs(manoeuvre) if n not in varied]
+        missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
         if missing:
-            said = f" for --manoeuvre {manoeuvre.value}" if figure.depends_on_manoeuvre else ""
+            needs = {FIGURES[name].needs(m) for m in Manoeuvre}
+            said = f" for --manoeuvre {manoeuvre.value}" if len(needs) > 1 else ""
             raise NotComputableError(
                 f"--figures {name}: needs {missing[0]}{said}; add --vary {missing[0]}=..., "
                 f"e.g. --vary {missing[0]}={EXAMPLES[missing[0]]}"
