@@ -404,7 +404,7 @@ def warnings(plan: Plan, configs: list[KartConfig]) -> list[str]:
     for config in configs:
         validate(plan, config)
     tally = Tally(plan)
-    needed = replace(plan, figures=tuple(n for n in plan.figures if n == "intercept"))
+    needed = replace(plan, figures=tuple(n for n in plan.figures if FIGURES[n].small_angle))
     for config in configs:
         for _columns in chunks(needed, config, tally):
             pass
