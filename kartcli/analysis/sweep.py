@@ -93,6 +93,11 @@ class Plan:
         return math.prod(self.shape)
 
     @property
+    def booleans(self) -> tuple[str, ...]:
+        """The yes/no figures, written as booleans (never NaN)."""
+        return tuple(name for name in self.figures if FIGURES[name].boolean)
+
+    @property
     def columns(self) -> tuple[str, ...]:
         """The output's columns: ``config``, the varied names, ``model``, the figures."""
         return ("config", *(a.name for a in self.axes), "model", *self.figures)
@@ -417,7 +422,7 @@ def finishing(
     """The expressions of :func:`finish` for the rows of a sweep's frames, in the order
     of ``columns`` (``--columns``) or the plan's."""
     names = {"config": [config.label for config in configs], "model": list(plan.models)}
-    return finish(columns or plan.columns, names, fmt, exact=("stable",))
+    return finish(columns or plan.columns, names, fmt, exact=plan.booleans)
 
 
 def finish(

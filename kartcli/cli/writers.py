@@ -109,7 +109,8 @@ def _parquet(plan: sweep.Plan, frames: Iterator[Any], finish: list[Any], stream:
     with stops_deferred():  # a signal there makes polars panic
         import polars as pl
 
-    types: dict[str, Any] = {"config": pl.UInt32, "model": pl.UInt8, "stable": pl.Boolean}
+    types: dict[str, Any] = {"config": pl.UInt32, "model": pl.UInt8}
+    types |= dict.fromkeys(plan.booleans, pl.Boolean)
     schema = {name: types.get(name, pl.Float64) for name in plan.columns}
     sink_parquet(frames, schema, finish, stream)
 
