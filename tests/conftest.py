@@ -18,9 +18,10 @@ from hypothesis import strategies as st
 from typer.testing import CliRunner
 
 from kartcli.cli.app import app
-from kartcli.dynamics import Kart, kart_from_keys
+from kartcli.dynamics import Kart
 from kartcli.dynamics.derivatives import PARAMETERS
-from kartcli.inputs.karts import SHIPPED_DIR, load_kart
+from kartcli.inputs.karts import SHIPPED_DIR, kart_from_keys, load_kart
+from kartcli.inputs.keys import KEY_OF_SYMBOL
 
 #: Parameter sets the core is checked on: the shipped karts, a kart whose
 #: ordinary counterpart is exactly neutral, a heavy spool-diff formula car, and
@@ -356,8 +357,11 @@ def _hypothesis_profiles() -> None:
 _hypothesis_profiles()
 
 
-#: The coordinates of kartcli.dynamics.derivatives' sensitivities, and the speed.
+#: The coordinates of kartcli.dynamics.derivatives' sensitivities (the model's symbols),
+#: and the speed.
 COORDINATES = (*PARAMETERS, "speed")
+#: The kart-file key of each coordinate (the speed is no key; it keeps its name).
+KEY_OF_COORDINATE = {**KEY_OF_SYMBOL, "speed": "speed"}
 
 
 def exact_coordinates(kart: Kart, speed: float) -> dict[str, Any]:
@@ -367,14 +371,14 @@ def exact_coordinates(kart: Kart, speed: float) -> dict[str, Any]:
 
     a, b = mpmath.mpf(kart.a), mpmath.mpf(kart.b)
     return {
-        "mass": mpmath.mpf(kart.m),
-        "yaw_inertia": mpmath.mpf(kart.J),
-        "wheelbase": a + b,
+        "m": mpmath.mpf(kart.m),
+        "J": mpmath.mpf(kart.J),
+        "l": a + b,
         "rear_weight_fraction": a / (a + b),
-        "rear_track": mpmath.mpf(kart.t2),
-        "front_cornering_stiffness": mpmath.mpf(kart.C1),
-        "rear_cornering_stiffness": mpmath.mpf(kart.C2),
-        "rear_slip_stiffness": mpmath.mpf(kart.Cx2),
+        "t2": mpmath.mpf(kart.t2),
+        "C1": mpmath.mpf(kart.C1),
+        "C2": mpmath.mpf(kart.C2),
+        "Cx2": mpmath.mpf(kart.Cx2),
         "speed": mpmath.mpf(speed),
     }
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from kartcli import dynamics
-from kartcli.inputs.karts import load_kart
+from kartcli.inputs.karts import kart_from_keys, load_kart
 from tests.conftest import maybe_number, number, read_csv
 
 STIFFNESSES = (
@@ -208,7 +208,7 @@ def test_a_placement_tolerance_places_g_that_way(cli, tmp_path) -> None:
     nominal = 0.645 / 1.045
     assert np.all(np.abs(f - nominal) <= 0.02) and f.std() > 0.01
     # K0 of each sample from its weight split alone
-    kart = dynamics.kart_from_keys(
+    kart = kart_from_keys(
         mass=165.0, yaw_inertia=25.0, wheelbase=1.045, rear_weight_fraction=f,
         rear_track=1.2, front_cornering_stiffness=25000.0, rear_cornering_stiffness=42000.0,
         rear_slip_stiffness=24000.0,
@@ -456,7 +456,7 @@ def test_a_tolerance_per_tyre_on_a_kart_given_per_axle(cli, tmp_path) -> None:
     frame = pl.read_csv(path)
     per_tyre = frame["front_tyre_cornering_stiffness"].to_numpy()
     assert per_tyre.min() >= 12000 and per_tyre.max() < 13000
-    kart = dynamics.kart_from_keys(
+    kart = kart_from_keys(
         mass=165.0, yaw_inertia=25.0, wheelbase=1.045, cg_to_rear_axle=0.4, rear_track=1.2,
         front_cornering_stiffness=2 * per_tyre, rear_cornering_stiffness=42000.0,
         rear_slip_stiffness=24000.0,

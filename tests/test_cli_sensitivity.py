@@ -8,7 +8,7 @@ import math
 import pytest
 
 from kartcli import dynamics
-from kartcli.inputs.karts import load_kart
+from kartcli.inputs.karts import kart_from_keys, load_kart
 from tests.conftest import number, read_csv
 
 COORDINATES = (
@@ -56,7 +56,7 @@ def _figure(name: str, kart: dynamics.Kart, u: float) -> float:
 
 
 def _kart(values: dict[str, float]) -> dynamics.Kart:
-    return dynamics.kart_from_keys(**values)
+    return kart_from_keys(**values)
 
 
 @pytest.mark.parametrize("config", ["oversteer", "reference"])

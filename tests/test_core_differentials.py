@@ -28,11 +28,12 @@ from scipy.optimize import brentq, root
 
 from kartcli import dynamics
 from kartcli.dynamics import Differential, Kart, OperatingPointError
+from kartcli.inputs.karts import kart_from_keys
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import PARAMETER_SETS, kart_keys
 
 #: A Formula 4 class car (the numbers of configs/formula-viscous.yaml).
-FORMULA = dynamics.kart_from_keys(
+FORMULA = kart_from_keys(
     mass=570.0,
     yaw_inertia=850.0,
     wheelbase=2.75,
@@ -540,7 +541,7 @@ def test_open_is_the_ordinary_vehicle_to_the_last_bit() -> None:
 @st.composite
 def differential_karts(draw: st.DrawFn) -> Kart:
     kind = draw(st.sampled_from(DIFFERENTIALS))
-    kart = dynamics.kart_from_keys(
+    kart = kart_from_keys(
         **draw(kart_keys()),
         differential=kind,
         rolling_radius=draw(st.floats(0.1, 0.35)),

@@ -11,6 +11,7 @@ from numpy.testing import assert_allclose
 
 from kartcli import dynamics
 from kartcli.dynamics import Kart
+from kartcli.inputs.karts import kart_from_keys
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import PARAMETER_SETS, kart_keys
 
@@ -19,7 +20,7 @@ from tests.conftest import PARAMETER_SETS, kart_keys
 def karts(draw: st.DrawFn, locked: bool = True) -> Kart:
     """Karts and spool-diff cars across class rules and beyond, in SI."""
     slip = None if locked else st.just(0.0)
-    return dynamics.kart_from_keys(**draw(kart_keys(slip)))
+    return kart_from_keys(**draw(kart_keys(slip)))
 
 
 speeds = st.floats(1.0, 80.0)

@@ -18,7 +18,9 @@ import pytest
 
 from kartcli import dynamics
 from kartcli.dynamics import derivatives
+from kartcli.inputs.karts import kart_from_keys
 from kartcli.manoeuvre import Manoeuvre
+from tests.conftest import KEY_OF_COORDINATE
 
 BASE: dict[str, Any] = {
     "mass": 570.0,
@@ -52,7 +54,7 @@ LATERAL = 5.0
 
 def _figures(keys: dict[str, Any], speed: float) -> dict[str, Any]:
     """The figures of :func:`derivatives.sensitivities`, from the core's own functions."""
-    kart = dynamics.kart_from_keys(**keys)
+    kart = kart_from_keys(**keys)
     at = {"speed": speed, "lateral_acceleration": LATERAL}
     modes = dynamics.modes(kart, speed)
     return {
@@ -78,7 +80,8 @@ def _figures(keys: dict[str, Any], speed: float) -> dict[str, Any]:
 
 def _difference(keys: dict[str, Any], coordinate: str) -> dict[str, Any]:
     """dF/dp by central differences at ±h, ±2h (relative step 1e-4), Richardson-extrapolated."""
-    at = SPEED if coordinate == "speed" else keys[coordinate]
+    key = KEY_OF_COORDINATE[coordinate]
+    at = SPEED if coordinate == "speed" else keys[key]
     h = 1e-4 * abs(at)
     values = []
     for offset in (-2, -1, 1, 2):
@@ -86,7 +89,7 @@ def _difference(keys: dict[str, Any], coordinate: str) -> dict[str, Any]:
         if coordinate == "speed":
             values.append(_figures(keys, moved))
         else:
-            values.append(_figures({**keys, coordinate: moved}, SPEED))
+            values.append(_figures({**keys, key: moved}, SPEED))
     return {
         name: (
             4 * (values[2][name] - values[1][name]) / (2 * h)
@@ -100,7 +103,7 @@ def _difference(keys: dict[str, Any], coordinate: str) -> dict[str, Any]:
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_derivatives_with_a_differential_match_richardson_differences(case: str) -> None:
     keys = CASES[case]
-    kart = dynamics.kart_from_keys(**keys)
+    kart = kart_from_keys(**keys)
     coordinates = (
         *derivatives.PARAMETERS,
         *derivatives.DIFFERENTIAL_PARAMETERS[kart.differential],
@@ -115,7 +118,7 @@ def test_derivatives_with_a_differential_match_richardson_differences(case: str)
             continue
         scale = abs(float(values[name]))
         for coordinate in coordinates:
-            at = SPEED if coordinate == "speed" else keys[coordinate]
+            at = SPEED if coordinate == "speed" else keys[KEY_OF_COORDINATE[coordinate]]
             numeric = _difference(keys, coordinate)[name]
             # the derivative's size: the figure per unit of the coordinate
             tolerance = 1e-7 * scale / abs(at)
@@ -125,13 +128,13 @@ def test_derivatives_with_a_differential_match_richardson_differences(case: str)
 
 
 def test_a_clutch_needs_the_point_and_an_open_axle_ignores_its_slip_stiffness() -> None:
-    clutch = dynamics.kart_from_keys(**CASES["clutch, locked"])
+    clutch = kart_from_keys(**CASES["clutch, locked"])
     with pytest.raises(dynamics.OperatingPointError):
         derivatives.sensitivities(clutch, SPEED)
-    opened = dynamics.kart_from_keys(**CASES["open"])
+    opened = kart_from_keys(**CASES["open"])
     found = derivatives.sensitivities(opened, SPEED)
     for name, partials in found.items():
-        slope = partials["rear_slip_stiffness"]
+        slope = partials["Cx2"]
         assert slope == 0 or math.isnan(slope), name
     ordinary = derivatives.sensitivities(opened.ordinary(), SPEED)
     for name in found:
@@ -147,7 +150,7 @@ def test_transient_derivatives_of_a_viscous_coupling() -> None:
 
     from kartcli.dynamics import transient
 
-    kart = dynamics.kart_from_keys(**CASES["viscous"])
+    kart = kart_from_keys(**CASES["viscous"])
 
     def metrics(k: dynamics.Kart, u: float = 20.0) -> dict[str, float]:
         steer = transient.steer_for_lateral_acceleration(k, u, 4.0)
@@ -159,12 +162,7 @@ def test_transient_derivatives_of_a_viscous_coupling() -> None:
             "tb_factor": float(step.tb_factor),
         }
 
-    coordinates = {
-        "differential_viscous_coefficient": "c",
-        "rolling_radius": "R0",
-        "rear_slip_stiffness": "Cx2",
-        "speed": None,
-    }
+    coordinates = {"c": "c", "R0": "R0", "Cx2": "Cx2", "speed": None}
     analytic = derivatives.transient_sensitivities(kart, 20.0, tuple(coordinates))
     for coordinate, symbol in coordinates.items():
         at = 20.0 if symbol is None else float(getattr(kart, symbol))

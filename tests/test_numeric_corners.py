@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from kartcli import dynamics
-from kartcli.inputs.karts import load_kart
+from kartcli.inputs.karts import kart_from_keys, load_kart
 from tests.conftest import number, read_csv
 
 
@@ -99,10 +99,13 @@ def test_extreme_magnitudes_give_finite_numbers_or_none_and_no_noise(cli, overri
         extra = ("--set", "cg_to_front_axle=0.6e150") if key == "wheelbase" else ()
         run = cli(*command, "--set", override, *extra, "-f", "json")
         assert run.exit_code == 0, run.stderr
-        # the implausible value is warned of, and steady turns beyond the critical
+        # the implausible values are warned of, and steady turns beyond the critical
         # speed; nothing else (no numpy noise)
-        line, *beyond = run.stderr.splitlines()
-        assert line.startswith(f"kartcli: warning: --set {key}: ") and " is outside " in line
+        keys = [key, "cg_to_front_axle"] if extra else [key]
+        lines = run.stderr.splitlines()
+        outside, beyond = lines[: len(keys)], lines[len(keys) :]
+        for line, given in zip(outside, keys, strict=True):
+            assert line.startswith(f"kartcli: warning: --set {given}: ") and " is outside " in line
         assert all(": points at or above the critical speed: " in b for b in beyond)
         assert not beyond or command[0] == "understeer"
         json.loads(run.stdout, parse_constant=_refuse)
@@ -113,7 +116,7 @@ def _refuse(constant: str) -> float:
 
 
 def test_modes_of_an_extreme_kart_match_numpy() -> None:
-    kart = dynamics.kart_from_keys(
+    kart = kart_from_keys(
         mass=1e-200,
         yaw_inertia=25.0,
         wheelbase=1.0,

@@ -62,10 +62,15 @@ def test_the_same_file_twice_is_warned_of_once(cli, tmp_path) -> None:
 def test_the_range_ends_are_plausible_and_just_beyond_is_not(key: str) -> None:
     low, high = KEYS[key].plausible or (0.0, 0.0)
     for value, warned in ((low, False), (high, False), (low * 0.99, True), (high * 1.01, True)):
-        # G placed by weight fraction, so that any wheelbase builds a kart
-        config = load_kart("reference", {key: repr(value), "rear_weight_fraction": "0.4"})
+        # G placed by weight fraction, so that any wheelbase builds a kart; a key that
+        # places G does so itself, in a wheelbase 0.5 m longer than it
+        overrides = {key: repr(value), "rear_weight_fraction": "0.4"}
+        if KEYS[key].places_g:
+            overrides = {key: repr(value), "wheelbase": repr(value + 0.5)}
+        config = load_kart("reference", overrides)
         assert config.values[key] == value
-        assert bool(implausible(config)) is warned, (key, value)
+        warnings = [w for w in implausible(config) if w.startswith(f"--set {key}: ")]
+        assert bool(warnings) is warned, (key, value)
 
 
 @pytest.mark.parametrize("config", shipped_configs())
@@ -110,3 +115,23 @@ def test_an_exact_zero_is_no_unit_mistake_and_is_not_warned_of(cli, key: str) ->
     assert implausible(kart) == []
     # just above 0 is still outside the range, and warned of
     assert len(implausible(load_kart("reference", {key: "1e-3"}))) == 1
+
+
+def test_every_numeric_key_has_a_plausible_range() -> None:
+    """A value in the wrong unit is warned of for every key that takes a number."""
+    for key, spec in KEYS.items():
+        if spec.dimension is not None:
+            assert spec.plausible is not None, key
+            low, high = spec.plausible
+            assert 0 < low < high, key
+
+
+def test_a_percentage_written_as_a_fraction_is_warned_of(cli) -> None:
+    """``0.58 %`` meant as 58 % is a rear weight fraction of 0.0058: no vehicle has it."""
+    run = cli("show", "reference", "--set", "rear_weight_fraction=0.58 %", "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr == (
+        "kartcli: warning: --set rear_weight_fraction: 0.0058 is outside 0.1 to 0.9\n"
+    )
+    config = load_kart("reference", {"rear_weight_fraction": "58 %"})
+    assert implausible(config) == []

@@ -15,6 +15,7 @@ from numpy.polynomial import Polynomial
 from kartcli import dynamics
 from kartcli.analysis.figures import FIGURES, Evaluation
 from kartcli.dynamics.rational import Symbols, rational_form
+from kartcli.inputs.karts import assemble, kart_from_keys
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import kart_keys
 
@@ -25,7 +26,7 @@ POINT = {"speed": 17.0, "radius": 25.0, "steer_angle": 0.04}
 def karts(draw: st.DrawFn) -> dynamics.Kart:
     """Karts and spool-diff cars, understeering and oversteering, with and without a locked
     axle."""
-    return dynamics.kart_from_keys(**draw(kart_keys(st.sampled_from([0.0, 1e3, 3e4, 3e5]))))
+    return kart_from_keys(**draw(kart_keys(st.sampled_from([0.0, 1e3, 3e4, 3e5]))))
 
 
 def symbols(kart: dynamics.Kart) -> Symbols:
@@ -79,7 +80,7 @@ def test_trace_determinant_and_damping_forms_against_the_state_matrix(
 
 def test_forms_are_polynomials_when_a_symbol_is_one() -> None:
     """With the rear track a polynomial, KR is t2² times a constant: degree 2, no t2 term."""
-    kart = dynamics.kart_from_keys(
+    kart = kart_from_keys(
         mass=165.0,
         yaw_inertia=25.0,
         wheelbase=1.045,
@@ -125,7 +126,7 @@ def test_assemble_marks_exactly_the_elements_kart_from_keys_refuses(
     values = {k: np.full(3, v) for k, v in VALID.items()}
     values[key] = np.array([VALID[key], VALID[key] * factor, 2 * VALID[key]])
     placed = where if placement == "rear_weight_fraction" else where * 1.045
-    kart, violations = dynamics.assemble(**values, **{placement: np.array([0.5, placed, 0.3])})
+    kart, violations = assemble(**values, **{placement: np.array([0.5, placed, 0.3])})
     marked = np.zeros(3, dtype=bool)
     for violation in violations:
         marked |= np.broadcast_to(violation.where, 3)
@@ -133,7 +134,7 @@ def test_assemble_marks_exactly_the_elements_kart_from_keys_refuses(
         one = {k: float(v[i]) for k, v in values.items()}
         given_place = [0.5, placed, 0.3][i]
         try:
-            dynamics.kart_from_keys(**one, **{placement: given_place})
+            kart_from_keys(**one, **{placement: given_place})
         except dynamics.ParameterError as error:
             assert marked[i]
             first = next(v for v in violations if np.broadcast_to(v.where, 3)[i])

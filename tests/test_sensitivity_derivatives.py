@@ -26,12 +26,19 @@ from hypothesis import strategies as st
 from kartcli import dynamics
 from kartcli.dynamics import Kart, derivatives
 from kartcli.dynamics.derivatives import PARAMETERS, Partials
+from kartcli.inputs.karts import kart_from_keys
 from kartcli.manoeuvre import Manoeuvre
-from tests.conftest import COORDINATES, PARAMETER_SETS, exact_coordinates, exact_state_matrix
+from tests.conftest import (
+    COORDINATES,
+    KEY_OF_COORDINATE,
+    PARAMETER_SETS,
+    exact_coordinates,
+    exact_state_matrix,
+)
 
 #: A road car with a welded differential: the one set here with complex
 #: eigenvalues (ζ < 1 above about 6 m/s), so the oscillatory branch is checked too.
-UNDERDAMPED = dynamics.kart_from_keys(
+UNDERDAMPED = kart_from_keys(
     mass=1500.0,
     yaw_inertia=2500.0,
     wheelbase=2.6,
@@ -177,12 +184,12 @@ def test_issue_11_damping_ratio_next_to_the_critical_speed() -> None:
     kart, u = PARAMETER_SETS["oversteer"], 36.4
     assert 0.999 < u / dynamics.critical_speed(kart) < 1
     zeta = derivatives.sensitivities(kart, u)["damping_ratio"]
-    exact = _exact_derivative(kart, u, "damping_ratio", "rear_track")
+    exact = _exact_derivative(kart, u, "damping_ratio", "t2")
     assert round(exact) == -5661
     # det is 0.14 % of its terms here, so its rounding is ~700 times eps: measured 5.8e-14
     # with the weight fraction 63.16 × 0.01 = 0.6315999999999999, and 2.1e-13 with 0.6316,
     # the double nearest 63.16 %, which kartcli.inputs.units now reads
-    assert zeta["rear_track"] == pytest.approx(float(exact), rel=3e-13, abs=0)
+    assert zeta["t2"] == pytest.approx(float(exact), rel=3e-13, abs=0)
     for parameter in PARAMETERS:
         assert math.isfinite(zeta[parameter]), parameter
 
@@ -225,11 +232,12 @@ def _richardson(values: dict[str, float], speed: float) -> dict[str, dict[str, A
     for q in COORDINATES:
         if q == "speed":
             h = STEP * speed
-            F = _core_figures(dynamics.kart_from_keys(**values), speed + offsets * h)
+            F = _core_figures(kart_from_keys(**values), speed + offsets * h)
         else:
-            h = STEP * values[q]
-            varied: dict[str, Any] = {**values, q: values[q] + offsets * h}
-            F = _core_figures(dynamics.kart_from_keys(**varied), speed)
+            key = KEY_OF_COORDINATE[q]
+            h = STEP * values[key]
+            varied: dict[str, Any] = {**values, key: values[key] + offsets * h}
+            F = _core_figures(kart_from_keys(**varied), speed)
         for figure, f in F.items():
             f = np.broadcast_to(f, offsets.shape)
             d1, d2 = (f[2] - f[1]) / (2 * h), (f[3] - f[0]) / (4 * h)
@@ -241,13 +249,14 @@ def _richardson(values: dict[str, float], speed: float) -> dict[str, dict[str, A
 def karts_and_speeds(draw: st.DrawFn) -> tuple[dict[str, float], float]:
     """A parameter set with each parameter scaled by 0.7-1.4 (the weight split by
     0.85-1.15), clearly over- or understeering, at a speed below 70 % of u_cr."""
-    seed = derivatives.parameter_values(KARTS[draw(st.sampled_from(sorted(KARTS)))])
+    symbols = derivatives.parameter_values(KARTS[draw(st.sampled_from(sorted(KARTS)))])
+    seed = {KEY_OF_COORDINATE[symbol]: value for symbol, value in symbols.items()}
     values = {
         key: float(value)
         * draw(st.floats(0.85, 1.15) if key == "rear_weight_fraction" else st.floats(0.7, 1.4))
         for key, value in seed.items()
     }
-    kart = dynamics.kart_from_keys(**values)
+    kart = kart_from_keys(**values)
     # near a C1 = b C2, u_cr and u* grow without bound and the stencil's own
     # truncation error, not the derivative's, would set the tolerance
     oversteer = float(dynamics.oversteer_moment(kart))
@@ -263,9 +272,9 @@ def test_derivatives_agree_with_richardson_central_differences(
     case: tuple[dict[str, float], float],
 ) -> None:
     values, u = case
-    kart = dynamics.kart_from_keys(**values)
+    kart = kart_from_keys(**values)
     difference = _richardson(values, u)
-    at = {**values, "speed": u}
+    at = {q: {**values, "speed": u}[KEY_OF_COORDINATE[q]] for q in COORDINATES}
     zeta = float(dynamics.modes(kart, u).damping_ratio)
     for figure, ours in _ours(kart, u).items():
         # the eigenvalues are not differentiable at the repeated root ζ = 1, and near it
@@ -286,7 +295,7 @@ def test_critical_speed_derivatives_obey_ucr2_equals_ucrc2_plus_ustar2(
 ) -> None:
     """``u_cr² = u_cr,c² + u*²`` differentiated: ``u_cr du_cr = u_cr,c du_cr,c + u* du*``."""
     values, _ = case
-    kart = dynamics.kart_from_keys(**values)
+    kart = kart_from_keys(**values)
     assume(dynamics.oversteer_moment(kart) > 0)
     u_cr, u_star = derivatives.critical_speed(kart), derivatives.neutral_steer_speed(kart)
     u_crc = derivatives.critical_speed(kart.ordinary())
@@ -304,10 +313,10 @@ def test_coordinates_and_structural_zeros_on_the_reference_kart() -> None:
     """No J in any steady-state figure; K0 of degree 0 in (a, b), so not in l with f held."""
     s = derivatives.sensitivities(PARAMETER_SETS["reference"], 15.0, COORDINATES)
     for figure in ("understeer_gradient", "characteristic_speed", "yaw_rate_gain"):
-        assert s[figure]["yaw_inertia"] == 0
-    assert s["understeer_gradient_ordinary"]["wheelbase"] == 0
+        assert s[figure]["J"] == 0
+    assert s["understeer_gradient_ordinary"]["l"] == 0
     assert s["locked_axle_coefficient"]["speed"] == 0
-    assert s["understeer_gradient_ordinary"]["rear_slip_stiffness"] == 0
+    assert s["understeer_gradient_ordinary"]["Cx2"] == 0
 
 
 def test_vectorised_over_speeds_and_karts() -> None:
@@ -360,7 +369,7 @@ def test_manoeuvre_by_enum_or_spelling_and_nothing_else() -> None:
 
 def test_unknown_sensitivity_parameter() -> None:
     with pytest.raises(ValueError, match="unknown sensitivity parameter 'cg_height'"):
-        derivatives.sensitivities(PARAMETER_SETS["reference"], 10.0, ("mass", "cg_height"))
+        derivatives.sensitivities(PARAMETER_SETS["reference"], 10.0, ("m", "cg_height"))
 
 
 if __name__ == "__main__":

@@ -69,9 +69,9 @@ class FigureAt:
         """Whether it is a yes/no figure (``stable``): its value for a plain kart tells."""
         import numpy as np
 
-        from kartcli import dynamics
+        from kartcli.inputs.karts import kart_from_keys
 
-        kart = dynamics.kart_from_keys(
+        kart = kart_from_keys(
             mass=165.0,
             yaw_inertia=25.0,
             wheelbase=1.045,

@@ -7,7 +7,7 @@ depends on the seed, its index and the key only: not on the chunking, the
 order of the ``--tolerance`` options, the other keys toleranced or the
 config (every config gets the same random numbers, so that differences
 between configs are not noise of the draws). A draw that makes the kart
-invalid (a rule of :func:`kartcli.dynamics.assemble`: a negative stiffness, a
+invalid (a rule of :func:`kartcli.inputs.karts.assemble`: a negative stiffness, a
 fraction outside 0–1, G outside the wheelbase) is redrawn, for every
 toleranced key of that sample, from a second stream of the block
 (``…, 1``), until the sample is valid: the keys keep their independence and

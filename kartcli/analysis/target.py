@@ -40,12 +40,13 @@ from kartcli.inputs.columns import engineering
 from kartcli.inputs.karts import (
     CG_PLACEMENTS,
     KEYS,
+    SYMBOL_KEYS,
     KartConfig,
     assembled,
     check_alternatives,
     freed,
+    model_values,
 )
-from kartcli.inputs.tyre_keys import PER_TYRE, WAYS
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -151,10 +152,12 @@ def domain(setup: Setup, key: str, keys: list[str]) -> tuple[float, float]:
 
 def default_range(setup: Setup, key: str, keys: list[str]) -> tuple[float, float]:
     """The key's plausible range, widened to hold its current value; its :func:`domain`
-    for a key without one (to the largest plausible wheelbase for G's distance from an
-    axle when the wheelbase is adjusted too)."""
+    for a key that places G (to the largest plausible wheelbase for G's distance from an
+    axle when the wheelbase is adjusted too): the model bounds G's place to the wheelbase,
+    and a search over all of it finds every solution."""
     current = setup.current(key)
-    low, high = KEYS[key].plausible or domain(setup, key, keys)
+    plausible = None if KEYS[key].places_g else KEYS[key].plausible
+    low, high = plausible or domain(setup, key, keys)
     if math.isinf(high):
         high = (KEYS["wheelbase"].plausible or (0.0, 2 * current))[1]
     return min(low, current), max(high, current)
@@ -323,42 +326,10 @@ def _polynomial(term: Any) -> Any:
 def _symbols(setup: Setup, key: str, variable: Any) -> Symbols | None:
     """The model's symbols with ``key`` as ``variable``, as :func:`config.assembled` builds
     them; None when a stiffness comes from a tyre block (it moves with the load) or the
-    key is one the symbols do not know (added since this was written)."""
-    known = {
-        "mass",
-        "yaw_inertia",
-        "wheelbase",
-        "rear_track",
-        *WAYS,
-        *PER_TYRE,
-        *CG_PLACEMENTS,
-    }
-    if key not in known or setup.tyres:
+    key is not one the symbols are made of (:data:`kartcli.inputs.karts.SYMBOL_KEYS`)."""
+    if key not in SYMBOL_KEYS or setup.tyres:
         return None
-    values: dict[str, Any] = {**setup.base, key: variable}
-    for tyre, axle in PER_TYRE.items():
-        if tyre in values:
-            values[axle] = 2.0 * values[tyre]
-    l = values["wheelbase"]  # noqa: E741 - the wheelbase is l in docs/model.md
-    if "rear_weight_fraction" in values:
-        a = values["rear_weight_fraction"] * l
-        b = l - a
-    elif "cg_to_front_axle" in values:
-        a = values["cg_to_front_axle"]
-        b = l - a
-    else:
-        b = values["cg_to_rear_axle"]
-        a = l - b
-    return Symbols(
-        m=values["mass"],
-        J=values["yaw_inertia"],
-        a=a,
-        b=b,
-        t2=values["rear_track"],
-        C1=values["front_cornering_stiffness"],
-        C2=values["rear_cornering_stiffness"],
-        Cx2=values["rear_slip_stiffness"],
-    )
+    return Symbols(**model_values({**setup.base, key: variable}))
 
 
 def _trimmed(coefficients: Array) -> Array:

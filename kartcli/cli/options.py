@@ -102,7 +102,7 @@ def complete_config(incomplete: str) -> list[str]:
 
 
 def _complete_set(incomplete: str) -> list[str]:
-    from kartcli.inputs.karts import NUMERIC_KEYS
+    from kartcli.inputs.keys import NUMERIC_KEYS
 
     return [f"{key}=" for key in NUMERIC_KEYS if key.startswith(incomplete)]
 

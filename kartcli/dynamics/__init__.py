@@ -13,14 +13,12 @@ from kartcli.dynamics.differential import (
 )
 from kartcli.dynamics.errors import OperatingPointError, ParameterError
 from kartcli.dynamics.parameters import (
-    CG_PLACEMENTS,
-    KEY_OF_SYMBOL,
+    MODEL_SYMBOLS,
+    NEEDED,
     ArrayLike,
     Differential,
     Kart,
     Violation,
-    assemble,
-    kart_from_keys,
     oversteer_moment,
 )
 from kartcli.dynamics.stability import (
@@ -51,8 +49,8 @@ from kartcli.dynamics.turn import LineSlopes, Turn, line_slopes, turn
 from kartcli.manoeuvre import Manoeuvre
 
 __all__ = [
-    "CG_PLACEMENTS",
-    "KEY_OF_SYMBOL",
+    "MODEL_SYMBOLS",
+    "NEEDED",
     "ArrayLike",
     "Differential",
     "Kart",
@@ -64,7 +62,6 @@ __all__ = [
     "SteadyTurn",
     "Turn",
     "Violation",
-    "assemble",
     "characteristic_speed",
     "coupling_speed",
     "critical_speed",
@@ -72,7 +69,6 @@ __all__ = [
     "effective_slip_stiffness",
     "handling_line_intercept",
     "input_matrix",
-    "kart_from_keys",
     "lateral_acceleration_gain",
     "line_slopes",
     "linearised",

@@ -39,25 +39,17 @@ if TYPE_CHECKING:
 from kartcli.dynamics import stability, steady_state, transient
 from kartcli.dynamics.differential import axle_moment, linearised
 from kartcli.dynamics.errors import OperatingPointError
-from kartcli.dynamics.parameters import ArrayLike, Differential, Kart
+from kartcli.dynamics.parameters import NEEDED, ArrayLike, Differential, Kart
 from kartcli.manoeuvre import Manoeuvre
 
 #: The variables every figure is differentiated by: the kart's symbols, its
 #: differential's (rolling radius, viscous coefficient, preload) and the speed u.
 SYMBOLS = ("m", "J", "a", "b", "t2", "C1", "C2", "Cx2", "R0", "c", "Tp", "u")
 
-#: The coordinates of ``kartcli sensitivity``, as kart-file keys: G is placed by
-#: the wheelbase and the rear weight fraction ``f = a / l``.
-PARAMETERS = (
-    "mass",
-    "yaw_inertia",
-    "wheelbase",
-    "rear_weight_fraction",
-    "rear_track",
-    "front_cornering_stiffness",
-    "rear_cornering_stiffness",
-    "rear_slip_stiffness",
-)
+#: The coordinates of ``kartcli sensitivity``, as the fields and properties of
+#: :class:`Kart` (kartcli.inputs.keys names their kart-file keys): G is placed by the
+#: wheelbase ``l`` and the rear weight fraction ``f = a / l``.
+PARAMETERS = ("m", "J", "l", "rear_weight_fraction", "t2", "C1", "C2", "Cx2")
 
 #: A chain-rule sum whose terms cancel to within this many ulps of their summed
 #: magnitudes is zero: rounding, not a derivative (dK0/dl with f held is 0, K0
@@ -968,28 +960,13 @@ def characteristic_speed(kart: Kart) -> Partials[ArrayLike]:
 def parameter_values(kart: Kart) -> dict[str, ArrayLike]:
     """The kart in the coordinates of :data:`PARAMETERS` and the differentials' own, SI
     (the fraction as 0–1; NaN for a differential parameter the kart has not)."""
-    return {
-        "mass": kart.m,
-        "yaw_inertia": kart.J,
-        "wheelbase": kart.l,
-        "rear_weight_fraction": kart.rear_weight_fraction,
-        "rear_track": kart.t2,
-        "front_cornering_stiffness": kart.C1,
-        "rear_cornering_stiffness": kart.C2,
-        "rear_slip_stiffness": kart.Cx2,
-        "rolling_radius": kart.R0,
-        "differential_viscous_coefficient": kart.c,
-        "differential_preload": kart.Tp,
-    }
+    own = dict.fromkeys(symbol for needed in NEEDED.values() for symbol in needed)
+    return {symbol: getattr(kart, symbol) for symbol in (*PARAMETERS, *own)}
 
 
-#: The coordinates of each differential's own parameters, beside :data:`PARAMETERS`.
-DIFFERENTIAL_PARAMETERS = {
-    Differential.LOCKED: (),
-    Differential.OPEN: (),
-    Differential.VISCOUS: ("rolling_radius", "differential_viscous_coefficient"),
-    Differential.CLUTCH: ("rolling_radius", "differential_preload"),
-}
+#: The coordinates of each differential's own parameters, beside :data:`PARAMETERS`:
+#: the symbols it needs.
+DIFFERENTIAL_PARAMETERS = {kind: NEEDED.get(kind, ()) for kind in Differential}
 
 
 def coordinate_jacobian(kart: Kart) -> dict[str, dict[str, ArrayLike]]:
@@ -1001,17 +978,17 @@ def coordinate_jacobian(kart: Kart) -> dict[str, dict[str, ArrayLike]]:
     """
     l = kart.l  # noqa: E741
     return {
-        "mass": {"m": 1.0},
-        "yaw_inertia": {"J": 1.0},
-        "wheelbase": {"a": kart.a / l, "b": kart.b / l},
+        "m": {"m": 1.0},
+        "J": {"J": 1.0},
+        "l": {"a": kart.a / l, "b": kart.b / l},
         "rear_weight_fraction": {"a": l, "b": -l},
-        "rear_track": {"t2": 1.0},
-        "front_cornering_stiffness": {"C1": 1.0},
-        "rear_cornering_stiffness": {"C2": 1.0},
-        "rear_slip_stiffness": {"Cx2": 1.0},
-        "rolling_radius": {"R0": 1.0},
-        "differential_viscous_coefficient": {"c": 1.0},
-        "differential_preload": {"Tp": 1.0},
+        "t2": {"t2": 1.0},
+        "C1": {"C1": 1.0},
+        "C2": {"C2": 1.0},
+        "Cx2": {"Cx2": 1.0},
+        "R0": {"R0": 1.0},
+        "c": {"c": 1.0},
+        "Tp": {"Tp": 1.0},
         "speed": {"u": 1.0},
     }
 

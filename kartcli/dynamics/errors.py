@@ -9,7 +9,9 @@ class ParameterError(ValueError):
     Attributes
     ----------
     key : str
-        The parameter's name as a kart-file key, e.g. ``"mass"``.
+        The parameter as its raiser names it: the model's symbol (``"m"``) when
+        raised by :mod:`kartcli.dynamics`, the kart-file key (``"mass"``) when raised
+        by :mod:`kartcli.inputs`, which translates the model's.
     rule : str
         What the value must satisfy, e.g. ``"must be greater than zero"``.
     """

@@ -3,6 +3,11 @@
 Every field may be a Python float or a numpy array; arrays broadcast against
 each other and against speeds, radii and steer angles, so one :class:`Kart`
 can stand for a whole grid of setups.
+
+The model names its parameters by these symbols only; its rules
+(:meth:`Kart.violations`) and errors name the symbol. The kart-file keys are
+declared in :mod:`kartcli.inputs.keys`, whose table refers to these symbols and
+translates the model's messages: a file format is not the model's business.
 """
 
 from __future__ import annotations
@@ -10,7 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from enum import StrEnum
-from typing import TYPE_CHECKING, Any, NamedTuple, Required, TypeAlias, TypedDict, Unpack
+from typing import TYPE_CHECKING, Any, NamedTuple, TypeAlias
 
 import numpy as np
 
@@ -141,7 +146,7 @@ class Kart:
         Raises
         ------
         ParameterError
-            Naming the parameter (by its config key) and the first rule it breaks.
+            Naming the parameter (by its symbol, ``m``) and the first rule it breaks.
         """
         _raise_first(self.violations())
         return self
@@ -153,13 +158,9 @@ class Kart:
         (all False for a rule kept everywhere); :meth:`validate` raises the first
         rule broken anywhere, in this order.
         """
-        needed = _NEEDED.get(self.differential, ())
+        needed = NEEDED.get(self.differential, ())
         found = [
-            Violation(
-                KEY_OF_SYMBOL[symbol],
-                "must be a finite number",
-                ~np.isfinite(_values(self, symbol)),
-            )
+            Violation(symbol, "must be a finite number", ~np.isfinite(_values(self, symbol)))
             for symbol in MODEL_SYMBOLS
         ]
         for symbol in needed:
@@ -167,7 +168,7 @@ class Kart:
             rule = "must be a finite number"
             if np.all(np.isnan(value)):
                 rule = f"is needed for differential: {self.differential.value}"
-            found.append(Violation(KEY_OF_SYMBOL[symbol], rule, ~np.isfinite(value)))
+            found.append(Violation(symbol, rule, ~np.isfinite(value)))
         ratio = _values(self, "steering_ratio")
         found.append(
             _broken(
@@ -200,7 +201,8 @@ class Violation(NamedTuple):
     Attributes
     ----------
     key : str
-        The parameter's config-file key, e.g. ``"mass"``.
+        The parameter: the model's symbol (``"m"``) from :meth:`Kart.violations`; the
+        kart-file key (``"mass"``) once :mod:`kartcli.inputs.keys` has translated it.
     rule : str
         What the value must satisfy, e.g. ``"must be greater than zero"``.
     where : ndarray of bool
@@ -217,7 +219,7 @@ def _values(kart: Kart, symbol: str) -> npt.NDArray[np.float64]:
 
 
 def _broken(symbol: str, condition: npt.NDArray[np.bool_], rule: str) -> Violation:
-    return Violation(KEY_OF_SYMBOL[symbol], rule, ~np.asarray(condition))
+    return Violation(symbol, rule, ~np.asarray(condition))
 
 
 def _raise_first(violations: list[Violation]) -> None:
@@ -226,160 +228,8 @@ def _raise_first(violations: list[Violation]) -> None:
             raise ParameterError(violation.key, violation.rule)
 
 
-#: The differentials' own symbols that each needs.
-_NEEDED = {Differential.VISCOUS: ("R0", "c"), Differential.CLUTCH: ("R0", "Tp")}
-
-#: Config-file key for each symbol, so that errors speak the user's language.
-KEY_OF_SYMBOL = {
-    "m": "mass",
-    "J": "yaw_inertia",
-    "a": "cg_to_front_axle",
-    "b": "cg_to_rear_axle",
-    "l": "wheelbase",
-    "t2": "rear_track",
-    "C1": "front_cornering_stiffness",
-    "C2": "rear_cornering_stiffness",
-    "Cx2": "rear_slip_stiffness",
-    "differential": "differential",
-    "R0": "rolling_radius",
-    "c": "differential_viscous_coefficient",
-    "Tp": "differential_preload",
-    "steering_ratio": "steering_ratio",
-}
-
-#: The ways of placing G along the wheelbase; a kart is given exactly one.
-CG_PLACEMENTS = ("cg_to_front_axle", "cg_to_rear_axle", "rear_weight_fraction")
-
-
-class KartKeys(TypedDict, total=False):
-    """The parameters of a kart named as in a kart file, SI (floats or arrays).
-
-    ``mass`` (kg), ``yaw_inertia`` (kg m²), ``wheelbase``, ``rear_track`` (m),
-    ``front_cornering_stiffness`` and ``rear_cornering_stiffness`` (whole axles,
-    N/rad) and ``rear_slip_stiffness`` (N) are required. Exactly one of
-    ``cg_to_front_axle``, ``cg_to_rear_axle`` (m) and ``rear_weight_fraction``
-    places G; the static rear weight fraction is ``a / l`` because the rear
-    axle carries ``m g a / l``. ``differential`` (``locked`` unless given)
-    needs ``rolling_radius`` (m) and ``differential_viscous_coefficient``
-    (N m s/rad) when ``viscous``, ``rolling_radius`` and ``differential_preload``
-    (N m) when ``clutch``; the others ignore them. ``steering_ratio`` is the
-    steering-wheel angle per road-wheel angle (no unit).
-    """
-
-    mass: Required[ArrayLike]
-    yaw_inertia: Required[ArrayLike]
-    wheelbase: Required[ArrayLike]
-    rear_track: Required[ArrayLike]
-    front_cornering_stiffness: Required[ArrayLike]
-    rear_cornering_stiffness: Required[ArrayLike]
-    rear_slip_stiffness: Required[ArrayLike]
-    cg_to_front_axle: ArrayLike | None
-    cg_to_rear_axle: ArrayLike | None
-    rear_weight_fraction: ArrayLike | None
-    # typed as object so that a mapping of numbers (`**values`) type-checks as keywords
-    differential: object
-    rolling_radius: ArrayLike | None
-    differential_viscous_coefficient: ArrayLike | None
-    differential_preload: ArrayLike | None
-    steering_ratio: ArrayLike | None
-
-
-def kart_from_keys(**keys: Unpack[KartKeys]) -> Kart:
-    """Build and validate a :class:`Kart` from the parameters of :class:`KartKeys`.
-
-    Raises
-    ------
-    ParameterError
-        When G is placed more or less than once, a value is out of range, the
-        differential is unknown or a value it needs is missing.
-    """
-    kart, violations = assemble(**keys)
-    _raise_first(violations)
-    return kart
-
-
-def assemble(**keys: Unpack[KartKeys]) -> tuple[Kart, list[Violation]]:
-    """The :class:`Kart` of the parameters of :class:`KartKeys`, unchecked, and its rules.
-
-    What :func:`kart_from_keys` checks, element by element: a kart of arrays
-    whose elements break a rule comes back whole, with ``where`` marking them
-    in the violations (in the order :func:`kart_from_keys` reports them), so
-    that a sampler can replace those elements and keep the rest.
-
-    Raises
-    ------
-    ParameterError
-        When G is placed more or less than once, or the differential is
-        unknown: no element could be built.
-    """
-    differential = keys.get("differential", Differential.LOCKED)
-    try:
-        kind = Differential.parse(differential if isinstance(differential, str) else "")
-    except ValueError:
-        spellings = ", ".join(d.value for d in Differential)
-        raise ParameterError("differential", f"must be one of {spellings}") from None
-    given = {key: value for key in CG_PLACEMENTS if (value := keys.get(key)) is not None}
-    if len(given) != 1:
-        raise ParameterError(
-            "cg_to_front_axle", f"G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}"
-        )
-    ((key, value),) = given.items()
-    l = np.asarray(keys["wheelbase"], dtype=float)  # noqa: E741
-    found = [
-        Violation(
-            "wheelbase", "must be a finite number greater than zero", ~(np.isfinite(l) & (l > 0))
-        )
-    ]
-    # elements that break a rule (an infinite wheelbase) may give NaN here; they are marked
-    with np.errstate(invalid="ignore", over="ignore"):
-        if key == "rear_weight_fraction":
-            fraction = np.asarray(value, dtype=float)
-            found.append(
-                Violation(
-                    key,
-                    "must lie strictly between 0 and 1 (0 % and 100 %)",
-                    ~((fraction > 0) & (fraction < 1)),
-                )
-            )
-            a = fraction * l
-            b = l - a
-        elif key == "cg_to_front_axle":
-            a = np.asarray(value, dtype=float)
-            b = l - a
-        else:
-            b = np.asarray(value, dtype=float)
-            a = l - b
-    found.append(
-        Violation(
-            key, "puts G outside the wheelbase (need 0 < a < wheelbase)", ~((a > 0) & (b > 0))
-        )
-    )
-    kart = Kart(
-        m=_float(keys["mass"]),
-        J=_float(keys["yaw_inertia"]),
-        a=_float(a),
-        b=_float(b),
-        t2=_float(keys["rear_track"]),
-        C1=_float(keys["front_cornering_stiffness"]),
-        C2=_float(keys["rear_cornering_stiffness"]),
-        Cx2=_float(keys["rear_slip_stiffness"]),
-        differential=kind,
-        R0=_optional(keys.get("rolling_radius")),
-        c=_optional(keys.get("differential_viscous_coefficient")),
-        Tp=_optional(keys.get("differential_preload")),
-        steering_ratio=_optional(keys.get("steering_ratio")),
-    )
-    return kart, found + kart.violations()
-
-
-def _float(value: ArrayLike) -> ArrayLike:
-    array = np.asarray(value, dtype=float)
-    return float(array) if array.ndim == 0 else array
-
-
-def _optional(value: ArrayLike | None) -> ArrayLike:
-    """An optional parameter as a float or array; NaN when not given."""
-    return math.nan if value is None else _float(value)
+#: The differentials' own symbols that each needs (and is the only one to use).
+NEEDED = {Differential.VISCOUS: ("R0", "c"), Differential.CLUTCH: ("R0", "Tp")}
 
 
 def oversteer_moment(kart: Kart) -> ArrayLike:

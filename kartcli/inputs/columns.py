@@ -1,7 +1,8 @@
 """Every output column, declared once: its SI unit (CSV, JSON, Parquet), its table unit.
 
 A column's table value is its SI value times ``scale``. The README's column
-table is generated from :data:`COLUMNS`.
+table is generated from :data:`COLUMNS`. The kart keys' columns are derived from
+their declaration, :data:`kartcli.inputs.keys.KEYS`.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ import math
 from typing import NamedTuple
 
 from kartcli.errors import printable
+from kartcli.inputs.keys import KEYS
 from kartcli.inputs.units import (
     DEGREE,
     DIMENSIONS,
@@ -257,29 +259,18 @@ COLUMNS: dict[str, Column] = {
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),
-    # Kart-file keys, as they appear in sweep columns.
-    "mass": Column("kg", "kg", rank=2),
-    "yaw_inertia": Column("kg m²", "kg m²", header="J", rank=2),
-    "wheelbase": Column("m", "mm", 1e3, header="l", rank=2),
-    "cg_to_front_axle": Column("m", "mm", 1e3, header="a", rank=2),
-    "cg_to_rear_axle": Column("m", "mm", 1e3, header="b", rank=2),
-    "rear_weight_fraction": Column("", "%", 100.0, header="rear weight", rank=2),
-    "rear_track": Column("m", "mm", 1e3, header="t2", rank=2),
-    "front_cornering_stiffness": Column("N/rad", "N/deg", DEGREE, header="C1", rank=2),
-    "front_tyre_cornering_stiffness": Column(
-        "N/rad", "N/deg", DEGREE, header="front tyre C", rank=2
-    ),
-    "rear_cornering_stiffness": Column("N/rad", "N/deg", DEGREE, header="C2", rank=2),
-    "rear_tyre_cornering_stiffness": Column("N/rad", "N/deg", DEGREE, header="rear tyre C", rank=2),
-    "rear_slip_stiffness": Column("N", "N", header="Cx2", rank=2),
-    "rear_tyre_slip_stiffness": Column("N", "N", header="rear tyre Cx", rank=2),
-    "front_track": Column("m", "mm", 1e3, header="front track", rank=2),
-    "cg_height": Column("m", "mm", 1e3, header="G height", rank=2),
-    "rolling_radius": Column("m", "mm", 1e3, header="rolling radius", rank=2),
-    "differential": Column("", ""),
-    "differential_viscous_coefficient": Column("N m s/rad", "N m s/rad"),
-    "differential_preload": Column("N m", "N m"),
-    "steering_ratio": Column("", ""),
+    # Kart-file keys, as they appear in sweep columns: declared with the key.
+    **{
+        key: Column(
+            spec.si_unit,
+            spec.table_unit or spec.si_unit,
+            spec.scale,
+            header=spec.header,
+            rank=spec.rank,
+        )
+        for key, spec in KEYS.items()
+        if spec.is_column
+    },
 }
 
 

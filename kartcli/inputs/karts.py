@@ -16,15 +16,15 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import numpy as np
+
 from kartcli.dynamics import (
-    CG_PLACEMENTS,
-    KEY_OF_SYMBOL,
+    MODEL_SYMBOLS,
     ArrayLike,
     Differential,
     Kart,
     ParameterError,
     Violation,
-    assemble,
 )
 
 __all__ = [
@@ -38,7 +38,14 @@ __all__ = [
     "shipped_configs",
 ]
 from kartcli.errors import InputError, printable, suggest
-from kartcli.inputs.keys import DIFFERENTIALS, KEYS, NUMERIC_KEYS
+from kartcli.inputs.keys import (
+    CG_PLACEMENTS,
+    KEY_OF_SYMBOL,
+    KEYS,
+    NUMERIC_KEYS,
+    ORDINARY,
+    WHEELBASE,
+)
 from kartcli.inputs.shipped import NOT_KARTS, SHIPPED_DIR, is_vehicle_file, shipped_configs
 from kartcli.inputs.tyre_keys import (
     BLOCKS,
@@ -56,14 +63,151 @@ from kartcli.inputs.tyre_keys import (
 from kartcli.inputs.units import DIMENSIONS, UnitError, describe, parse_quantity, split_quantity
 from kartcli.limits import MAX_FILE_BYTES
 
-#: The keys that make a kart its ordinary counterpart, no slip stiffness on a locked
-#: axle and an open differential (docs/model.md, "The ordinary vehicle").
-ORDINARY: dict[str, object] = {"rear_slip_stiffness": 0.0, "differential": Differential.OPEN.value}
-
 #: Keys of which a kart gives exactly one of a group: G's placement and each stiffness.
 ALTERNATIVES: dict[str, tuple[str, ...]] = {
     key: group for group in (CG_PLACEMENTS, *WAYS.values()) for key in group
 }
+
+
+#: The spellings of the ``differential`` key.
+DIFFERENTIALS = tuple(d.value for d in Differential)
+
+# ---- keys to the model's symbols -----------------------------------------------------------
+
+#: The keys :func:`model_values` reads the model's symbols from.
+SYMBOL_KEYS = tuple(
+    key
+    for key, spec in KEYS.items()
+    if spec.symbol in MODEL_SYMBOLS or key == WHEELBASE or spec.places_g or spec.half_of
+)
+
+
+def key_violations(violations: list[Violation]) -> list[Violation]:
+    """The model's violations with the keys of their symbols."""
+    return [v._replace(key=KEY_OF_SYMBOL.get(v.key, v.key)) for v in violations]
+
+
+def placement(values: Mapping[str, Any]) -> tuple[str, Any, Any]:
+    """The key that places G and the ``a, b`` it gives, by plain arithmetic on the values
+    (floats, arrays or polynomials): ``a = f l`` for the rear weight fraction f."""
+    l = values[WHEELBASE]  # noqa: E741 - the wheelbase is l in docs/model.md
+    key = next(k for k in CG_PLACEMENTS if values.get(k) is not None)
+    given, symbol = values[key], KEYS[key].symbol
+    if symbol == "b":
+        return key, l - given, given
+    a = given * l if symbol == "rear_weight_fraction" else given
+    return key, a, l - a
+
+
+def model_values(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The model's symbols :data:`MODEL_SYMBOLS` from key values in SI: a one-tyre
+    stiffness doubled, G placed by the key that places it. Plain arithmetic, so the
+    values may be floats, arrays or polynomials (``target``'s)."""
+    axles = {
+        spec.half_of: 2.0 * values[key]
+        for key, spec in KEYS.items()
+        if spec.half_of is not None and values.get(key) is not None
+    }
+    given = {**values, **axles}
+    _key, a, b = placement(given)
+    found = {"a": a, "b": b}
+    for key, spec in KEYS.items():
+        if spec.symbol in MODEL_SYMBOLS and spec.symbol not in found:
+            found[spec.symbol] = given[key]
+    return {symbol: found[symbol] for symbol in MODEL_SYMBOLS}
+
+
+def kart_from_keys(**keys: Any) -> Kart:
+    """Build and validate a :class:`~kartcli.dynamics.Kart` from kart-file keys in SI
+    (floats or arrays): the axle stiffnesses, exactly one of :data:`CG_PLACEMENTS`, and
+    the differential (``locked`` unless given) with its own keys.
+
+    Raises
+    ------
+    ParameterError
+        Naming the key: G placed more or less than once, a value out of range, the
+        differential unknown or a value it needs missing.
+    """
+    kart, violations = assemble(**keys)
+    for violation in violations:
+        if np.any(violation.where):
+            raise ParameterError(violation.key, violation.rule)
+    return kart
+
+
+def assemble(**keys: Any) -> tuple[Kart, list[Violation]]:
+    """The :class:`~kartcli.dynamics.Kart` of kart-file keys (as :func:`kart_from_keys`),
+    unchecked, and its rules by key.
+
+    What :func:`kart_from_keys` checks, element by element: a kart of arrays whose
+    elements break a rule comes back whole, with ``where`` marking them in the
+    violations (in the order :func:`kart_from_keys` reports them), so that a sampler
+    can replace those elements and keep the rest.
+
+    Raises
+    ------
+    ParameterError
+        When G is placed more or less than once, or the differential is unknown: no
+        element could be built.
+    """
+    differential = keys.get("differential", Differential.LOCKED)
+    try:
+        kind = Differential.parse(differential if isinstance(differential, str) else "")
+    except ValueError:
+        spellings = ", ".join(DIFFERENTIALS)
+        raise ParameterError("differential", f"must be one of {spellings}") from None
+    if sum(keys.get(key) is not None for key in CG_PLACEMENTS) != 1:
+        raise ParameterError(
+            CG_PLACEMENTS[0], f"G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}"
+        )
+    l = np.asarray(keys[WHEELBASE], dtype=float)  # noqa: E741
+    found = [
+        Violation(
+            WHEELBASE, "must be a finite number greater than zero", ~(np.isfinite(l) & (l > 0))
+        )
+    ]
+    given = {
+        key: np.asarray(value, dtype=float)
+        for key, value in keys.items()
+        if key in KEYS and KEYS[key].dimension is not None and value is not None
+    }
+    # elements that break a rule (an infinite wheelbase) may give NaN here; they are marked
+    with np.errstate(invalid="ignore", over="ignore"):
+        key, a, b = placement({**given, WHEELBASE: l})
+        if KEYS[key].dimension == "fraction":
+            fraction = given[key]
+            found.append(
+                Violation(
+                    key,
+                    "must lie strictly between 0 and 1 (0 % and 100 %)",
+                    ~((fraction > 0) & (fraction < 1)),
+                )
+            )
+    found.append(
+        Violation(
+            key, "puts G outside the wheelbase (need 0 < a < wheelbase)", ~((a > 0) & (b > 0))
+        )
+    )
+    symbols: dict[str, Any] = {"a": _float(a), "b": _float(b)}
+    for name, spec in KEYS.items():
+        if spec.symbol is None or spec.symbol in symbols or spec.symbol == "differential":
+            continue
+        if spec.symbol in MODEL_SYMBOLS:
+            symbols[spec.symbol] = _float(keys[name])
+        elif spec.symbol not in ("l", "rear_weight_fraction"):  # properties of a and b
+            symbols[spec.symbol] = _optional(keys.get(name))
+    kart = Kart(differential=kind, **symbols)
+    return kart, found + key_violations(kart.violations())
+
+
+def _float(value: ArrayLike) -> ArrayLike:
+    array = np.asarray(value, dtype=float)
+    return float(array) if array.ndim == 0 else array
+
+
+def _optional(value: ArrayLike | None) -> ArrayLike:
+    """An optional parameter as a float or array; NaN when not given."""
+    return math.nan if value is None else _float(value)
 
 
 class Origin(NamedTuple):
@@ -221,21 +365,18 @@ def freed(
 
 def geometry(kart: Kart) -> dict[str, float]:
     """Where G is, all three ways, with the wheelbase (SI): what a file may give only one of."""
-    return {
-        "wheelbase": float(kart.l),
-        "cg_to_front_axle": float(kart.a),
-        "cg_to_rear_axle": float(kart.b),
-        "rear_weight_fraction": float(kart.rear_weight_fraction),
-    }
+    return {key: float(getattr(kart, _symbol(key))) for key in (WHEELBASE, *CG_PLACEMENTS)}
 
 
 def stiffnesses(kart: Kart) -> dict[str, float]:
     """The three axle stiffnesses of a kart (SI), however its file gave them."""
-    return {
-        "front_cornering_stiffness": float(kart.C1),
-        "rear_cornering_stiffness": float(kart.C2),
-        "rear_slip_stiffness": float(kart.Cx2),
-    }
+    return {key: float(getattr(kart, _symbol(key))) for key in STIFFNESS_KEYS}
+
+
+def _symbol(key: str) -> str:
+    symbol = KEYS[key].symbol
+    assert symbol is not None
+    return symbol
 
 
 def distinct_labels(configs: list[KartConfig]) -> list[KartConfig]:
@@ -749,8 +890,6 @@ def kart_of(
     ParameterError
         Naming the key (or tyre block) whose value is outside the model's range.
     """
-    import numpy as np
-
     built = assembled(values, tyres, differential)
     for violation in built.violations:
         if np.any(violation.where):
@@ -789,13 +928,10 @@ def assembled(
     kart, violations = assemble(**model)
     if not from_blocks:
         return Assembled(kart, violations, (), {}, {})
-    import numpy as np
-
     from kartcli.dynamics.tyres import static_axle_loads
 
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
         front, rear = static_axle_loads(kart.m, kart.a, kart.b, GRAVITY)
-    symbol = {key: symbol for symbol, key in KEY_OF_SYMBOL.items()}
     linearised = []
     axles: dict[str, ArrayLike] = {}
     per_tyres: dict[str, Any] = {}
@@ -808,20 +944,18 @@ def assembled(
         bad = ~(np.isfinite(per_tyre) & (per_tyre > 0))
         found.append(Violation(block.name, f"{block.describe(axle)} give no positive {axle}", bad))
         per_tyres[axle], loads[axle] = per_tyre, load
-        axles[symbol[axle]] = _scalar(2 * per_tyre)
+        axles[_symbol(axle)] = _scalar(2 * per_tyre)
         if per_tyre.ndim == 0:
             linearised.append(TyreStiffness(axle, float(per_tyre), float(load), block.name))
     kart = replace(kart, **axles)
     # the model's rules once more, on the stiffnesses the blocks gave
-    found += kart.violations()
+    found += key_violations(kart.violations())
     return Assembled(kart, found, tuple(linearised), per_tyres, loads)
 
 
 def _block_error(built: Assembled, violation: Violation) -> ParameterError:
     """kart_of's error for a tyre block that gives no positive stiffness: its first such
     value and the load it was taken at."""
-    import numpy as np
-
     block_axles = [a for a in built.per_tyre if violation.rule.endswith(f"give no positive {a}")]
     axle = block_axles[0]
     per_tyre = built.per_tyre[axle]

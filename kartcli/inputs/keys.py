@@ -1,24 +1,77 @@
-"""The keys of a kart file, declared once: dimension, meaning, whether required, plausible range.
+"""The keys of a kart file, declared once: :data:`KEYS`.
 
-Config validation (:mod:`kartcli.inputs.karts`), ``--set`` and its completion, ``show``
-and the docs' key table are derived from :data:`KEYS`.
+Each key's :class:`KeySpec` says what it is in the model (its symbol, the field or
+property of :class:`kartcli.dynamics.Kart` that holds its SI value), its dimension and so
+its accepted units, its meaning (messages and the docs' key table), whether it is
+required, its plausible range, and how an output column shows it (header, table unit).
+Everything else that needs to know the keys is derived from here: config validation
+(:mod:`kartcli.inputs.karts`), the ways of giving a tyre stiffness
+(:mod:`kartcli.inputs.tyre_keys`), the kart-key output columns
+(:mod:`kartcli.inputs.columns`), ``show``, ``--set`` and its completion, the names of
+the sensitivity coordinates and of ``target``'s symbols, and the docs' key table.
+``tests/test_keys.py`` pins that no other module lists keys.
+
+The model (:mod:`kartcli.dynamics`) is below this layer and speaks only its symbols
+(``m``, ``J``, ``a``, ``b``, ``l``, ``t2``, ``C1``, ``C2``, ``Cx2``, ``R0``, ``c``,
+``Tp``): its rules and errors name the symbol, and :mod:`kartcli.inputs.karts` translates
+them to the key the user wrote (:data:`KEY_OF_SYMBOL`). The map goes that way because
+the key table is the one place that knows both, and the model must not know kart files.
+
+This module imports neither numpy nor the model: the output columns are derived from
+it, and every command's module (so ``kartcli --help``) imports those. Its references to
+the model, each key's symbol, the differentials a key is required for and the
+ordinary counterpart's values, are therefore names, and ``tests/test_keys.py`` pins
+that they are the model's.
 """
 
 from __future__ import annotations
 
 from typing import NamedTuple
 
-from kartcli.dynamics.parameters import Differential
+from kartcli.inputs.units import DIMENSIONS
 
 
 class KeySpec(NamedTuple):
-    """One kart-file key: its dimension (None for text), meaning, and whether required.
+    """One kart-file key.
 
-    ``plausible`` is the SI range of any vehicle kartcli models, from a child's
-    kart to a truck with a locked axle; a value outside it is computed but
-    warned about, as it is most likely in the wrong unit (``wheelbase: 1045``
-    is 1045 m). ``required_for`` names the differentials that need the key
-    (and are the only ones that use it).
+    Attributes
+    ----------
+    dimension : str or None
+        Of :data:`kartcli.inputs.units.DIMENSIONS` (its units are the accepted ones);
+        None for text and for a tyre block.
+    meaning : str
+        What it is, for messages and the docs' key table.
+    required : bool
+        Whether every kart file must give it.
+    used : bool
+        Whether the model uses it (``front_track`` and ``cg_height`` are read and shown).
+    plausible : tuple of float or None
+        The SI range of any vehicle kartcli models, from a child's kart to a truck
+        with a locked axle; a value outside it is computed but warned about, as it is
+        most likely in the wrong unit (``wheelbase: 1045`` is 1045 m). Every numeric
+        key has one.
+    symbol : str or None
+        The field or property of :class:`kartcli.dynamics.Kart` that holds the key's
+        SI value (``m`` for ``mass``; ``l`` and ``rear_weight_fraction`` are
+        properties); None for a key the model has no symbol for.
+    places_g : bool
+        One of the (alternative) ways of placing G along the wheelbase.
+    half_of : str or None
+        For a one-tyre stiffness, the axle key it is half of.
+    tyre_block : str or None
+        For an axle stiffness, the tyre block (``front_tyre``) that can give it.
+    ordinary : object
+        The value that makes a kart its ordinary counterpart (docs/model.md, "The
+        ordinary vehicle"); None for a key the counterpart keeps.
+    table_unit : str or None
+        The unit tables show it in; None for the SI unit.
+    header : str
+        A table's short name for its column (the key with spaces when empty).
+    rank : int
+        Its column's rank (:class:`kartcli.inputs.columns.Column`).
+    required_for : tuple of str
+        The differentials that need the key (and are the only ones that use it): those
+        whose own symbols (:data:`kartcli.dynamics.parameters.NEEDED`) hold its symbol.
     """
 
     dimension: str | None
@@ -26,10 +79,42 @@ class KeySpec(NamedTuple):
     required: bool = True
     used: bool = True
     plausible: tuple[float, float] | None = None
+    symbol: str | None = None
+    places_g: bool = False
+    half_of: str | None = None
+    tyre_block: str | None = None
+    ordinary: object = None
+    table_unit: str | None = None
+    header: str = ""
+    rank: int = 2
     required_for: tuple[str, ...] = ()
 
+    @property
+    def si_unit(self) -> str:
+        """The SI unit of its values (CSV, JSON, Parquet): ``""`` for text and pure numbers."""
+        return DIMENSIONS[self.dimension].si_unit if self.dimension is not None else ""
 
+    @property
+    def scale(self) -> float:
+        """Table value per SI value: 1000 for a length shown in mm."""
+        if self.dimension is None or self.table_unit is None:
+            return 1.0
+        return 1 / DIMENSIONS[self.dimension].units[self.table_unit]
+
+    @property
+    def is_column(self) -> bool:
+        """Whether it is an output column (sweep axes, ``compare``): every key with a
+        value or a model symbol, i.e. all but the free text and the tyre blocks."""
+        return self.dimension is not None or self.symbol is not None
+
+
+# Plausible ranges, SI. Lengths: a child's kart to a long truck. A position of G is
+# of the same order, but may be close to an axle (a rear-engined vehicle); 5 cm is
+# already less than any kart's. The rear weight fraction: no vehicle carries less
+# than 10 % or more than 90 % of its weight on the rear axle; outside is a percentage
+# written as a fraction (0.58 % for 58 %).
 _LENGTH = (0.3, 15.0)
+_G_POSITION = (0.05, 15.0)
 _TRACK = (0.3, 4.0)
 _STIFFNESS = (1e3, 1e7)
 _TYRE_STIFFNESS = (5e2, 5e6)
@@ -41,36 +126,106 @@ KEYS: dict[str, KeySpec] = {
         required=False,
     ),
     "description": KeySpec(None, "free text", required=False),
-    "mass": KeySpec("mass", "kart + driver", plausible=(20.0, 60_000.0)),
-    "yaw_inertia": KeySpec("inertia", "yaw moment of inertia about G", plausible=(1.0, 1e6)),
-    "wheelbase": KeySpec("length", "front to rear axle", plausible=_LENGTH),
-    "cg_to_front_axle": KeySpec("length", "G behind the front axle (a)", required=False),
-    "cg_to_rear_axle": KeySpec("length", "G ahead of the rear axle (b)", required=False),
-    "rear_weight_fraction": KeySpec("fraction", "static weight on the rear axle", required=False),
-    "rear_track": KeySpec("length", "rear track (t2)", plausible=_TRACK),
+    "mass": KeySpec("mass", "kart + driver", plausible=(20.0, 60_000.0), symbol="m"),
+    "yaw_inertia": KeySpec(
+        "inertia", "yaw moment of inertia about G", plausible=(1.0, 1e6), symbol="J", header="J"
+    ),
+    "wheelbase": KeySpec(
+        "length",
+        "front to rear axle",
+        plausible=_LENGTH,
+        symbol="l",
+        table_unit="mm",
+        header="l",
+    ),
+    "cg_to_front_axle": KeySpec(
+        "length",
+        "G behind the front axle (a)",
+        required=False,
+        plausible=_G_POSITION,
+        symbol="a",
+        places_g=True,
+        table_unit="mm",
+        header="a",
+    ),
+    "cg_to_rear_axle": KeySpec(
+        "length",
+        "G ahead of the rear axle (b)",
+        required=False,
+        plausible=_G_POSITION,
+        symbol="b",
+        places_g=True,
+        table_unit="mm",
+        header="b",
+    ),
+    "rear_weight_fraction": KeySpec(
+        "fraction",
+        "static weight on the rear axle",
+        required=False,
+        plausible=(0.1, 0.9),
+        symbol="rear_weight_fraction",
+        places_g=True,
+        table_unit="%",
+        header="rear weight",
+    ),
+    "rear_track": KeySpec(
+        "length", "rear track (t2)", plausible=_TRACK, symbol="t2", table_unit="mm", header="t2"
+    ),
     "front_cornering_stiffness": KeySpec(
-        "cornering stiffness", "whole front axle (C1)", required=False, plausible=_STIFFNESS
+        "cornering stiffness",
+        "whole front axle (C1)",
+        required=False,
+        plausible=_STIFFNESS,
+        symbol="C1",
+        tyre_block="front_tyre",
+        table_unit="N/deg",
+        header="C1",
     ),
     "front_tyre_cornering_stiffness": KeySpec(
-        "cornering stiffness", "one front tyre (C1 / 2)", required=False, plausible=_TYRE_STIFFNESS
+        "cornering stiffness",
+        "one front tyre (C1 / 2)",
+        required=False,
+        plausible=_TYRE_STIFFNESS,
+        half_of="front_cornering_stiffness",
+        table_unit="N/deg",
+        header="front tyre C",
     ),
     "rear_cornering_stiffness": KeySpec(
-        "cornering stiffness", "whole rear axle (C2)", required=False, plausible=_STIFFNESS
+        "cornering stiffness",
+        "whole rear axle (C2)",
+        required=False,
+        plausible=_STIFFNESS,
+        symbol="C2",
+        tyre_block="rear_tyre",
+        table_unit="N/deg",
+        header="C2",
     ),
     "rear_tyre_cornering_stiffness": KeySpec(
-        "cornering stiffness", "one rear tyre (C2 / 2)", required=False, plausible=_TYRE_STIFFNESS
+        "cornering stiffness",
+        "one rear tyre (C2 / 2)",
+        required=False,
+        plausible=_TYRE_STIFFNESS,
+        half_of="rear_cornering_stiffness",
+        table_unit="N/deg",
+        header="rear tyre C",
     ),
     "rear_slip_stiffness": KeySpec(
         "slip stiffness",
         "whole rear axle, per unit slip (Cx2)",
         required=False,
         plausible=_STIFFNESS,
+        symbol="Cx2",
+        tyre_block="rear_tyre",
+        ordinary=0.0,
+        header="Cx2",
     ),
     "rear_tyre_slip_stiffness": KeySpec(
         "slip stiffness",
         "one rear tyre, per unit slip (Cx2 / 2)",
         required=False,
         plausible=_TYRE_STIFFNESS,
+        half_of="rear_slip_stiffness",
+        header="rear tyre Cx",
     ),
     "front_tyre": KeySpec(
         None,
@@ -84,27 +239,50 @@ KEYS: dict[str, KeySpec] = {
         "nominal_load, lambda_Fz0",
         required=False,
     ),
-    "front_track": KeySpec("length", "front track", required=False, used=False, plausible=_TRACK),
+    "front_track": KeySpec(
+        "length",
+        "front track",
+        required=False,
+        used=False,
+        plausible=_TRACK,
+        table_unit="mm",
+        header="front track",
+    ),
     "cg_height": KeySpec(
-        "length", "height of G", required=False, used=False, plausible=(0.05, 3.0)
+        "length",
+        "height of G",
+        required=False,
+        used=False,
+        plausible=(0.05, 3.0),
+        table_unit="mm",
+        header="G height",
     ),
     "rolling_radius": KeySpec(
         "length",
         "rear tyre rolling radius (R0)",
         required=False,
         plausible=(0.05, 1.5),
+        symbol="R0",
+        table_unit="mm",
+        header="rolling radius",
         required_for=("viscous", "clutch"),
     ),
+    # the last four columns rank 1: narrow tables drop them with the figures
     "differential": KeySpec(
         None,
         "locked (default), open, viscous or clutch: what joins the rear wheels",
         required=False,
+        symbol="differential",
+        ordinary="open",
+        rank=1,
     ),
     "differential_viscous_coefficient": KeySpec(
         "viscous coefficient",
         "torque per wheel-speed difference of a viscous coupling (c)",
         required=False,
         plausible=(0.1, 1e5),
+        symbol="c",
+        rank=1,
         required_for=("viscous",),
     ),
     "differential_preload": KeySpec(
@@ -112,6 +290,8 @@ KEYS: dict[str, KeySpec] = {
         "torque difference a clutch differential carries without slipping (Tp)",
         required=False,
         plausible=(1.0, 2e4),
+        symbol="Tp",
+        rank=1,
         required_for=("clutch",),
     ),
     "steering_ratio": KeySpec(
@@ -119,11 +299,23 @@ KEYS: dict[str, KeySpec] = {
         "steering-wheel angle per front road-wheel angle",
         required=False,
         plausible=(0.5, 40.0),
+        symbol="steering_ratio",
+        rank=1,
     ),
 }
 
-#: The spellings of the ``differential`` key.
-DIFFERENTIALS = tuple(d.value for d in Differential)
-
 #: Keys that take a number, i.e. that `--set` and `sweep --vary` can give a value.
 NUMERIC_KEYS = tuple(key for key, spec in KEYS.items() if spec.dimension is not None)
+
+#: The key of each model symbol, so that the model's errors speak the user's language.
+KEY_OF_SYMBOL = {spec.symbol: key for key, spec in KEYS.items() if spec.symbol is not None}
+
+#: The ways of placing G along the wheelbase; a kart is given exactly one.
+CG_PLACEMENTS = tuple(key for key, spec in KEYS.items() if spec.places_g)
+
+#: The keys that make a kart its ordinary counterpart, no slip stiffness on a locked
+#: axle and an open differential (docs/model.md, "The ordinary vehicle").
+ORDINARY = {key: spec.ordinary for key, spec in KEYS.items() if spec.ordinary is not None}
+
+#: The key of the wheelbase, which G's placement is along.
+WHEELBASE = KEY_OF_SYMBOL["l"]

@@ -24,6 +24,7 @@ from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, NamedTuple
 
 from kartcli.errors import InputError, printable
+from kartcli.inputs.keys import KEYS
 from kartcli.inputs.units import STANDARD_GRAVITY, UnitError, parse_quantity
 
 if TYPE_CHECKING:
@@ -43,53 +44,40 @@ __all__ = [
     "without_other_ways",
 ]
 
-#: The model's three axle stiffnesses.
-STIFFNESS_KEYS = ("front_cornering_stiffness", "rear_cornering_stiffness", "rear_slip_stiffness")
+#: The model's three axle stiffnesses: the keys a tyre block can give.
+STIFFNESS_KEYS = tuple(key for key, spec in KEYS.items() if spec.tyre_block is not None)
 
 #: Each one-tyre key and the axle key it is half of.
-PER_TYRE = {
-    "front_tyre_cornering_stiffness": "front_cornering_stiffness",
-    "rear_tyre_cornering_stiffness": "rear_cornering_stiffness",
-    "rear_tyre_slip_stiffness": "rear_slip_stiffness",
-}
+PER_TYRE = {key: spec.half_of for key, spec in KEYS.items() if spec.half_of is not None}
 #: The one-tyre key of each axle key.
 TYRE_KEY = {axle: tyre for tyre, axle in PER_TYRE.items()}
 
 #: Each tyre block and the axle stiffnesses it can give.
 BLOCKS = {
-    "front_tyre": ("front_cornering_stiffness",),
-    "rear_tyre": ("rear_cornering_stiffness", "rear_slip_stiffness"),
+    block: tuple(axle for axle in STIFFNESS_KEYS if KEYS[axle].tyre_block == block)
+    for block in dict.fromkeys(KEYS[axle].tyre_block or "" for axle in STIFFNESS_KEYS)
 }
 
 #: The ways of giving each axle stiffness; a kart gives exactly one.
-WAYS = {
-    axle: (axle, TYRE_KEY[axle], next(b for b, gives in BLOCKS.items() if axle in gives))
-    for axle in STIFFNESS_KEYS
-}
+WAYS = {axle: (axle, TYRE_KEY[axle], KEYS[axle].tyre_block or "") for axle in STIFFNESS_KEYS}
 
-#: Each axle stiffness as messages name it.
-NAMES = {
-    "front_cornering_stiffness": "the front cornering stiffness (C1)",
-    "rear_cornering_stiffness": "the rear cornering stiffness (C2)",
-    "rear_slip_stiffness": "the rear slip stiffness (Cx2)",
-}
+#: Each axle stiffness as messages name it: "the front cornering stiffness (C1)".
+NAMES = {axle: f"the {axle.replace('_', ' ')} ({KEYS[axle].symbol})" for axle in STIFFNESS_KEYS}
 
 #: Gravity for the static loads of a tyre block, m/s².
 GRAVITY = STANDARD_GRAVITY
 
-#: The coefficients of each stiffness, in a block.
-COEFFICIENTS = {
-    "front_cornering_stiffness": ("pKy1", "pKy2", "pKy4"),
-    "rear_cornering_stiffness": ("pKy1", "pKy2", "pKy4"),
-    "rear_slip_stiffness": ("pKx1", "pKx2", "pKx3"),
+#: The Magic Formula coefficients of a tyre's stiffness of each kind.
+_COEFFICIENTS = {
+    "cornering stiffness": ("pKy1", "pKy2", "pKy4"),
+    "slip stiffness": ("pKx1", "pKx2", "pKx3"),
 }
 
-#: What each axle stiffness is, in words.
-WHAT = {
-    "front_cornering_stiffness": "cornering stiffness",
-    "rear_cornering_stiffness": "cornering stiffness",
-    "rear_slip_stiffness": "slip stiffness",
-}
+#: What each axle stiffness is, in words: its dimension.
+WHAT = {axle: KEYS[axle].dimension or "" for axle in STIFFNESS_KEYS}
+
+#: The coefficients of each stiffness, in a block.
+COEFFICIENTS = {axle: _COEFFICIENTS[WHAT[axle]] for axle in STIFFNESS_KEYS}
 
 
 class TyreStiffness(NamedTuple):
@@ -135,7 +123,7 @@ class TyreBlock:
 
         c = self.coefficients
         nominal = {"nominal_load": c["nominal_load"], "lambda_Fz0": c["lambda_Fz0"]}
-        if key == "rear_slip_stiffness":
+        if WHAT[key] == "slip stiffness":
             return slip_stiffness(load, pKx1=c["pKx1"], pKx2=c["pKx2"], pKx3=c["pKx3"], **nominal)
         return cornering_stiffness(load, pKy1=c["pKy1"], pKy2=c["pKy2"], pKy4=c["pKy4"], **nominal)
 

@@ -120,6 +120,7 @@ def rows(
     from kartcli.analysis.figure_points import label
     from kartcli.analysis.validity import NoSteadyState, UnreachableTurns
     from kartcli.dynamics import derivatives
+    from kartcli.inputs.keys import KEY_OF_SYMBOL
 
     p = derivatives.parameter_values(config.kart)
     parameters = (
@@ -152,7 +153,7 @@ def rows(
                 elasticity = clean(derivative * float(p[parameter]) / F + 0.0)
             block.append(
                 {
-                    "parameter": parameter,
+                    "parameter": KEY_OF_SYMBOL[parameter],
                     "figure": name,
                     "value": clean(F),
                     "derivative": derivative,

@@ -26,7 +26,8 @@ def rows(configs: list[KartConfig]) -> Result:
     """Every key given (from the file or ``--set``), then the derived placement of G and the
     stiffnesses of one tyre and of the axle, however they were given, with the loads a Magic
     Formula tyre was linearised at."""
-    from kartcli.inputs.karts import KEYS, geometry
+    from kartcli.inputs.karts import geometry
+    from kartcli.inputs.keys import KEYS
 
     found: list[dict[str, Value]] = []
     for config in configs:
@@ -40,12 +41,12 @@ def rows(configs: list[KartConfig]) -> Result:
                 given = config.origins[key].override
                 origin = "--set" if given else config.sources.get(key, "file")
                 unused = " (unused by the model)" if config.unused(key) else ""
-                si_unit = COLUMNS[key].si_unit
+                si_unit = KEYS[key].si_unit
                 found.append(_row(config, key, config.values[key], si_unit, origin + unused))
         derived = geometry(config.kart)
         for key, value in derived.items():
             if key not in config.values:
-                found.append(_row(config, key, value, COLUMNS[key].si_unit, "derived"))
+                found.append(_row(config, key, value, KEYS[key].si_unit, "derived"))
         front = 1 - derived["rear_weight_fraction"]  # shown in % like the rear fraction
         percent = COLUMNS["rear_weight_fraction"]
         found.append(_row(config, "front_weight_fraction", front, "", "derived", percent))
@@ -73,6 +74,7 @@ def _stiffness_rows(config: KartConfig) -> list[dict[str, Value]]:
     the static load of each tyre whose stiffness came from its Magic Formula coefficients."""
     from kartcli.inputs.fastest_lap import FASTEST_LAP_GRAVITY
     from kartcli.inputs.karts import stiffnesses
+    from kartcli.inputs.keys import KEYS
     from kartcli.inputs.tyre_keys import BLOCKS, GRAVITY, TYRE_KEY
 
     axles = stiffnesses(config.kart)
@@ -81,7 +83,7 @@ def _stiffness_rows(config: KartConfig) -> list[dict[str, Value]]:
     loads: set[str] = set()
     for axle, value in axles.items():
         tyre_key = TYRE_KEY[axle]
-        unit = COLUMNS[axle].si_unit
+        unit = KEYS[axle].si_unit
         if axle in linear:
             s = linear[axle]
             end = "front" if axle.startswith("front") else "rear"
