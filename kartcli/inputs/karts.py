@@ -8,6 +8,7 @@ whose message names the file (or ``--set``), the key and what was expected.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import functools
 import math
 import sys
@@ -190,14 +191,17 @@ def assemble(**keys: Any) -> tuple[Kart, list[Violation]]:
     )
     symbols: dict[str, Any] = {"a": _float(a), "b": _float(b)}
     for name, spec in KEYS.items():
-        if spec.symbol is None or spec.symbol in symbols or spec.symbol == "differential":
+        # the wheelbase and the weight fraction are properties of a and b, no fields
+        if spec.symbol not in _NUMBER_FIELDS or spec.symbol in symbols:
             continue
-        if spec.symbol in MODEL_SYMBOLS:
-            symbols[spec.symbol] = _float(keys[name])
-        elif spec.symbol not in ("l", "rear_weight_fraction"):  # properties of a and b
-            symbols[spec.symbol] = _optional(keys.get(name))
+        value = keys[name] if spec.symbol in MODEL_SYMBOLS else keys.get(name)
+        symbols[spec.symbol] = _optional(value)
     kart = Kart(differential=kind, **symbols)
     return kart, found + key_violations(kart.violations())
+
+
+#: The fields of the model's kart that hold numbers (all but the differential).
+_NUMBER_FIELDS = {f.name for f in dataclasses.fields(Kart) if f.name != "differential"}
 
 
 def _float(value: ArrayLike) -> ArrayLike:
