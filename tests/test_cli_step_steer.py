@@ -336,9 +336,9 @@ def test_many_speeds_take_memory_for_their_rows_only() -> None:
     import tracemalloc
 
     from kartcli.cli.commands import step_steer
-    from kartcli.cli.options import load
+    from kartcli.cli.options import Warnings, load
 
-    karts = load(["reference"], None)
+    karts = load(["reference"], None, warn=Warnings())
     speeds = np.arange(1.0, 20001.0)
     tracemalloc.start()
     try:

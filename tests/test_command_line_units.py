@@ -13,7 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from kartcli.analysis.result import Result
-from kartcli.cli.render import to_json
+from kartcli.cli.writers import to_json
 from kartcli.inputs.units import parse_quantity
 from kartcli.inputs.values import parse_values
 from tests.conftest import kart_yaml, read_csv

@@ -103,7 +103,7 @@ def _variant(tmp_path: Path, name: str, **replaced: str) -> str:
 def _three(tmp_path: Path) -> list[KartConfig]:
     """Three karts whose neutral-steer and critical speeds lie within 3 km/h of each
     other: the labels of the marks would overlap if placed alike."""
-    from kartcli.cli.options import load
+    from kartcli.cli.options import Warnings, load
 
     return load(
         [
@@ -112,6 +112,7 @@ def _three(tmp_path: Path) -> list[KartConfig]:
             _variant(tmp_path, "tracked 1150", **{"rear_track: 1200 mm": "rear_track: 1150 mm"}),
         ],
         None,
+        warn=Warnings(),
     )
 
 

@@ -13,7 +13,7 @@ import sys
 import pytest
 
 from kartcli.analysis.result import Result, Value
-from kartcli.cli import options
+from kartcli.cli import writers
 from kartcli.cli.render import render
 from kartcli.inputs.karts import SHIPPED_DIR
 from tests.conftest import table_headers
@@ -58,7 +58,7 @@ WIDTHS = (80, 120)
 
 def _on_terminal(cli, monkeypatch, width: int, *args: str):
     """Run as if stdout were a terminal of ``width`` columns (without colour, to measure)."""
-    monkeypatch.setattr(options, "terminal_width", lambda: width)
+    monkeypatch.setattr(writers, "terminal_width", lambda: width)
     monkeypatch.setenv("NO_COLOR", "1")
     return cli(*args)
 
@@ -125,9 +125,7 @@ def test_large_numbers_are_written_out_and_small_ones_keep_four_digits() -> None
     rows: list[dict[str, Value]] = [
         {"config": "a", "rear_slip_stiffness": 24000.0, "understeer_gradient": 1e-9}
     ]
-    text = render(
-        Result("t", ("config", "rear_slip_stiffness", "understeer_gradient"), rows), "table"
-    )
+    text = render(Result("t", ("config", "rear_slip_stiffness", "understeer_gradient"), rows))
     assert "24000" in text and "2.4e+04" not in text
     assert "5.619e-07" in text  # 1e-9 rad/(m/s²) in deg/g
 

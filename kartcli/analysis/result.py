@@ -1,7 +1,7 @@
-"""What a command computes: rows of SI values under named columns.
+"""What a command computes: rows of SI values under named columns, and maybe a drawing.
 
-Columns are declared in :mod:`kartcli.inputs.columns`; :mod:`kartcli.cli.render` turns
-a :class:`Result` into a table, CSV or JSON.
+Columns are declared in :mod:`kartcli.inputs.columns`; :mod:`kartcli.cli.writers` writes
+a :class:`Result` as a table, CSV or JSON, or its drawing as a plot.
 """
 
 from __future__ import annotations
@@ -26,6 +26,8 @@ class Result:
     warnings: list[str] = field(default_factory=list)
     #: A table of another shape than a row per row (compare's pivot), given colour or not.
     layout: Callable[[bool], str] | None = None
+    #: The plot of the rows, drawn only when one is written: a matplotlib figure.
+    drawing: Callable[[], Any] | None = None
 
 
 def row_values(shape: tuple[int, ...], array: Any) -> list[Any]:

@@ -1,38 +1,39 @@
-"""What every command shares: its option types, loading configs, parsing values, emitting.
+"""What every command shares: its option types, loading configs, parsing values, and
+where its output goes.
 
 A command module (kartcli/cli/commands/) declares its parameters with the types
-here and hands its :class:`~kartcli.analysis.result.Result` to :func:`emit`, so that
-``--set``, ``--format``, ``-o``, ``--columns`` and ``--strict`` read and behave
+here, resolves its output once (:func:`destination`, from its ``--format``,
+``-o``, ``--columns``, ``--strict`` and the plot options) into a
+:class:`Destination`, and hands its :class:`~kartcli.analysis.result.Result`
+to :func:`kartcli.cli.writers.emit`, so that these options read and behave
 alike in every command without code of its own:
 
 - the format follows the ``-o`` suffix unless ``--format`` is given (a
   ``--format`` that contradicts the suffix is a usage error), ``-o -`` is stdout;
+- ``-o FILE.png``, ``.svg`` or ``.pdf`` is a plot where the command draws one;
 - ``-`` as a CONFIG is YAML read from stdin; several bad configs are all reported;
 - a bare number implausible in SI and plausible in another unit is warned of;
 - ``--strict`` (``KARTCLI_STRICT=1``) turns every warning into an error before
-  anything is written;
+  anything is written (:class:`Warnings`, which the parsers here are handed);
 - a table on a terminal fits its width; ``--columns`` picks the columns.
 
-``--strict`` (every command) and ``--columns`` (every command with a
-``--format``) are added by :class:`kartcli.cli.process.KartcliCommand`
-(:func:`shared_parameters`); their values are read from the click context.
 Like the command modules, this one imports only typer and light kartcli
 modules; numpy, yaml and rich come with the work that needs them.
 """
 
 from __future__ import annotations
 
-import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
+from dataclasses import dataclass
 from enum import Enum, StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from kartcli.cli import _click as click
-from kartcli.cli._click import STRING, ParameterSource, get_current_context
+from kartcli.cli import plotting
+from kartcli.cli.destination import check_output_path, is_stdout
 from kartcli.errors import InputError, printable
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
@@ -40,7 +41,6 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
-    from kartcli.analysis.result import Result
     from kartcli.inputs.karts import KartConfig
 
 
@@ -63,13 +63,10 @@ SUFFIX_FORMATS = {
 }
 #: The formats of plots.
 PLOT_FORMATS = ("png", "svg", "pdf")
-#: What :func:`emit` writes, for a command with no ``--format`` of its own.
+#: The formats of a command with the shared ``--format`` (:class:`Format`).
 EMITTED_FORMATS = ("table", "csv", "json")
-
-#: Context keys under which the shared options keep their values.
-STRICT = "kartcli.strict"
-COLUMNS = "kartcli.columns"
-LOADED = "kartcli.configs"
+#: Row formats that are not text, written to a file only.
+BINARY_FORMATS = ("parquet",)
 
 
 def _shipped_names(incomplete: str) -> list[str]:
@@ -138,12 +135,14 @@ Sets = Annotated[
     ),
 ]
 FormatOption = Annotated[
-    Format,
+    Format | None,
     typer.Option(
         "--format",
         "-f",
         help="table (engineering units) or csv/json (SI); by default the -o suffix's "
         "(.csv, .json), else table.",
+        # None when not given, so that the -o suffix can decide; the help says "else table"
+        show_default=False,
     ),
 ]
 Output = Annotated[
@@ -178,20 +177,8 @@ Size = Annotated[
     ),
 ]
 
-#: The held values a manoeuvre defaults to, where a command has defaults (diagram, understeer).
-HELD_DEFAULTS = {"speed": "8,12,16 m/s", "radius": "10,20,40 m", "steer_angle": "1,2,3 deg"}
 
-
-def _context() -> click.Context | None:
-    return get_current_context(silent=True)
-
-
-def _remember(ctx: click.Context, param: click.Parameter, value: Any) -> Any:
-    ctx.meta[f"kartcli.{param.name}"] = value
-    return value
-
-
-def _complete_columns(_ctx: Any, _args: list[str], incomplete: str) -> list[str]:
+def _complete_columns(incomplete: str) -> list[str]:
     from kartcli.inputs.columns import COLUMNS as DECLARED
 
     done, _, start = incomplete.rpartition(",")
@@ -199,48 +186,209 @@ def _complete_columns(_ctx: Any, _args: list[str], incomplete: str) -> list[str]
     return [f"{prefix}{name}" for name in DECLARED if name.startswith(start)]
 
 
-def shared_parameters() -> list[click.Parameter]:
-    """``--columns`` and ``--strict``, which :class:`kartcli.cli.process.KartcliCommand` adds to
-    the commands (``--columns`` to those with a ``--format``); their values go to the
-    context, for :func:`emit` and :func:`warn`."""
-    from typer.core import TyperOption
+#: ``--columns``, last but one option of every command with a ``--format``.
+Columns = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--columns",
+        metavar="NAME,...",
+        autocompletion=_complete_columns,
+        help="Only these output columns, in this order, their names separated by "
+        "commas (table, CSV and JSON).",
+        show_default=False,
+    ),
+]
+#: ``--strict``, the last option of every command.
+Strict = Annotated[
+    bool,
+    typer.Option(
+        "--strict",
+        envvar="KARTCLI_STRICT",
+        show_envvar=False,  # the help names it
+        help="Every warning is an error: exit 2, nothing written (or KARTCLI_STRICT=1).",
+        show_default=False,
+    ),
+]
 
-    return [
-        TyperOption(
-            param_decls=["--columns"],
-            type=STRING,
-            multiple=True,
-            metavar="NAME,...",
-            expose_value=False,
-            callback=_remember,
-            autocompletion=_complete_columns,
-            help="Only these output columns, in this order, their names separated by "
-            "commas (table, CSV and JSON).",
-        ),
-        TyperOption(
-            param_decls=["--strict"],
-            is_flag=True,
-            default=False,
-            envvar="KARTCLI_STRICT",
-            expose_value=False,
-            callback=_remember,
-            help="Every warning is an error: exit 2, nothing written (or KARTCLI_STRICT=1).",
-        ),
-    ]
+#: The held values a manoeuvre defaults to, where a command has defaults (diagram, understeer).
+HELD_DEFAULTS = {"speed": "8,12,16 m/s", "radius": "10,20,40 m", "steer_angle": "1,2,3 deg"}
 
 
-def strict() -> bool:
-    """Whether warnings are errors: ``--strict`` or ``KARTCLI_STRICT=1``."""
-    ctx = _context()
-    if ctx is not None and STRICT in ctx.meta:
-        return bool(ctx.meta[STRICT])
-    return os.environ.get("KARTCLI_STRICT", "").strip().lower() not in ("", "0", "false", "no")
+@dataclass(frozen=True)
+class Warnings:
+    """What one run does with its warnings: a ``kartcli: warning:`` line each on stderr,
+    or with ``--strict`` the error (exit status 2) that stops the run before anything
+    is written. The parsers of this module are handed one (``warn=``)."""
+
+    strict: bool = False
+
+    def __call__(self, warnings: Sequence[str]) -> None:
+        """Give the warnings: as lines on stderr, or with ``--strict`` as the error."""
+        if not warnings:
+            return
+        if self.strict:
+            raise InputError("\n".join(f"--strict: {warning}" for warning in warnings))
+        for warning in warnings:
+            sys.stderr.write(f"kartcli: warning: {warning}\n")
+
+    def refuse(self, warnings: Sequence[str]) -> None:
+        """With ``--strict``, the warnings as the error that stops the run, to be called
+        before anything is written; nothing without it (they are given after the output)."""
+        if self.strict:
+            self(warnings)
 
 
-def selected_columns() -> list[str] | None:
-    """The ``--columns`` given, or None."""
-    ctx = _context()
-    given = ctx.meta.get(COLUMNS) if ctx is not None else None
+@dataclass(frozen=True)
+class Plot:
+    """A drawing to write: its format (png, svg, pdf), where (None: stdout), its pixels
+    per inch (None: :data:`kartcli.cli.plotting.DEFAULT_DPI`) and its size in inches
+    (None: the drawing's own)."""
+
+    format: str
+    path: Path | None
+    dpi: int | None
+    size: tuple[float, float] | None
+
+
+@dataclass(frozen=True)
+class Destination:
+    """Where and how a command's output is written, resolved once (:func:`destination`).
+
+    ``format`` is that of the rows (table, csv, json, parquet), or the plot's when
+    only a plot is written; ``path`` is None for stdout; ``columns`` those of
+    ``--columns`` (None: all); ``plot`` the drawing written instead of the rows
+    (:attr:`rows` false) or beside them (montecarlo's histograms, the rows then
+    going to stdout); ``plot_warnings`` what the plot options are warned of, given
+    with the result's.
+    """
+
+    command: str
+    format: str
+    path: Path | None
+    columns: tuple[str, ...] | None = None
+    strict: bool = False
+    plot: Plot | None = None
+    plot_warnings: tuple[str, ...] = ()
+
+    @property
+    def rows(self) -> bool:
+        """Whether rows are written (and not only a plot)."""
+        return self.format not in PLOT_FORMATS
+
+    @property
+    def warn(self) -> Warnings:
+        """What this run does with its warnings (``--strict``)."""
+        return Warnings(self.strict)
+
+    def pick(self, available: Sequence[str]) -> list[str]:
+        """The columns written: those of ``--columns`` (each one of ``available``), or all."""
+        if self.columns is None:
+            return list(available)
+        for name in self.columns:
+            if name not in available:
+                from kartcli.errors import suggest
+
+                raise InputError(
+                    f"--columns {printable(name)}: not a column of this output"
+                    f"{suggest(name, list(available))}; its columns are {', '.join(available)}"
+                )
+        return list(self.columns)
+
+
+class Plots(StrEnum):
+    """How a command plots, when its ``--format`` names no plot format."""
+
+    #: Not at all: a plot suffix is a format it does not write.
+    never = "never"
+    #: ``-o FILE.png|svg|pdf`` is a plot instead of the rows (step-steer, frequency-response).
+    instead = "instead"
+    #: ``-o FILE.png|svg|pdf`` is a plot, and the rows go to stdout (montecarlo).
+    beside = "beside"
+
+
+def destination(
+    command: str,
+    fmt: Enum | str | None,
+    path: Path | None,
+    columns: Sequence[str] | None = None,
+    strict: bool = False,
+    *,
+    formats: Sequence[str] = EMITTED_FORMATS,
+    default: str | None = "table",
+    plots: Plots = Plots.never,
+    named_by_suffix: bool = True,
+    dpi: int | None = None,
+    size: str | None = None,
+    plot_size: tuple[float, float] = (0.0, 0.0),
+) -> Destination:
+    """A command's output, resolved once, before any work, from its options.
+
+    ``fmt`` is ``--format`` (None when not given), which takes ``formats``;
+    ``path`` is ``-o``; ``default`` the format when neither ``--format`` nor a
+    known ``-o`` suffix names one (None: a plot, whose suffix must then be given,
+    as for diagram); ``named_by_suffix`` false keeps the suffix from naming a
+    format (import's kart file is YAML whatever its name); ``dpi``, ``size``
+    (as given) and ``plot_size`` (inches, when ``--size`` is not given) are a plot's.
+
+    The format follows the ``-o`` suffix unless ``--format`` is given; a
+    ``--format`` that contradicts a known suffix, a suffix for a format the
+    command does not write, Parquet to stdout, an ``-o`` that cannot be written
+    (:func:`kartcli.cli.destination.check_output_path`), an unknown
+    ``--columns`` name and plot options that do not apply are usage errors here.
+    With ``--strict`` the plot options' warnings are refused here too.
+    """
+    chosen = fmt.value if isinstance(fmt, Enum) else fmt
+    named = named_by_suffix and path is not None and not is_stdout(path)
+    suffix = path.suffix.lower() if named and path is not None else ""
+    by_suffix = SUFFIX_FORMATS.get(suffix)
+    plot = None
+    if plots is not Plots.never and by_suffix in PLOT_FORMATS and by_suffix not in formats:
+        assert path is not None and by_suffix is not None
+        if plots is Plots.instead and chosen is not None:
+            raise InputError(
+                f"-o {path} is a plot; --format {chosen} is for data: drop one of them"
+            )
+        plot = by_suffix
+        written = by_suffix if plots is Plots.instead else chosen or default
+    elif by_suffix is not None and chosen is not None and chosen != by_suffix:
+        raise InputError(
+            f"-o {path}: the suffix {suffix} says {by_suffix}, but --format is "
+            f"{chosen}; drop --format or name the file for it"
+        )
+    elif by_suffix is not None and chosen is None and by_suffix not in formats:
+        raise InputError(
+            f"-o {path}: {command} does not write {by_suffix} (it writes "
+            f"{', '.join(formats)}); use another suffix or --format"
+        )
+    else:
+        written = chosen or by_suffix or default
+        if written in PLOT_FORMATS:
+            plot = written
+    if written is None:  # a plot, by the suffix
+        if path is None or is_stdout(path):
+            raise InputError(
+                f"{command} needs -o FILE.png|svg|pdf for a plot, or --format csv|json"
+            )
+        written = plot = plotting.check_plot_path(path)
+    if written in BINARY_FORMATS and is_stdout(path):
+        raise InputError("--format parquet needs -o FILE (Parquet is not written to stdout)")
+    inches, plot_warnings = plotting.settings(plot or written, path, dpi, size, plot_size)
+    Warnings(strict).refuse(plot_warnings)
+    picked = _column_names(columns)
+    if picked is not None and written in PLOT_FORMATS:
+        raise InputError(
+            f"--columns: a {written} plot has no columns; they are the points' (csv, json)"
+        )
+    if path is not None:
+        check_output_path(path)
+    drawing = None if plot is None else Plot(plot, path, dpi, inches if size else None)
+    rows_path = None if plot is not None and written not in PLOT_FORMATS else path
+    return Destination(command, written, rows_path, picked, strict, drawing, tuple(plot_warnings))
+
+
+def _column_names(given: Sequence[str] | None) -> tuple[str, ...] | None:
+    """The names ``--columns`` gives, refusing, before any work, a name that is no column
+    of any output."""
     if not given:
         return None
     names = [n.strip() for item in given for n in item.split(",") if n.strip()]
@@ -248,40 +396,20 @@ def selected_columns() -> list[str] | None:
         raise InputError("--columns: expected column names, e.g. --columns config,speed")
     if len(set(names)) != len(names):
         raise InputError("--columns: a column is listed twice")
-    return names
-
-
-def columns(available: Sequence[str]) -> list[str]:
-    """The output columns: those of ``--columns`` (each one of ``available``), or all."""
-    chosen = selected_columns()
-    if chosen is None:
-        return list(available)
-    for name in chosen:
-        if name not in available:
-            from kartcli.errors import suggest
-
-            raise InputError(
-                f"--columns {printable(name)}: not a column of this output"
-                f"{suggest(name, list(available))}; its columns are {', '.join(available)}"
-            )
-    return chosen
-
-
-def _check_column_names() -> None:
-    """Refuse, before any work, a ``--columns`` name that is no column of any output."""
     from kartcli.inputs.columns import COLUMNS as DECLARED
 
-    for name in selected_columns() or []:
+    for name in names:
         if name not in DECLARED:
             from kartcli.errors import suggest
 
             raise InputError(
                 f"--columns {printable(name)}: no such column{suggest(name, list(DECLARED))}"
             )
+    return tuple(names)
 
 
 def load(
-    configs: list[str], sets: list[str] | None, *, base: str | None = None
+    configs: list[str], sets: list[str] | None, *, warn: Warnings, base: str | None = None
 ) -> list[KartConfig]:
     """The configs with ``--set`` applied, labelled apart; implausible values are warned of.
 
@@ -312,171 +440,7 @@ def load(
     if problems:
         raise InputError("\n".join(dict.fromkeys(problems)))
     warn(list(dict.fromkeys(w for config in loaded for w in implausible(config))))
-    labelled = distinct_labels(loaded)
-    ctx = _context()
-    if ctx is not None:
-        ctx.meta.setdefault(LOADED, []).extend(labelled)
-    return labelled
-
-
-def _value(fmt: object) -> str | None:
-    return fmt.value if isinstance(fmt, Enum) else (None if fmt is None else str(fmt))
-
-
-def _format_parameter(ctx: click.Context) -> click.Parameter | None:
-    return next((p for p in ctx.command.params if "--format" in getattr(p, "opts", ())), None)
-
-
-def output_format(fmt: object, output: Path | None, *, plots_elsewhere: bool = False) -> str | None:
-    """The format to write: the ``-o`` suffix's unless ``--format`` was given.
-
-    ``fmt`` is the command's ``--format`` value (its default when not given).
-    An explicit ``--format`` contradicting a known suffix, and a suffix for a
-    format the command does not write, are usage errors; an unknown suffix
-    keeps ``fmt``. ``plots_elsewhere`` lets a plot suffix the ``--format``
-    does not name pass: a command that plots by the suffix itself
-    (:func:`kartcli.cli.plotting.plot_or_data`) never emits rows there.
-    """
-    chosen = _value(fmt)
-    ctx = _context()
-    from kartcli.cli.destination import is_stdout
-
-    if ctx is None or output is None or is_stdout(output):
-        return chosen
-    by_suffix = SUFFIX_FORMATS.get(output.suffix.lower())
-    if by_suffix is None:
-        return chosen
-    parameter = _format_parameter(ctx)
-    choices = getattr(getattr(parameter, "type", None), "choices", None)
-    writable = [str(c) for c in choices] if choices else list(EMITTED_FORMATS)
-    if plots_elsewhere and by_suffix in PLOT_FORMATS and by_suffix not in writable:
-        return chosen
-    given = False
-    if parameter is not None and parameter.name is not None:
-        source = ctx.get_parameter_source(parameter.name)
-        given = source not in (None, ParameterSource.DEFAULT)
-    if given:
-        if chosen != by_suffix:
-            raise InputError(
-                f"-o {output}: the suffix {output.suffix} says {by_suffix}, but --format is "
-                f"{chosen}; drop --format or name the file for it"
-            )
-        return chosen
-    if by_suffix not in writable:
-        raise InputError(
-            f"-o {output}: {ctx.info_name} does not write {by_suffix} (it writes "
-            f"{', '.join(writable)}); use another suffix or --format"
-        )
-    return by_suffix
-
-
-def precheck(output: Path | None, option: str = "-o") -> None:
-    """Refuse, before any work is done, an output path that cannot be written, a format
-    that contradicts its suffix and an unknown ``--columns`` name.
-
-    ``option`` names the path in messages; a second output (``--junit``) is only checked
-    for being writable.
-    """
-    ctx = _context()
-    if ctx is not None and option == "-o":
-        parameter = _format_parameter(ctx)
-        if parameter is not None and parameter.name in ctx.params:
-            output_format(ctx.params[parameter.name], output, plots_elsewhere=True)
-    _check_column_names()
-    if output is not None:
-        from kartcli.cli.destination import check_output_path
-
-        check_output_path(output, option)
-
-
-def titled(result: Result) -> str:
-    """The result's title with the ``name`` of each config loaded: what a table shows."""
-    ctx = _context()
-    loaded: list[KartConfig] = ctx.meta.get(LOADED, []) if ctx is not None else []
-    named = {}
-    for config in loaded:
-        name = config.text.get("name", "").strip()
-        named[config.label] = f"{name} ({config.label})" if name and name != config.label else ""
-    described = [text for text in named.values() if text]
-    return f"{result.title}: {'; '.join(described)}" if described else result.title
-
-
-def terminal_width() -> int | None:
-    """Columns of the terminal stdout is, or None when it is a pipe or a file."""
-    if sys.stdout is None or not sys.stdout.isatty():
-        return None
-    import shutil
-
-    return shutil.get_terminal_size().columns  # COLUMNS when set, else the terminal's
-
-
-def colour_allowed() -> bool:
-    """Colour on a terminal, unless NO_COLOR is set (no-color.org) or TERM is dumb."""
-    return not os.environ.get("NO_COLOR") and os.environ.get("TERM") != "dumb"
-
-
-def emit(result: Result, fmt: object, output: Path | None) -> None:
-    """Write ``result`` in ``fmt`` (or the format of the ``-o`` suffix) to ``output``
-    (stdout when None or ``-``), then its warnings; with ``--strict`` a warning is
-    an error raised before anything is written."""
-    from kartcli.cli.destination import is_stdout, write_text
-    from kartcli.cli.render import render
-
-    chosen = output_format(fmt, output) or "table"
-    if chosen not in EMITTED_FORMATS:
-        raise InputError(f"--format {chosen}: this output is written as table, csv or json")
-    picked = columns(result.columns)
-    every_column = selected_columns() is not None
-    if every_column:
-        result.columns, result.layout = picked, None
-    refuse_if_strict(result.warnings)
-    width = terminal_width() if is_stdout(output) and chosen == "table" else None
-    colour = width is not None and colour_allowed()
-    if chosen == "table":
-        result.title = titled(result)
-    text = render(result, chosen, colour=colour, width=width, every_column=every_column)
-    write_text(text, output)
-    warn(result.warnings)
-
-
-def emit_plot(
-    draw: Callable[[], Any],
-    fmt: str,
-    output: Path,
-    *,
-    warnings: Sequence[str] = (),
-    dpi: int | None = None,
-) -> None:
-    """Draw and write a plot as :func:`emit` writes a table: with ``--strict`` the
-    ``warnings`` are checked before anything is drawn, the file is whole or absent,
-    then the warnings are printed."""
-    from kartcli.cli.plotting import save
-
-    if selected_columns() is not None:
-        raise InputError(
-            f"--columns: a {fmt} plot has no columns; they are the points' (csv, json)"
-        )
-    refuse_if_strict(warnings)
-    save(draw(), output, fmt, dpi=dpi)
-    warn(list(warnings))
-
-
-def refuse_if_strict(warnings: Sequence[str]) -> None:
-    """With ``--strict``, the warnings as the error that stops the command, to be called
-    before anything is written; nothing without it (they are printed after the output)."""
-    if strict():
-        warn(list(warnings))
-
-
-def warn(warnings: list[str]) -> None:
-    """Each warning as one ``kartcli: warning:`` line on stderr; with ``--strict`` each is
-    an error line instead, and the command stops with exit status 2."""
-    if not warnings:
-        return
-    if strict():
-        raise InputError("\n".join(f"--strict: {warning}" for warning in warnings))
-    for warning in warnings:
-        sys.stderr.write(f"kartcli: warning: {warning}\n")
+    return distinct_labels(loaded)
 
 
 def values(
@@ -484,14 +448,15 @@ def values(
     dimension: str,
     option: str,
     *,
+    warn: Warnings,
     positive: bool = True,
     plausible: tuple[float, float] | None = None,
 ) -> npt.NDArray[np.float64]:
     """The SI values of an option that takes a value, a list or a range.
 
     Bare numbers implausible in SI but plausible in another unit (``--speed
-    150``) are warned of (:func:`kartcli.inputs.values.implausible`; ``plausible``
-    overrides the dimension's range).
+    150``) are handed to ``warn`` (:func:`kartcli.inputs.values.implausible`;
+    ``plausible`` overrides the dimension's range).
     """
     from kartcli.inputs.values import checked_values
 
@@ -503,18 +468,23 @@ def values(
 
 
 def value(
-    text: str, dimension: str, option: str, *, plausible: tuple[float, float] | None = None
+    text: str,
+    dimension: str,
+    option: str,
+    *,
+    warn: Warnings,
+    plausible: tuple[float, float] | None = None,
 ) -> float:
     """The SI value of an option that takes exactly one positive value."""
-    parsed = values(text, dimension, option, plausible=plausible)
+    parsed = values(text, dimension, option, warn=warn, plausible=plausible)
     if len(parsed) != 1:
         raise InputError(f"{option} {text!r}: give one {dimension}")
     return float(parsed[0])
 
 
-def nonzero(text: str, dimension: str, option: str) -> float:
+def nonzero(text: str, dimension: str, option: str, *, warn: Warnings) -> float:
     """One value of either sign (a right turn is negative), not zero."""
-    parsed = values(text, dimension, option, positive=False)
+    parsed = values(text, dimension, option, warn=warn, positive=False)
     if len(parsed) != 1:
         raise InputError(f"{option} {text!r}: give one {dimension}")
     if parsed[0] == 0:
@@ -522,9 +492,9 @@ def nonzero(text: str, dimension: str, option: str) -> float:
     return float(parsed[0])
 
 
-def ramp_time(text: str) -> float:
+def ramp_time(text: str, *, warn: Warnings) -> float:
     """``--ramp-time``: how long the steer takes to reach δ0, zero (an ideal step) or more, s."""
-    parsed = values(text, "time", "--ramp-time", positive=False)
+    parsed = values(text, "time", "--ramp-time", warn=warn, positive=False)
     if len(parsed) != 1:
         raise InputError(f"--ramp-time {text!r}: give one time")
     if not parsed[0] >= 0:
@@ -549,6 +519,7 @@ def held(
     given: dict[str, str | None],
     defaults: dict[str, str] | None = None,
     *,
+    warn: Warnings,
     positive_steer: bool = False,
 ) -> npt.NDArray[np.float64]:
     """The held values of the manoeuvre's own option, refusing the other two options."""
@@ -562,4 +533,5 @@ def held(
     if text is None:
         raise InputError(f"--manoeuvre {manoeuvre.value} needs {HELD_OPTIONS[needed]}")
     positive = needed != "steer_angle" or positive_steer
-    return values(text, OPERATING_DIMENSIONS[needed], HELD_OPTIONS[needed], positive=positive)
+    dimension = OPERATING_DIMENSIONS[needed]
+    return values(text, dimension, HELD_OPTIONS[needed], warn=warn, positive=positive)

@@ -4,8 +4,13 @@ Rendered headless (Agg), laid out by matplotlib's constrained layout (so a
 legend placed outside the axes never covers their labels); a plot is
 written whole or not at all, with no creation date in it, so that the same
 command makes the same file. ``--size WxH`` sets the figure in inches and
-``--dpi`` the pixels per inch of a PNG. Each command draws its own figure
-(kartcli/cli/commands/), starting from :func:`figure`.
+``--dpi`` the pixels per inch of a PNG.
+
+Every plot goes one way: the command's :func:`kartcli.cli.options.destination`
+checks the plot options before any work (:func:`settings`); the command draws
+its own figure (kartcli/cli/commands/), starting from :func:`figure`, as the
+:attr:`~kartcli.analysis.result.Result.drawing` of its result; and
+:func:`kartcli.cli.writers.emit` draws it and writes it (:func:`save`).
 """
 
 from __future__ import annotations
@@ -44,19 +49,6 @@ def check_plot_path(path: Path) -> str:
             "--format csv or json"
         )
     return suffix[1:]
-
-
-def plot_or_data(output: Path | None, fmt: str | None) -> str | None:
-    """The plot format when ``-o`` names a plot file, None for data; refuses both at once.
-
-    For the commands that print data by default and plot to ``-o FILE.png``,
-    ``.svg`` or ``.pdf``; ``fmt`` is the ``--format`` given, None when not given.
-    """
-    if output is None or output.suffix.lower() not in FORMATS:
-        return None
-    if fmt is not None:
-        raise InputError(f"-o {output} is a plot; --format {fmt} is for data: drop one of them")
-    return check_plot_path(output)
 
 
 def plot_size(text: str | None) -> tuple[float, float] | None:

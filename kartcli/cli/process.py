@@ -5,9 +5,8 @@ Everything here is about being a well-behaved shell program, not about karts:
 - :class:`KartcliGroup` is the one place where an exception becomes one line
   on stderr and a documented exit status (kartcli.errors.ExitStatus), so no
   user error ever shows a traceback;
-- :class:`KartcliCommand` gives every command the options all share
-  (``--columns``, ``--strict``), help paragraphs without stray line breaks, and
-  option names in full however narrow the terminal;
+- :class:`KartcliCommand` gives every command help paragraphs without stray
+  line breaks, and option names in full however narrow the terminal;
 - :func:`stop_on_signals` turns SIGINT and SIGTERM into exceptions that leave no
   partial output file, and :func:`stopped_status` makes a swallowed one a failure;
 - :func:`exit_now` ends the process without the interpreter's teardown,
@@ -58,25 +57,17 @@ def reflow(text: str | None) -> str | None:
 
 
 class KartcliCommand(TyperCommand):
-    """A typer command with what every kartcli command shares.
-
-    The options of :func:`kartcli.cli.options.shared_parameters` are added after the
-    command's own: ``--strict`` to every command, ``--columns`` to those with a
-    ``--format`` (which write rows); the help is reflowed
-    (:func:`reflow`); and in the rich help the option names never wrap, so that
+    """A typer command as every kartcli command is shown: the help reflowed
+    (:func:`reflow`), and in the rich help the option names never wrap, so that
     ``--max-lateral-acceleration`` is shown whole at 80 columns.
+
+    The options every command shares (``--columns``, ``--strict``) are
+    parameters of its function, like its own (kartcli.cli.options).
     """
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
-        from kartcli.cli.options import shared_parameters
-
         super().__init__(*args, **kwargs)
         self.help = reflow(self.help)
-        # --columns only where there are columns: a command with a --format
-        writes_rows = any("--format" in getattr(p, "opts", ()) for p in self.params)
-        self.params.extend(
-            p for p in shared_parameters() if writes_rows or "--columns" not in p.opts
-        )
 
     def format_help(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
         """The help, with every option's name whole however narrow the terminal."""
@@ -90,7 +81,12 @@ def _whole_option_names() -> Iterator[None]:
 
     Typer lets rich size every column alike, and on a narrow terminal rich cuts
     the longest names (``--max-lateral-acceler…``); the types and the help
-    wrap instead, the help folding a word longer than its column. Typer is
+    wrap instead, the help folding a word longer than its column.
+
+    A monkeypatch, because typer offers no public way: its rich help builds
+    the tables inside ``rich_utils`` with no hook for their columns (typer 0.28
+    has no setting for it, and rich_markup_mode only changes the markup), so the
+    ``Table`` it builds them with is swapped for the time of one help. Typer is
     pinned below 0.29, whose rich_utils builds these tables; a test renders
     every command's help at 80 columns.
     """

@@ -1,6 +1,7 @@
-"""Results as text: rich tables for people, CSV and JSON (SI) for machines.
+"""Results as tables for people, in engineering units (rich); CSV and JSON are
+:mod:`kartcli.cli.writers`'.
 
-Missing quantities are ``null`` in JSON, empty in CSV and ``—`` in tables.
+Missing quantities are ``—`` in tables.
 
 A table's header is the column's short name with its unit on a second line.
 Into a pipe or a file a table keeps every column at its natural width; on a
@@ -24,50 +25,6 @@ from kartcli.inputs.columns import COLUMNS, KEY, Column
 WIDTH: contextvars.ContextVar[int | None] = contextvars.ContextVar("width", default=None)
 #: Columns a table shows as natural width (a pipe, a file).
 NATURAL_WIDTH = 10_000
-
-
-def csv_cell(value: Value) -> str:
-    """CSV text of one value: shortest round-trip floats, true/false, empty for missing."""
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int | float):
-        return repr(value)
-    if any(c in value for c in ',"\n\r'):
-        return '"' + value.replace('"', '""') + '"'
-    return value
-
-
-def to_csv(result: Result) -> str:
-    """The result as CSV: a header row, then a row per row, SI values as :func:`csv_cell`."""
-    lines = [",".join(result.columns)]
-    lines += [",".join(csv_cell(row[c]) for c in result.columns) for row in result.rows]
-    return "\n".join(lines) + "\n"
-
-
-def json_value(name: str, value: Value) -> Value:
-    """A value for JSON: a number of a quantity's column is written as a float (``0.0``,
-    not ``0``) even when a command made it an int."""
-    given: object = value  # a Value by its type, but a command may have put an int there
-    if isinstance(given, int) and not isinstance(given, bool) and _numeric(name):
-        return float(given)
-    return value
-
-
-def to_json(result: Result) -> str:
-    """The result as a JSON list of row objects, one per line; missing values are null."""
-    import json
-
-    rows = [
-        json.dumps(
-            {c: json_value(c, row[c]) for c in result.columns},
-            allow_nan=False,
-            ensure_ascii=False,
-        )
-        for row in result.rows
-    ]
-    return "[\n" + ",\n".join(rows) + ("\n]\n" if rows else "]\n")
 
 
 #: Numeric columns without a unit, right-aligned like every other number.
@@ -109,7 +66,7 @@ def table_cell(name: str, value: Value) -> str:
     return number(value * declared.scale, declared.digits)
 
 
-def _numeric(name: str) -> bool:
+def numeric(name: str) -> bool:
     """Whether the column holds a quantity (a float in SI), right-aligned in tables."""
     declared = column(name)
     return bool(declared.si_unit or declared.table_unit) or name in FLOAT_COLUMNS
@@ -231,7 +188,7 @@ def to_table(
         [[table_cell(c, row[c]) for c in shown] for row in result.rows],
         names=shown,
         ranks=[column(c).rank for c in shown],
-        right=[_numeric(c) for c in shown],
+        right=[numeric(c) for c in shown],
         notes=result.notes,
         colour=colour,
         width=width,
@@ -273,20 +230,16 @@ def _rendering_for(width: int | None) -> Iterator[None]:
 
 def render(
     result: Result,
-    fmt: str,
     *,
     colour: bool = False,
     width: int | None = None,
     every_column: bool = False,
 ) -> str:
-    """The result as text in ``fmt``: ``table``, ``csv`` or ``json``.
+    """The result as a table: a row per row, or the result's own :attr:`~Result.layout`.
 
-    ``width`` is the terminal's for a table (None: natural width, every column).
+    ``width`` is the terminal's (None: natural width, every column); a column
+    with no value in any row is left out unless ``every_column``.
     """
-    if fmt == "csv":
-        return to_csv(result)
-    if fmt == "json":
-        return to_json(result)
     if result.layout is not None:
         with _rendering_for(width):
             return result.layout(colour)

@@ -1,32 +1,193 @@
-"""Rows written as CSV, JSON and Parquet, streamed a chunk at a time.
+"""Every row a command writes, in every format, and its plot: the one writer.
 
-The analyses hand over polars frames (a sweep's chunks, a Monte Carlo study's samples)
-and the polars expressions that turn them into output rows
-(:func:`kartcli.analysis.sweep.finish`); this module writes them to where ``-o``
-points, complete or not at all (:mod:`kartcli.cli.destination`).
+A command resolves its output once (:func:`kartcli.cli.options.destination`) and
+hands what it computed to one of these, which write to where ``-o`` points,
+complete or not at all (:mod:`kartcli.cli.destination`), then give the warnings
+(with ``--strict`` refused before anything is written):
+
+- :func:`emit`: a :class:`~kartcli.analysis.result.Result` (the rows of every
+  command) as a table (:mod:`kartcli.cli.render`), CSV or JSON, or its drawing
+  as a plot (:func:`kartcli.cli.plotting.save`), or both (montecarlo);
+- :func:`emit_sweep` and :func:`write_samples`: polars frames (a sweep's
+  chunks, a Monte Carlo study's samples) and the expressions that turn them
+  into output rows (:func:`kartcli.analysis.sweep.finishing`), streamed a chunk
+  at a time as CSV, JSON or Parquet.
+
+Two encoders, on purpose: a command's Result (tens of rows) is written with
+the standard library's ``csv`` and ``json``, because importing polars costs
+about 100 ms, more than most commands take (tests/test_startup.py pins that
+``critical-speed -f csv`` loads no polars); streamed rows (up to hundreds of
+millions) are polars frames already, which polars writes many times faster
+than Python could. Each keeps the bytes it has always written: floats as
+floats, missing values empty in CSV and null in JSON.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Generator, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypeVar
 
-from kartcli.analysis import sweep
-from kartcli.cli.destination import Stream, open_output, system_error
+from kartcli.analysis.result import Result, Value
+from kartcli.cli.destination import Stream, is_stdout, open_output, system_error, write_text
 from kartcli.interrupts import stops_deferred
 
 if TYPE_CHECKING:
+    from kartcli.analysis import sweep
     from kartcli.analysis.montecarlo import Study
+    from kartcli.cli.options import Destination
     from kartcli.inputs.karts import KartConfig
 
 #: A sweep with at least this many points shows a progress bar on a terminal's stderr.
 PROGRESS_POINTS = 1_000_000
+
+
+def emit(result: Result, out: Destination, *, configs: Sequence[KartConfig] = ()) -> None:
+    """Write ``result`` as ``out`` says: its rows (a table titled with the ``name`` of
+    each of ``configs``, CSV or JSON), its drawing, or both; then its warnings, which
+    with ``--strict`` are the error raised before anything is written."""
+    from kartcli.cli.plotting import save
+
+    warnings = list(dict.fromkeys([*out.plot_warnings, *result.warnings]))
+    if out.rows and out.columns is not None:
+        result.columns, result.layout = out.pick(result.columns), None
+    out.warn.refuse(warnings)
+    if out.plot is not None:
+        assert result.drawing is not None, "a command that plots gives its drawing"
+        save(result.drawing(), out.plot.path or Path("-"), out.plot.format, dpi=out.plot.dpi)
+    if out.rows:
+        write_text(text(result, out, configs), out.path)
+    out.warn(warnings)
+
+
+def text(result: Result, out: Destination, configs: Sequence[KartConfig] = ()) -> str:
+    """The rows of ``result`` as the text ``out`` asks for: a table, CSV or JSON."""
+    if out.format == "csv":
+        return to_csv(result)
+    if out.format == "json":
+        return to_json(result)
+    assert out.format == "table", f"{out.command} writes no {out.format} here"
+    from kartcli.cli.render import render
+
+    width = terminal_width() if is_stdout(out.path) else None
+    colour = width is not None and colour_allowed()
+    result.title = titled(result.title, configs)
+    return render(result, colour=colour, width=width, every_column=out.columns is not None)
+
+
+def titled(title: str, configs: Sequence[KartConfig]) -> str:
+    """``title`` with the ``name`` of each config loaded: what a table shows."""
+    named = {}
+    for config in configs:
+        name = config.text.get("name", "").strip()
+        named[config.label] = f"{name} ({config.label})" if name and name != config.label else ""
+    described = [text for text in named.values() if text]
+    return f"{title}: {'; '.join(described)}" if described else title
+
+
+def terminal_width() -> int | None:
+    """Columns of the terminal stdout is, or None when it is a pipe or a file."""
+    if sys.stdout is None or not sys.stdout.isatty():
+        return None
+    import shutil
+
+    return shutil.get_terminal_size().columns  # COLUMNS when set, else the terminal's
+
+
+def colour_allowed() -> bool:
+    """Colour on a terminal, unless NO_COLOR is set (no-color.org) or TERM is dumb."""
+    return not os.environ.get("NO_COLOR") and os.environ.get("TERM") != "dumb"
+
+
+def csv_cell(value: Value) -> Value:
+    """A value as the ``csv`` module is to write it: true/false for a boolean; floats
+    (their shortest round-trip text), strings and None (empty) as they are."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return value
+
+
+def to_csv(result: Result) -> str:
+    """The result as CSV (the ``csv`` module's, lines ending in a newline): a header
+    row, then a row per row, SI values as :func:`csv_cell`."""
+    import csv
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(result.columns)
+    for row in result.rows:
+        cells = [csv_cell(row[c]) for c in result.columns]
+        if cells == [None]:
+            # csv writes a lone empty field as "" (an empty line reads as no row);
+            # kartcli has always written the empty line, as polars does for a sweep
+            buffer.write("\n")
+            continue
+        writer.writerow(cells)
+    return buffer.getvalue()
+
+
+def json_value(name: str, value: Value) -> Value:
+    """A value for JSON: a number of a quantity's column is written as a float (``0.0``,
+    not ``0``) even when a command made it an int."""
+    from kartcli.cli.render import numeric
+
+    given: object = value  # a Value by its type, but a command may have put an int there
+    if isinstance(given, int) and not isinstance(given, bool) and numeric(name):
+        return float(given)
+    return value
+
+
+def to_json(result: Result) -> str:
+    """The result as a JSON list of row objects, one per line; missing values are null."""
+    import json
+
+    rows = (
+        json.dumps(
+            {c: json_value(c, row[c]) for c in result.columns},
+            allow_nan=False,
+            ensure_ascii=False,
+        ).encode()
+        for row in result.rows
+    )
+    buffer = io.BytesIO()
+    json_list(rows, buffer.write, empty=b"[\n]\n")
+    return buffer.getvalue().decode()
+
+
+def json_list(
+    objects: Iterable[bytes], write: Callable[[bytes], object], *, empty: bytes = b"[]\n"
+) -> None:
+    """One JSON list, an object a line, from the lines of ``objects`` (each item may
+    hold several, newline-separated): ``[``, the objects separated by commas, ``]``;
+    ``empty`` when there are none (a command's ``[`` and ``]`` each on its line, a
+    sweep's ``[]``)."""
+    separator = b"\n"
+    for lines in objects:
+        lines = lines.rstrip(b"\n")
+        if not lines:
+            continue
+        write(b"[" + separator if separator == b"\n" else separator)
+        write(lines.replace(b"\n", b",\n"))
+        separator = b",\n"
+    write(empty if separator == b"\n" else b"\n]\n")
+
+
+def emit_sweep(plan: sweep.Plan, configs: list[KartConfig], out: Destination) -> None:
+    """A sweep's rows, streamed as ``out`` says (csv, json or parquet), then its warnings;
+    with ``--strict`` they are found, and refused, before the first row is written."""
+    from kartcli.analysis import sweep  # numpy, which --help does without
+
+    plan = sweep.fit(plan, configs)  # the figures every config's differential can compute
+    chosen = out.pick(plan.columns)
+    if out.strict:  # the rows stream out: their warnings must be known before
+        out.warn(sweep.warnings(plan, configs))
+    out.warn(write_sweep(plan, configs, out.format, out.path, chosen))
 
 
 def write_sweep(
@@ -41,6 +202,8 @@ def write_sweep(
     ``columns`` are those written (default: all of ``plan.columns``, in order).
     Returns warnings for results beyond the small-angle range of the model.
     """
+    from kartcli.analysis import sweep  # numpy, which --help does without
+
     for config in configs:
         sweep.validate(plan, config)
     plan = sweep.fit(plan, configs)
@@ -91,17 +254,13 @@ def write_csv(rows: Iterator[Any], stream: Stream, to_file: bool) -> None:
 
 def write_json(rows: Iterator[Any], stream: Stream, _to_file: bool) -> None:
     """One JSON list of row objects, from polars' newline-delimited rows."""
-    stream.write(b"[")
-    separator = b"\n"
-    for frame in rows:
+
+    def lines(frame: Any) -> bytes:
         buffer = io.BytesIO()
         frame.write_ndjson(buffer)
-        lines = buffer.getvalue().rstrip(b"\n")
-        if lines:
-            stream.write(separator)
-            stream.write(lines.replace(b"\n", b",\n"))
-            separator = b",\n"
-    stream.write(b"]\n" if separator == b"\n" else b"\n]\n")
+        return buffer.getvalue()
+
+    json_list((lines(frame) for frame in rows), stream.write)
 
 
 def _parquet(plan: sweep.Plan, frames: Iterator[Any], finish: list[Any], stream: Stream) -> None:

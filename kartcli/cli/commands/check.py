@@ -18,7 +18,17 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from kartcli.analysis.result import Result, Value
-from kartcli.cli.options import Format, FormatOption, Output, Sets, emit, load, precheck, warn
+from kartcli.cli.options import (
+    Columns,
+    FormatOption,
+    Output,
+    Sets,
+    Strict,
+    Warnings,
+    destination,
+    load,
+)
+from kartcli.cli.writers import emit
 from kartcli.errors import CheckFailed, InputError
 from kartcli.manoeuvre import OPERATING_DIMENSIONS
 
@@ -69,8 +79,10 @@ def command(
         ),
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Check configs against the requirements of SPEC: exit 0 when all hold, 4 when any fails.
 
@@ -79,23 +91,26 @@ def command(
     GITHUB_ACTIONS=true, each failure is also a workflow error annotation on
     the requirement's line.
     """
-    precheck(output)
-    precheck(junit, "--junit")
-    from kartcli.cli.destination import check_distinct
+    out = destination("check", fmt, output, columns, strict)
+    from kartcli.cli.destination import check_distinct, check_output_path
+
+    if junit is not None:
+        check_output_path(junit, "--junit")
 
     check_distinct(("-o", output), ("--junit", junit))
     from kartcli.analysis.requirements import SpecError, read_spec
 
     github = os.environ.get("GITHUB_ACTIONS") == "true"
     try:
-        parsed = read_spec(spec, warn=lambda message: warn([message]))
+        parsed = read_spec(spec, warn=lambda message: out.warn([message]))
     except SpecError as error:
         if github:
             for line, problem in error.problems:
                 _annotate(spec, line, "kartcli check: bad requirements file", problem)
         raise
-    checked = judge(parsed, _configs(parsed, sets, github))
-    emit(checked.result, fmt.value, output)
+    loaded: list[KartConfig] = []
+    checked = judge(parsed, _configs(parsed, sets, github, out.warn, loaded))
+    emit(checked.result, out, configs=loaded)
     if junit is not None:
         from kartcli.cli.destination import write_text
 
@@ -111,14 +126,17 @@ def command(
         raise CheckFailed(f"check: {len(failed)} of {len(checked.verdicts)} failed: {listed}{more}")
 
 
-def _configs(spec: Spec, sets: list[str] | None, github: bool) -> list[KartConfig]:
-    """Every config the file names, with ``--set``; the problems of all of them at once."""
+def _configs(
+    spec: Spec, sets: list[str] | None, github: bool, warn: Warnings, loaded: list[KartConfig]
+) -> list[KartConfig]:
+    """Every config the file names, with ``--set``, each added to ``loaded`` as it is
+    loaded; the problems of all of them at once."""
     from kartcli.inputs.karts import distinct_labels
 
-    loaded, problems = [], []
+    problems = []
     for name in spec.configs:
         try:
-            loaded += load([name], sets)
+            loaded += load([name], sets, warn=warn)
         except InputError as error:
             problems.append(str(error))
     if problems:

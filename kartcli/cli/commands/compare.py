@@ -21,17 +21,18 @@ import typer
 
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.cli.options import (
-    Format,
+    Columns,
     FormatOption,
     Output,
+    Strict,
     complete_config,
-    emit,
+    destination,
     load,
-    precheck,
     ramp_time,
     values,
 )
 from kartcli.cli.options import value as one_value
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.columns import COLUMNS
 from kartcli.inputs.units import KMH, STANDARD_GRAVITY
@@ -96,30 +97,34 @@ def command(
             "kartcli compare reference reference --set rear_track=1.15.",
         ),
     ] = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Setups side by side: differing parameters and key figures, with deltas from BASE."""
     from kartcli.analysis.figure_points import distinct
 
+    out = destination("compare", fmt, output, columns, strict)
+    warn = out.warn
     speeds = distinct(
-        [float(u) for u in values(speed, "speed", "--speed")], "speed", "--speed", speed
+        [float(u) for u in values(speed, "speed", "--speed", warn=warn)], "speed", "--speed", speed
     )
     radii = []
     if radius:
-        given = [float(r) for r in values(radius, "length", "--radius")]
+        given = [float(r) for r in values(radius, "length", "--radius", warn=warn)]
         radii = distinct(given, "radius", "--radius", radius)
-    T = ramp_time(ramp)
+    T = ramp_time(ramp, warn=warn)
     at = None
     if lateral_acceleration is not None:
-        at = one_value(lateral_acceleration, "acceleration", "--lateral-acceleration")
-    precheck(output)
-    configs = load(others, sets, base=base)
+        at = one_value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=warn)
+    loaded = load(others, sets, warn=warn, base=base)
+    configs = list(loaded)
     if sets:
         changed = ", ".join(sets)
         configs[1:] = [replace(c, label=f"{c.label} ({changed})") for c in configs[1:]]
     found = rows(configs, speeds, radii, show_all=show_all, ramp=T, lateral_acceleration=at)
-    emit(found, fmt.value, output)
+    emit(found, out, configs=loaded)
 
 
 Figure = Callable[["dynamics.Kart"], object]

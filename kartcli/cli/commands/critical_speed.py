@@ -5,7 +5,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from kartcli.analysis.result import Result, Value, clean
-from kartcli.cli.options import Configs, Format, FormatOption, Output, Sets, emit, load, precheck
+from kartcli.cli.options import (
+    Columns,
+    Configs,
+    FormatOption,
+    Output,
+    Sets,
+    Strict,
+    destination,
+    load,
+)
+from kartcli.cli.writers import emit
 from kartcli.inputs.units import KMH
 
 if TYPE_CHECKING:
@@ -21,11 +31,17 @@ CRITICAL_SPEED_COLUMNS = (
 
 
 def command(
-    configs: Configs, sets: Sets = None, fmt: FormatOption = Format.table, output: Output = None
+    configs: Configs,
+    sets: Sets = None,
+    fmt: FormatOption = None,
+    output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Critical speed of the kart and of its ordinary counterpart, side by side."""
-    precheck(output)
-    emit(rows(load(configs, sets)), fmt.value, output)
+    out = destination("critical-speed", fmt, output, columns, strict)
+    karts = load(configs, sets, warn=out.warn)
+    emit(rows(karts), out, configs=karts)
 
 
 def rows(configs: list[KartConfig]) -> Result:

@@ -20,21 +20,20 @@ import typer
 from kartcli.analysis.result import Result, Value, clean, largest_magnitude
 from kartcli.cli.options import (
     HELD_DEFAULTS,
+    Columns,
     Configs,
     Dpi,
     ManoeuvreOption,
     Sets,
     Size,
-    emit,
-    emit_plot,
+    Strict,
+    destination,
     held,
     load,
-    output_format,
-    precheck,
     value,
     values,
-    warn,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 from kartcli.manoeuvre import Manoeuvre
@@ -138,19 +137,23 @@ def command(
     ] = None,
     dpi: Dpi = None,
     size: Size = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Handling diagrams (the paper's Figs. 5-7) and K against speed (Fig. 3), as plots or data."""
-    from kartcli.cli.destination import is_stdout
-    from kartcli.cli.plotting import check_plot_path, settings
-
-    chosen = output_format(fmt, output)
-    if chosen is None:
-        if output is None or is_stdout(output):
-            raise InputError("diagram needs -o FILE.png|svg|pdf for a plot, or --format csv|json")
-        chosen = check_plot_path(output)
-    default = GRADIENT_SIZE if kind is DiagramKind.gradient_vs_speed else HANDLING_SIZE
-    figure_size, plot_warnings = settings(chosen, output, dpi, size, default)
-    warn(plot_warnings)
+    out = destination(
+        "diagram",
+        fmt,
+        output,
+        columns,
+        strict,
+        formats=tuple(DiagramFormat),
+        default=None,  # a plot, named by the -o suffix
+        dpi=dpi,
+        size=size,
+        plot_size=GRADIENT_SIZE if kind is DiagramKind.gradient_vs_speed else HANDLING_SIZE,
+    )
+    warn = out.warn
     if kind is DiagramKind.gradient_vs_speed:
         if manoeuvre is not Manoeuvre.CONSTANT_SPEED:
             raise InputError(
@@ -159,10 +162,11 @@ def command(
             )
         if radius is not None or steer is not None:
             raise InputError("--kind gradient-vs-speed takes --speed only")
-        speeds = values(speed, "speed", "--speed") if speed is not None else None
+        speeds = values(speed, "speed", "--speed", warn=warn) if speed is not None else None
         at = None
         if lateral_acceleration is not None:
-            at = value(lateral_acceleration, "acceleration", "--lateral-acceleration")
+            option = "--lateral-acceleration"
+            at = value(lateral_acceleration, "acceleration", option, warn=warn)
     else:
         if lateral_acceleration is not None:
             raise InputError(
@@ -171,20 +175,22 @@ def command(
             )
         given = {"speed": speed, "radius": radius, "steer_angle": steer}
         # a handling diagram is drawn for a left turn, so steer angles are positive too
-        lines = held(manoeuvre, given, HELD_DEFAULTS, positive_steer=True)
-        top = value(max_lateral_acceleration, "acceleration", "--max-lateral-acceleration")
-    precheck(output)
-    karts = load(configs, sets)
+        lines = held(manoeuvre, given, HELD_DEFAULTS, warn=warn, positive_steer=True)
+        option = "--max-lateral-acceleration"
+        top = value(max_lateral_acceleration, "acceleration", option, warn=warn)
+    karts = load(configs, sets, warn=warn)
     if kind is DiagramKind.gradient_vs_speed:
         along = gradient_speeds(karts, at) if speeds is None else speeds
         # the default range runs past u_cr on purpose, to show it: no warning for that
         result = gradient_curves(karts, along, at, warn_unreachable=speeds is not None)
     else:
         result = handling_lines(karts, manoeuvre, [float(v) for v in lines], top)
-    if chosen not in PLOTS:
-        emit(result, chosen, output)
+    if out.plot is None:
+        emit(result, out, configs=karts)
         return
-    assert output is not None
+    figure_size = out.plot.size or (
+        GRADIENT_SIZE if kind is DiagramKind.gradient_vs_speed else HANDLING_SIZE
+    )
     names = display_names(karts)
     if kind is DiagramKind.gradient_vs_speed:
         marks = marked_speeds(karts, at)
@@ -197,7 +203,8 @@ def command(
         def draw() -> Any:
             return handling_diagram(result, manoeuvre.value, names, figure_size, kinks)
 
-    emit_plot(draw, chosen, output, warnings=result.warnings, dpi=dpi)
+    result.drawing = draw
+    emit(result, out, configs=karts)
 
 
 def display_names(configs: list[KartConfig]) -> dict[str, str]:

@@ -14,18 +14,19 @@ import typer
 
 from kartcli.analysis.result import Result, Value, row_values
 from kartcli.cli.options import (
+    Columns,
     Configs,
     Dpi,
     Format,
+    Plots,
     Sets,
     Size,
-    emit,
-    emit_plot,
+    Strict,
+    destination,
     load,
-    output_format,
-    precheck,
     values,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
 
@@ -96,48 +97,49 @@ def command(
     ] = None,
     dpi: Dpi = None,
     size: Size = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Yaw rate and lateral acceleration per steer: resonance, phase, bandwidth, or Bode points."""
     import numpy as np
 
-    from kartcli.cli.plotting import plot_or_data, settings
-
-    speeds = values(speed, "speed", "--speed")
-    plot_format = plot_or_data(output, fmt.value if fmt else None)
-    written = plot_format or output_format(fmt, output) or Format.table.value
-    inches, plot_warnings = settings(written, output, dpi, size, PLOT_SIZE)
-    if frequency is not None and not (history or plot_format is not None):
+    out = destination(
+        "frequency-response",
+        fmt,
+        output,
+        columns,
+        strict,
+        plots=Plots.instead,
+        dpi=dpi,
+        size=size,
+        plot_size=PLOT_SIZE,
+    )
+    speeds = values(speed, "speed", "--speed", warn=out.warn)
+    if frequency is not None and not (history or out.plot is not None):
         raise InputError("--frequency applies to --history and plots (-o FILE.png|svg|pdf)")
     if frequency is not None:
-        frequencies = values(frequency, "frequency", "--frequency")
-    elif plot_format is not None:
+        frequencies = values(frequency, "frequency", "--frequency", warn=out.warn)
+    elif out.plot is not None:
         frequencies = np.geomspace(*PLOT_FREQUENCIES[:2], PLOT_FREQUENCIES[2])
     else:
-        frequencies = values("0.05:10:0.05", "frequency", "--frequency")
-    precheck(output)
-    karts = load(configs, sets)
-    if plot_format is not None:
-        assert output is not None
+        frequencies = values("0.05:10:0.05", "frequency", "--frequency", warn=out.warn)
+    karts = load(configs, sets, warn=out.warn)
+    if out.plot is not None:
         points = bode(karts, speeds, frequencies)
-        emit_plot(
-            lambda: plot(rows(karts, speeds), points, inches),
-            plot_format,
-            output,
-            warnings=[*plot_warnings, *points.warnings],
-            dpi=dpi,
-        )
+        inches = out.plot.size or PLOT_SIZE
+        points.drawing = lambda: plot(rows(karts, speeds), points, inches)
+        emit(points, out, configs=karts)
         return
-    chosen = output_format(fmt, output) or Format.table.value  # the -o suffix, if any
     if history:
         result = bode(karts, speeds, frequencies)
-        if chosen == "table":
+        if out.format == "table":
             from kartcli.cli.render import check_table_size
 
             remedy = "use --format csv or json, or fewer --frequency values"
             check_table_size(len(result.rows), remedy)
     else:
         result = rows(karts, speeds)
-    emit(result, chosen, output)
+    emit(result, out, configs=karts)
 
 
 def rows(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Result:

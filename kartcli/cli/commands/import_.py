@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from kartcli.cli.options import Output, precheck
+from kartcli.cli.options import Output, Strict, Warnings, destination
 
 VehicleFile = Annotated[
     str,
@@ -18,18 +18,18 @@ VehicleFile = Annotated[
 ]
 
 
-def command(file: VehicleFile, output: Output = None) -> None:
+def command(file: VehicleFile, output: Output = None, strict: Strict = False) -> None:
     """A kart file from a fastest-lap vehicle file, with a comment on every key saying where
     it came from; tyre stiffnesses are its Magic Formula tyres linearised at the static loads."""
-    precheck(output)
+    out = destination("import", None, output, strict=strict, default="yaml", named_by_suffix=False)
     from kartcli.cli.destination import write_text
 
-    write_text(kart_file(file), output)
+    write_text(kart_file(file, out.warn), out.path)
 
 
-def kart_file(file: str) -> str:
-    """The kart file's text, once the kart it gives has passed every check a kart file gets."""
-    from kartcli.cli.options import warn
+def kart_file(file: str, warn: Warnings) -> str:
+    """The kart file's text, once the kart it gives has passed every check a kart file gets;
+    what is implausible in it is handed to ``warn``."""
     from kartcli.inputs.fastest_lap import kart_yaml, read_vehicle
     from kartcli.inputs.karts import from_mapping
 

@@ -18,18 +18,20 @@ import typer
 
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.cli.options import (
+    Columns,
     Configs,
     Dpi,
-    Format,
     FormatOption,
+    Plots,
     Sets,
     Size,
-    emit,
+    Strict,
+    Warnings,
+    destination,
     load,
-    precheck,
-    refuse_if_strict,
     values,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.manoeuvre import ModelChoice
 
@@ -71,6 +73,10 @@ MAX_SEED = 2**128 - 1
 #: Extra quantiles when plotting: the histograms span the 0.5-99.5 % range of the samples.
 PLOT_RANGE = (0.005, 0.995)
 HISTOGRAM_BINS = 60
+
+
+#: Warnings said on stderr, for a plan made outside a command (tests).
+ON_STDERR = Warnings()
 
 
 class Distribution(StrEnum):
@@ -126,7 +132,7 @@ def command(
         ),
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Annotated[
         Path | None,
         typer.Option(
@@ -140,11 +146,14 @@ def command(
     ] = None,
     dpi: Dpi = None,
     size: Size = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Statistics of the figures when kart values have tolerances (Monte Carlo)."""
     from kartcli.analysis import montecarlo
-    from kartcli.cli.plotting import FORMATS, settings
+    from kartcli.cli.destination import check_output_path
 
+    warn = Warnings(strict)  # the plan's warnings come before the output is known
     study = plan(
         tolerance or [],
         samples,
@@ -153,31 +162,38 @@ def command(
         distribution.value,
         figures,
         model.value,
+        warn=warn,
     )
-    plot = output is not None and output.suffix.lower() in FORMATS
-    written = output.suffix.lower()[1:] if plot and output is not None else fmt.value
     panels = len(study.figures) + (1 if study.events else 0)
-    inches, plot_warnings = settings(written, output, dpi, size, histogram_size(panels))
+    out = destination(
+        "montecarlo",
+        fmt,
+        output,
+        columns,
+        strict,
+        plots=Plots.beside,  # histograms to -o FILE.png, the rows to stdout
+        dpi=dpi,
+        size=size,
+        plot_size=histogram_size(panels),
+    )
     out_format = _samples_format(samples_out, output)
-    precheck(output)
-    precheck(samples_out, "--samples-out")
-    karts = load(configs, sets)
+    if samples_out is not None:
+        check_output_path(samples_out, "--samples-out")
+    karts = load(configs, sets, warn=warn)
     montecarlo.check_used(study.tolerances, karts)
     if seed is None:
         warn_seed(study.seed)
-    result, summaries = rows(study, karts, plot=plot)
-    result.warnings[:0] = plot_warnings
-    refuse_if_strict(result.warnings)  # before the samples file, the plot and the rows
+    result, summaries = rows(study, karts, plot=out.plot is not None)
+    # before the samples file, the plot and the rows
+    out.warn.refuse([*out.plot_warnings, *result.warnings])
     if samples_out is not None:
         from kartcli.cli.writers import write_samples
 
         write_samples(study, karts, samples_out, out_format)
-    if plot:
-        assert output is not None
-        draw(study, karts, summaries, output, inches if size is not None else None, dpi)
-        emit(result, fmt.value, None)
-    else:
-        emit(result, fmt.value, output)
+    if out.plot is not None:
+        inches = out.plot.size
+        result.drawing = lambda: draw(study, karts, summaries, inches)
+    emit(result, out, configs=karts)
 
 
 def _samples_format(samples_out: Path | None, output: Path | None) -> str:
@@ -207,8 +223,12 @@ def plan(
     distribution: str,
     figures: str | None,
     model: str,
+    *,
+    warn: Warnings = ON_STDERR,
 ) -> Study:
-    """Parse and check the options before any config is read; draw a seed when none is given."""
+    """Parse and check the options before any config is read; draw a seed when none is given.
+
+    What is implausible in them is handed to ``warn`` (default: said on stderr)."""
     from kartcli.analysis import montecarlo
     from kartcli.analysis.figure_points import (
         distinct,
@@ -231,7 +251,7 @@ def plan(
     elif not 0 <= seed <= MAX_SEED:
         raise InputError(f"--seed {seed}: expected a whole number from 0 to 2^128 - 1")
     speeds = distinct(
-        [float(u) for u in values(speed, "speed", "--speed")], "speed", "--speed", speed
+        [float(u) for u in values(speed, "speed", "--speed", warn=warn)], "speed", "--speed", speed
     )
     names = DEFAULT_FIGURES if figures is None else _names(figures)
     chosen: list[FigureAt] = []
@@ -429,19 +449,16 @@ def draw(
     study: Study,
     configs: list[KartConfig],
     summaries: list[Summary],
-    path: Path,
     size: tuple[float, float] | None = None,
-    dpi: int | None = None,
-) -> None:
-    """Histograms of every figure, kart solid and ordinary dashed, and the events' odds;
-    ``size`` inches (default two panels to a row), ``dpi`` pixels per inch of a PNG."""
+) -> Any:
+    """Histograms of every figure, kart solid and ordinary dashed, and the events' odds,
+    as a matplotlib figure ``size`` inches (default two panels to a row)."""
     import numpy as np
 
     from kartcli.analysis import montecarlo
-    from kartcli.cli.plotting import check_plot_path, pyplot, save
     from kartcli.cli.plotting import figure as new_figure
+    from kartcli.cli.plotting import pyplot
 
-    fmt = check_plot_path(path)
     edges: dict[str, Any] = {}
     for figure in study.figures:
         ends = [
@@ -508,7 +525,7 @@ def draw(
         ax.set_visible(False)
     names = ", ".join(c.label for c in configs)
     figure.suptitle(f"{names}: {study.samples:,} samples, {study.distribution}, seed {study.seed}")
-    save(figure, path, fmt, dpi=dpi)
+    return figure
 
 
 def _events_panel(ax: Any, summaries: list[Summary], colours: list[str]) -> None:

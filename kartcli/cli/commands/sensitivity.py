@@ -22,17 +22,18 @@ import typer
 
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.cli.options import (
+    Columns,
     Config,
-    Format,
     FormatOption,
     Output,
     Sets,
-    emit,
+    Strict,
+    destination,
     load,
-    precheck,
     ramp_time,
     value,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
 
@@ -82,18 +83,20 @@ def command(
         ),
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
-    at = value(speed, "speed", "--speed")
-    T = ramp_time(ramp)
+    out = destination("sensitivity", fmt, output, columns, strict)
+    at = value(speed, "speed", "--speed", warn=out.warn)
+    T = ramp_time(ramp, warn=out.warn)
     along = None
     if lateral_acceleration is not None:
-        along = value(lateral_acceleration, "acceleration", "--lateral-acceleration")
-    precheck(output)
-    (kart,) = load([config], sets)
-    emit(rows(kart, at, T, along), fmt.value, output)
+        along = value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=out.warn)
+    (kart,) = load([config], sets, warn=out.warn)
+    emit(rows(kart, at, T, along), out, configs=[kart])
 
 
 def rows(

@@ -5,7 +5,17 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from kartcli.analysis.result import Result, Value, clean
-from kartcli.cli.options import Configs, Format, FormatOption, Output, Sets, emit, load, precheck
+from kartcli.cli.options import (
+    Columns,
+    Configs,
+    FormatOption,
+    Output,
+    Sets,
+    Strict,
+    destination,
+    load,
+)
+from kartcli.cli.writers import emit
 from kartcli.inputs.columns import COLUMNS, Column
 
 if TYPE_CHECKING:
@@ -15,11 +25,17 @@ SHOW_COLUMNS = ("config", "parameter", "value", "unit", "engineering", "source")
 
 
 def command(
-    configs: Configs, sets: Sets = None, fmt: FormatOption = Format.table, output: Output = None
+    configs: Configs,
+    sets: Sets = None,
+    fmt: FormatOption = None,
+    output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """The parsed parameters in SI and engineering units, with derived a, b and weight split."""
-    precheck(output)
-    emit(rows(load(configs, sets)), fmt.value, output)
+    out = destination("show", fmt, output, columns, strict)
+    karts = load(configs, sets, warn=out.warn)
+    emit(rows(karts), out, configs=karts)
 
 
 def rows(configs: list[KartConfig]) -> Result:

@@ -8,17 +8,18 @@ import typer
 
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.cli.options import (
+    Columns,
     Configs,
-    Format,
     FormatOption,
     Output,
     Sets,
-    emit,
+    Strict,
+    destination,
     load,
-    precheck,
     spoken,
     values,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import CheckFailed
 
 if TYPE_CHECKING:
@@ -52,14 +53,17 @@ def command(
         bool, typer.Option("--check", help="Exit 4 if the kart is unstable at any speed given.")
     ] = False,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Eigenvalues, natural frequency and damping of straight running at each speed."""
-    speeds = values(speed, "speed", "--speed")
-    precheck(output)
-    result = rows(load(configs, sets), speeds)
-    emit(result, fmt.value, output)
+    out = destination("stability", fmt, output, columns, strict)
+    speeds = values(speed, "speed", "--speed", warn=out.warn)
+    karts = load(configs, sets, warn=out.warn)
+    result = rows(karts, speeds)
+    emit(result, out, configs=karts)
     if check:
         unstable: dict[str, list[float]] = {}
         for r in result.rows:

@@ -15,21 +15,23 @@ import typer
 
 from kartcli.analysis.result import Result, Value, row_values
 from kartcli.cli.options import (
+    Columns,
     Configs,
     Dpi,
     Format,
+    Plots,
     Sets,
     Size,
-    emit,
-    emit_plot,
+    Strict,
+    Warnings,
+    destination,
     load,
     nonzero,
-    output_format,
-    precheck,
     ramp_time,
     value,
     values,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 
@@ -150,59 +152,65 @@ def command(
     ] = None,
     dpi: Dpi = None,
     size: Size = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """ISO 7401 step steer: response and peak times, overshoot, TB factor, or time histories."""
-    from kartcli.cli.plotting import plot_or_data, settings
-
-    speeds = values(speed, "speed", "--speed")
-    level = steer_level(steer, lateral_acceleration)
-    T = ramp_time(ramp)
-    plot_format = plot_or_data(output, fmt.value if fmt else None)
-    written = plot_format or output_format(fmt, output) or Format.table.value
-    inches, plot_warnings = settings(written, output, dpi, size, PLOT_SIZE)
-    timed = history or plot_format is not None
+    out = destination(
+        "step-steer",
+        fmt,
+        output,
+        columns,
+        strict,
+        plots=Plots.instead,
+        dpi=dpi,
+        size=size,
+        plot_size=PLOT_SIZE,
+    )
+    warn = out.warn
+    speeds = values(speed, "speed", "--speed", warn=warn)
+    level = steer_level(steer, lateral_acceleration, warn)
+    T = ramp_time(ramp, warn=warn)
+    timed = history or not out.rows
     if not timed and (duration is not None or time_step is not None):
         given = "--duration" if duration is not None else "--time-step"
         raise InputError(f"{given} applies to --history and plots (-o FILE.png|svg|pdf)")
-    length = value(duration, "time", "--duration") if duration is not None else None
-    step = value(time_step, "time", "--time-step") if time_step is not None else DEFAULT_TIME_STEP
-    precheck(output)
-    karts = load(configs, sets)
-    if plot_format is not None:
-        assert output is not None
+    length = value(duration, "time", "--duration", warn=warn) if duration is not None else None
+    step = DEFAULT_TIME_STEP
+    if time_step is not None:
+        step = value(time_step, "time", "--time-step", warn=warn)
+    karts = load(configs, sets, warn=warn)
+    if out.plot is not None:
         metrics = rows(karts, speeds, level, T)
         curves = histories(karts, speeds, level, T, length, step)
-        emit_plot(
-            lambda: plot(metrics, curves, level, T, inches),
-            plot_format,
-            output,
-            warnings=list(dict.fromkeys(plot_warnings + metrics.warnings + curves.warnings)),
-            dpi=dpi,
-        )
+        metrics.warnings = list(dict.fromkeys(metrics.warnings + curves.warnings))
+        inches = out.plot.size or PLOT_SIZE
+        metrics.drawing = lambda: plot(metrics, curves, level, T, inches)
+        emit(metrics, out, configs=karts)
         return
-    chosen = output_format(fmt, output) or Format.table.value  # the -o suffix, if any
     if history:
         result = histories(karts, speeds, level, T, length, step)
-        if chosen == "table":
+        if out.format == "table":
             from kartcli.cli.render import check_table_size
 
             check_table_size(len(result.rows), "use --format csv or json, or a longer --time-step")
     else:
         result = rows(karts, speeds, level, T)
-    emit(result, chosen, output)
+    emit(result, out, configs=karts)
 
 
-def steer_level(steer: str | None, lateral_acceleration: str | None) -> Level:
+def steer_level(steer: str | None, lateral_acceleration: str | None, warn: Warnings) -> Level:
     """δ0 from ``--steer`` or ``--lateral-acceleration`` (default 4 m/s²), nonzero, SI."""
     from kartcli.dynamics.transient import DEFAULT_LATERAL_ACCELERATION
 
     if steer is not None and lateral_acceleration is not None:
         raise InputError("--steer and --lateral-acceleration both set the steer angle: give one")
     if steer is not None:
-        return Level(nonzero(steer, "angle", "--steer"), None)
+        return Level(nonzero(steer, "angle", "--steer", warn=warn), None)
     if lateral_acceleration is None:
         return Level(None, DEFAULT_LATERAL_ACCELERATION)
-    return Level(None, nonzero(lateral_acceleration, "acceleration", "--lateral-acceleration"))
+    option = "--lateral-acceleration"
+    return Level(None, nonzero(lateral_acceleration, "acceleration", option, warn=warn))
 
 
 def steer_angles(

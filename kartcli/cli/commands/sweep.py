@@ -12,18 +12,15 @@ from typing import Annotated
 import typer
 
 from kartcli.cli.options import (
+    Columns,
     Configs,
     Output,
     Sets,
-    columns,
-    emit,
+    Strict,
+    destination,
     load,
     nonzero,
-    output_format,
-    precheck,
     ramp_time,
-    strict,
-    warn,
 )
 from kartcli.errors import InputError
 from kartcli.limits import MAX_POINTS
@@ -75,29 +72,40 @@ def command(
     ] = None,
     sets: Sets = None,
     fmt: Annotated[
-        SweepFormat,
+        SweepFormat | None,
         typer.Option(
             "--format",
             "-f",
             help="table, csv, json or parquet (SI); by default the -o suffix's, else table.",
+            show_default=False,  # None when not given, so that the -o suffix can decide
         ),
-    ] = SweepFormat.table,
+    ] = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Evaluate figures over a grid of parameters, speeds, radii or steer angles."""
     from kartcli.analysis import sweep
     from kartcli.analysis.figures import DEFAULT_TEST, Transient
-    from kartcli.cli.destination import is_stdout
+    from kartcli.cli.writers import emit, emit_sweep
 
+    out = destination("sweep", fmt, output, columns, strict, formats=tuple(SweepFormat))
+    warn = out.warn
+    option = "--lateral-acceleration"
     test = Transient(
-        ramp_time(ramp) if ramp is not None else DEFAULT_TEST.ramp_time,
-        nonzero(lateral_acceleration, "acceleration", "--lateral-acceleration")
+        ramp_time(ramp, warn=warn) if ramp is not None else DEFAULT_TEST.ramp_time,
+        nonzero(lateral_acceleration, "acceleration", option, warn=warn)
         if lateral_acceleration is not None
         else DEFAULT_TEST.lateral_acceleration,
     )
-    chosen = output_format(fmt, output) or "table"
     plan = sweep.plan(
-        vary or [], figures, manoeuvre, model.value, max_points=max_points, fmt=chosen, test=test
+        vary or [],
+        figures,
+        manoeuvre,
+        model.value,
+        max_points=max_points,
+        fmt=out.format,
+        test=test,
     )
     warn(list(plan.warnings))
     for option, given, uses in (
@@ -106,21 +114,12 @@ def command(
     ):
         if given is not None and not set(plan.figures) & set(uses):
             raise InputError(f"{option} applies to the figures {', '.join(uses)} only")
-    if chosen == "parquet" and is_stdout(output):
-        raise InputError("--format parquet needs -o FILE (Parquet is not written to stdout)")
-    precheck(output)
-    karts = load(configs, sets)
-    if chosen == "table":
+    karts = load(configs, sets, warn=warn)
+    if out.format == "table":
         from kartcli.cli.render import check_table_size
 
         rows = plan.points * len(plan.models) * len(karts)
         check_table_size(rows, "use --format csv or parquet with -o FILE")
-        emit(sweep.table(plan, karts), "table", output)
+        emit(sweep.table(plan, karts), out, configs=karts)
         return
-    plan = sweep.fit(plan, karts)  # the figures every config's differential can compute
-    chosen_columns = columns(plan.columns)
-    if strict():  # the rows stream out: their warnings must be known before
-        warn(sweep.warnings(plan, karts))
-    from kartcli.cli.writers import write_sweep
-
-    warn(write_sweep(plan, karts, chosen, output, chosen_columns))
+    emit_sweep(plan, karts, out)

@@ -14,16 +14,18 @@ import typer
 
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.cli.options import (
+    Columns,
     Config,
-    Format,
     FormatOption,
     ManoeuvreOption,
     Output,
     Sets,
-    emit,
+    Strict,
+    Warnings,
+    destination,
     load,
-    precheck,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError, printable
 from kartcli.manoeuvre import Manoeuvre
 
@@ -79,10 +81,13 @@ def command(
         ),
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """The value of a kart-file key that gives a figure a target value (every root in range)."""
+    out = destination("target", fmt, output, columns, strict)
     figures, values, keys = figure or [], value or [], adjust or []
     if not figures or not values or not keys:
         raise InputError("target needs --figure NAME, --value V and --adjust KEY")
@@ -96,11 +101,10 @@ def command(
     ranges = within or []
     if ranges and len(ranges) != len(keys):
         raise InputError("--within: give one range per --adjust, in the same order, or none")
-    goals = plan(figures, values, manoeuvre, speed, radius, steer)
+    goals = plan(figures, values, manoeuvre, speed, radius, steer, warn=out.warn)
     _check_keys(keys)
-    precheck(output)
-    (kart,) = load([config], sets)
-    emit(rows(kart, goals, keys, ranges), fmt.value, output)
+    (kart,) = load([config], sets, warn=out.warn)
+    emit(rows(kart, goals, keys, ranges), out, configs=[kart])
 
 
 def plan(
@@ -110,6 +114,8 @@ def plan(
     speed: str | None,
     radius: str | None,
     steer: str | None,
+    *,
+    warn: Warnings,
 ) -> list[Goal]:
     """The figures and their targets (SI), checked before any config is read."""
     from kartcli.analysis.figure_points import figure_at
@@ -117,9 +123,11 @@ def plan(
     from kartcli.cli.options import value as one_value
 
     given: dict[str, float | None] = {
-        "speed": one_value(speed, "speed", "--speed") if speed is not None else None,
-        "radius": one_value(radius, "length", "--radius") if radius is not None else None,
-        "steer_angle": _steer(steer) if steer is not None else None,
+        "speed": one_value(speed, "speed", "--speed", warn=warn) if speed is not None else None,
+        "radius": one_value(radius, "length", "--radius", warn=warn)
+        if radius is not None
+        else None,
+        "steer_angle": _steer(steer, warn) if steer is not None else None,
     }
     goals = []
     for text, wanted in zip(figures, values, strict=True):
@@ -151,10 +159,10 @@ def plan(
     return goals
 
 
-def _steer(text: str) -> float:
+def _steer(text: str, warn: Warnings) -> float:
     from kartcli.cli.options import values
 
-    parsed = values(text, "angle", "--steer", positive=False)
+    parsed = values(text, "angle", "--steer", warn=warn, positive=False)
     if len(parsed) != 1:
         raise InputError(f"--steer {text!r}: give one angle")
     return float(parsed[0])

@@ -14,7 +14,18 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from kartcli.analysis.result import Result, Value, clean, largest_magnitude
-from kartcli.cli.options import Configs, Format, FormatOption, Output, Sets, emit, load, precheck
+from kartcli.cli.options import (
+    Columns,
+    Configs,
+    FormatOption,
+    Output,
+    Sets,
+    Strict,
+    Warnings,
+    destination,
+    load,
+)
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 
 if TYPE_CHECKING:
@@ -70,24 +81,31 @@ def command(
         str | None, typer.Option(help="Lateral acceleration(s), e.g. 0.8g or 3:9:3 m/s2.")
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """One steady turn placed by any two of --speed, --radius, --steer and
     --lateral-acceleration: steer, slip angles, axle forces, the locked axle's moment,
     the rear tyres' drive and braking, traction and scrubbed power."""
+    out = destination("turn", fmt, output, columns, strict)
     given = {
         "speed": speed,
         "radius": radius,
         "steer_angle": steer,
         "lateral_acceleration": lateral_acceleration,
     }
-    placed = operating_points({name: text for name, text in given.items() if text is not None})
-    precheck(output)
-    emit(rows(load(configs, sets), placed), fmt.value, output)
+    placed = operating_points(
+        {name: text for name, text in given.items() if text is not None}, warn=out.warn
+    )
+    karts = load(configs, sets, warn=out.warn)
+    emit(rows(karts, placed), out, configs=karts)
 
 
-def operating_points(given: dict[str, str]) -> dict[str, npt.NDArray[np.float64]]:
+def operating_points(
+    given: dict[str, str], *, warn: Warnings
+) -> dict[str, npt.NDArray[np.float64]]:
     """The SI values of exactly two placing options, as the two columns of their product.
 
     Raises
@@ -108,7 +126,7 @@ def operating_points(given: dict[str, str]) -> dict[str, npt.NDArray[np.float64]
     parsed = {}
     for name, text in given.items():
         option, dimension = PLACING[name]
-        parsed[name] = values(text, dimension, option, positive=name == "speed")
+        parsed[name] = values(text, dimension, option, warn=warn, positive=name == "speed")
         if name == "radius" and not (parsed[name] != 0).all():
             raise InputError(f"--radius {text!r}: a radius must not be zero (negative turns right)")
     first, second = parsed

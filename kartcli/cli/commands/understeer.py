@@ -16,18 +16,19 @@ import typer
 from kartcli.analysis.result import Result, Value, row_values
 from kartcli.cli.options import (
     HELD_DEFAULTS,
+    Columns,
     Configs,
-    Format,
     FormatOption,
     ManoeuvreOption,
     Output,
     Sets,
-    emit,
+    Strict,
+    destination,
     held,
     load,
-    precheck,
     values,
 )
+from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.manoeuvre import Manoeuvre
 
@@ -84,19 +85,22 @@ def command(
         ),
     ] = None,
     sets: Sets = None,
-    fmt: FormatOption = Format.table,
+    fmt: FormatOption = None,
     output: Output = None,
+    columns: Columns = None,
+    strict: Strict = False,
 ) -> None:
     """Understeer gradient K, handling-line intercept, and ISO 4138's steering-wheel angle
     and sideslip gradients for one manoeuvre."""
+    out = destination("understeer", fmt, output, columns, strict)
     given = {"speed": speed, "radius": radius, "steer_angle": steer}
-    held_values = held(manoeuvre, given, HELD_DEFAULTS)
+    held_values = held(manoeuvre, given, HELD_DEFAULTS, warn=out.warn)
     along = None
     if lateral_acceleration is not None:
         option = "--lateral-acceleration"
-        along = values(lateral_acceleration, "acceleration", option, positive=False)
-    precheck(output)
-    emit(rows(load(configs, sets), manoeuvre, held_values, along), fmt.value, output)
+        along = values(lateral_acceleration, "acceleration", option, warn=out.warn, positive=False)
+    karts = load(configs, sets, warn=out.warn)
+    emit(rows(karts, manoeuvre, held_values, along), out, configs=karts)
 
 
 def behaviour(gradient: npt.ArrayLike, scale: npt.ArrayLike) -> npt.NDArray[np.object_]:
