@@ -260,3 +260,160 @@ def test_an_explicit_format_agreeing_with_the_suffix_is_fine(cli, tmp_path: Path
     target = tmp_path / "out.CSV"
     assert cli("critical-speed", "reference", "-f", "csv", "-o", str(target)).exit_code == 0
     assert target.read_text().splitlines()[0] == CSV_HEADER
+
+
+# One output path: every command resolves its output once, and one writer writes it.
+
+COMMAND_MODULES = sorted(
+    (Path(__file__).parent.parent / "kartcli" / "cli" / "commands").glob("[a-z]*.py")
+)
+
+
+def _command_function(path: Path):
+    import ast
+
+    tree = ast.parse(path.read_text())
+    return next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "command")
+
+
+def _calls(node) -> list[str]:
+    import ast
+
+    return [
+        c.func.id if isinstance(c.func, ast.Name) else getattr(c.func, "attr", "")
+        for c in ast.walk(node)
+        if isinstance(c, ast.Call)
+    ]
+
+
+@pytest.mark.parametrize("path", COMMAND_MODULES, ids=lambda p: p.stem)
+def test_every_command_resolves_its_output_once_and_takes_the_shared_options(path) -> None:
+    function = _command_function(path)
+    assert _calls(function).count("destination") == 1
+    names = [a.arg for a in function.args.args]
+    assert names[-1] == "strict"  # the shared options are parameters, last
+    if "fmt" in names:
+        assert names[-2] == "columns"
+
+
+@pytest.mark.parametrize("path", COMMAND_MODULES, ids=lambda p: p.stem)
+def test_no_command_renders_opens_or_warns_by_itself(path) -> None:
+    text = path.read_text()
+    for private in ("ctx.meta", 'sys.stderr.write(f"kartcli: warning', "open_output", "savefig"):
+        assert private not in text, private
+    calls = _calls(_command_function(path))
+    assert "emit" in calls or "emit_sweep" in calls or path.stem == "import_"
+
+
+def _resolve(fmt, path, **kwargs):
+    from kartcli.cli.options import destination
+
+    return destination("cmd", fmt, None if path is None else Path(path), **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("fmt", "path", "kwargs", "written", "rows_to"),
+    [
+        (None, None, {}, "table", None),
+        (None, "-", {}, "table", "-"),
+        ("json", None, {}, "json", None),
+        (None, "a.csv", {}, "csv", "a.csv"),
+        (None, "A.JSON", {}, "json", "A.JSON"),
+        (None, "a.txt", {}, "table", "a.txt"),  # an unknown suffix keeps the default
+        ("csv", "a.txt", {}, "csv", "a.txt"),
+        ("csv", "a.csv", {}, "csv", "a.csv"),
+        (None, "a.parquet", {"formats": ("table", "parquet")}, "parquet", "a.parquet"),
+        (None, "a.png", {"plots": "instead"}, "png", "a.png"),
+        (None, "a.png", {"plots": "beside"}, "table", None),  # the rows to stdout
+        ("csv", "a.svg", {"plots": "beside"}, "csv", None),
+        (None, "a.yaml.csv", {"named_by_suffix": False, "default": "yaml"}, "yaml", "a.yaml.csv"),
+    ],
+)
+def test_the_output_is_resolved_from_format_suffix_and_plot_rules(
+    fmt, path, kwargs, written, rows_to, tmp_path, monkeypatch
+) -> None:
+    from kartcli.cli.options import Plots
+
+    monkeypatch.chdir(tmp_path)
+    if "plots" in kwargs:
+        kwargs["plots"] = Plots(kwargs["plots"])
+    out = _resolve(fmt, path, **kwargs)
+    assert out.format == written
+    assert (None if out.path is None else str(out.path)) == rows_to
+    if path is not None and path.endswith((".png", ".svg")):
+        assert out.plot is not None and str(out.plot.path) == path
+        assert out.plot.format == path[-3:]
+    else:
+        assert out.plot is None
+
+
+@pytest.mark.parametrize(
+    ("fmt", "path", "kwargs", "message"),
+    [
+        ("json", "a.csv", {}, "-o a.csv: the suffix .csv says csv, but --format is json"),
+        (None, "a.png", {}, "-o a.png: cmd does not write png (it writes table, csv, json)"),
+        (None, "a.parquet", {}, "-o a.parquet: cmd does not write parquet"),
+        ("csv", "a.png", {"plots": "instead"}, "-o a.png is a plot; --format csv is for data"),
+        ("parquet", "-", {"formats": ("parquet",)}, "--format parquet needs -o FILE"),
+        (None, None, {"default": None}, "cmd needs -o FILE.png|svg|pdf for a plot"),
+        (None, "a.txt", {"default": None}, "-o a.txt: a plot is written as .png, .svg, .pdf"),
+        ("csv", None, {"dpi": 200}, "--dpi and --size apply to a plot, not to --format csv"),
+        (None, "a.png", {"plots": "instead", "columns": ["speed"]}, "--columns: a png plot has"),
+        (None, None, {"columns": ["sped"]}, "--columns sped: no such column"),
+        (None, None, {"columns": ["speed,speed"]}, "--columns: a column is listed twice"),
+        (None, "missing/a.csv", {}, "-o missing/a.csv: directory"),
+    ],
+)
+def test_an_output_that_cannot_be_written_as_asked_is_refused_when_resolved(
+    fmt, path, kwargs, message, tmp_path, monkeypatch
+) -> None:
+    from kartcli.cli.options import Plots
+    from kartcli.errors import InputError
+
+    monkeypatch.chdir(tmp_path)
+    if "plots" in kwargs:
+        kwargs["plots"] = Plots(kwargs["plots"])
+    with pytest.raises(InputError, match="^" + __import__("re").escape(message)):
+        _resolve(fmt, path, **kwargs)
+
+
+def test_strict_refuses_a_plot_options_warning_when_resolved(tmp_path, monkeypatch) -> None:
+    from kartcli.cli.options import Plots
+    from kartcli.errors import InputError
+
+    pytest.importorskip("matplotlib")
+    monkeypatch.chdir(tmp_path)
+    relaxed = _resolve(None, "a.svg", plots=Plots.instead, dpi=300)
+    assert relaxed.plot_warnings == ("--dpi applies to .png output; a .svg is drawn without one",)
+    with pytest.raises(InputError, match=r"^--strict: --dpi applies to \.png"):
+        _resolve(None, "a.svg", plots=Plots.instead, dpi=300, strict=True)
+
+
+def test_csv_and_json_of_a_result_are_the_bytes_kartcli_has_always_written() -> None:
+    from kartcli.analysis.result import Result, Value
+    from kartcli.cli.writers import to_csv, to_json
+
+    rows: list[dict[str, Value]] = [
+        {"config": 'a,"b"\nc', "speed": 0.1, "stable": True, "note": None},
+        {"config": "", "speed": 1e-05, "stable": False, "note": "x"},
+    ]
+    result = Result("t", ("config", "speed", "stable", "note"), rows)
+    assert to_csv(result) == ('config,speed,stable,note\n"a,""b""\nc",0.1,true,\n,1e-05,false,x\n')
+    assert to_json(result) == (
+        '[\n{"config": "a,\\"b\\"\\nc", "speed": 0.1, "stable": true, "note": null},\n'
+        '{"config": "", "speed": 1e-05, "stable": false, "note": "x"}\n]\n'
+    )
+    # a lone missing value is an empty line, as polars writes it for a sweep
+    assert to_csv(Result("t", ("speed",), [{"speed": None}, {"speed": 2.0}])) == "speed\n\n2.0\n"
+    assert to_json(Result("t", ("speed",), [])) == "[\n]\n"
+
+
+def test_a_sweeps_json_list_is_framed_as_before() -> None:
+    from kartcli.cli.writers import json_list
+
+    written: list[bytes] = []
+    json_list([b'{"a":1}\n{"a":2}\n', b"", b'{"a":3}\n'], written.append)
+    assert b"".join(written) == b'[\n{"a":1},\n{"a":2},\n{"a":3}\n]\n'
+    written.clear()
+    json_list([b""], written.append)
+    assert b"".join(written) == b"[]\n"

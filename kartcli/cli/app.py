@@ -2,13 +2,13 @@
 
 A command is a module of :mod:`kartcli.cli.commands` (its options, its help, its
 rows) whose function ``command`` is registered here under its name, as a
-:class:`~kartcli.cli.process.KartcliCommand` (``--columns`` and ``--strict`` come
-with it). Start-up matters (kartcli runs in shell loops), so this module and
-the command modules import only typer and light kartcli modules; numpy, yaml,
-rich and polars are imported by the work that uses them. Process plumbing (exit statuses, signals,
-the quick exit) is in :mod:`kartcli.cli.process`; :func:`main` builds only the command
-that was asked for, because typer converts every registered command's signature on
-each call.
+:class:`~kartcli.cli.process.KartcliCommand` (see :mod:`kartcli.cli.commands` for
+what a command declares and how it writes). Start-up matters (kartcli runs in
+shell loops), so this module and the command modules import only typer and light
+kartcli modules; numpy, yaml, rich and polars are imported by the work that uses
+them. Process plumbing (exit statuses, signals, the quick exit) is in
+:mod:`kartcli.cli.process`; :func:`main` builds only the command that was asked
+for, because typer converts every registered command's signature on each call.
 """
 
 from __future__ import annotations

@@ -86,9 +86,6 @@ class DiagramFormat(StrEnum):
     pdf = "pdf"
 
 
-PLOTS = ("png", "svg", "pdf")
-
-
 def command(
     configs: Configs,
     kind: Annotated[
