@@ -54,7 +54,7 @@ def emit(result: Result, out: Destination, *, configs: Sequence[KartConfig] = ()
     with ``--strict`` are the error raised before anything is written."""
     from kartcli.cli.plotting import save
 
-    warnings = list(dict.fromkeys([*out.plot_warnings, *result.warnings]))
+    warnings = [*out.plot_warnings, *result.warnings]
     if out.rows and out.columns is not None:
         result.columns, result.layout = out.pick(result.columns), None
     out.warn.refuse(warnings)
