@@ -32,8 +32,6 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from kartcli.cli import plotting
-from kartcli.cli.destination import check_output_path, is_stdout
 from kartcli.errors import InputError, printable
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
@@ -178,7 +176,10 @@ Size = Annotated[
 ]
 
 
-def _complete_columns(incomplete: str) -> list[str]:
+def _complete_columns(_ctx: object, _param: object, incomplete: str) -> list[str]:
+    """Completion of ``--columns`` as click calls it (``shell_complete``): given to click
+    as it is, where typer's ``autocompletion`` would read its signature on every start
+    of every command (4 ms of ``kartcli --help``, 14 commands taking it)."""
     from kartcli.inputs.columns import COLUMNS as DECLARED
 
     done, _, start = incomplete.rpartition(",")
@@ -192,7 +193,7 @@ Columns = Annotated[
     typer.Option(
         "--columns",
         metavar="NAME,...",
-        autocompletion=_complete_columns,
+        shell_complete=_complete_columns,
         help="Only these output columns, in this order, their names separated by "
         "commas (table, CSV and JSON).",
         show_default=False,
@@ -337,6 +338,11 @@ def destination(
     ``--columns`` name and plot options that do not apply are usage errors here.
     With ``--strict`` the plot options' warnings are refused here too.
     """
+    # here, not at the top: kartcli --help imports every command module, and this one,
+    # and has no use for the -o rules (2-3 ms of its start-up)
+    from kartcli.cli import plotting
+    from kartcli.cli.destination import check_output_path, is_stdout
+
     chosen = fmt.value if isinstance(fmt, Enum) else fmt
     named = named_by_suffix and path is not None and not is_stdout(path)
     suffix = path.suffix.lower() if named and path is not None else ""

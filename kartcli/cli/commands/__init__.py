@@ -40,6 +40,8 @@ whose function ``command`` is the command, and one line, its name, in
    module (:func:`kartcli.cli.writers.emit_sweep`).
 
 It never opens an output file, renders a format or prints a warning itself.
+The writer is imported in the function's body, as the numeric work is:
+``kartcli --help`` imports every command module and needs no writer.
 
 Files a new command touches: 2 in the package (its module and the line in
 kartcli/cli/app.py), its test file tests/test_cli_NAME.py, and its docs page

@@ -28,7 +28,6 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import CheckFailed, InputError
 from kartcli.manoeuvre import OPERATING_DIMENSIONS
 
@@ -91,6 +90,8 @@ def command(
     GITHUB_ACTIONS=true, each failure is also a workflow error annotation on
     the requirement's line.
     """
+    from kartcli.cli.writers import emit
+
     out = destination("check", fmt, output, columns, strict)
     from kartcli.cli.destination import check_distinct, check_output_path
 

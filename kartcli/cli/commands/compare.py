@@ -32,7 +32,6 @@ from kartcli.cli.options import (
     values,
 )
 from kartcli.cli.options import value as one_value
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.columns import COLUMNS
 from kartcli.inputs.units import KMH, STANDARD_GRAVITY
@@ -104,6 +103,7 @@ def command(
 ) -> None:
     """Setups side by side: differing parameters and key figures, with deltas from BASE."""
     from kartcli.analysis.figure_points import distinct
+    from kartcli.cli.writers import emit
 
     out = destination("compare", fmt, output, columns, strict)
     warn = out.warn

@@ -15,7 +15,6 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.cli.writers import emit
 from kartcli.inputs.units import KMH
 
 if TYPE_CHECKING:
@@ -39,6 +38,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """Critical speed of the kart and of its ordinary counterpart, side by side."""
+    from kartcli.cli.writers import emit
+
     out = destination("critical-speed", fmt, output, columns, strict)
     karts = load(configs, sets, warn=out.warn)
     emit(rows(karts), out, configs=karts)

@@ -33,7 +33,6 @@ from kartcli.cli.options import (
     value,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 from kartcli.manoeuvre import Manoeuvre
@@ -138,6 +137,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """Handling diagrams (the paper's Figs. 5-7) and K against speed (Fig. 3), as plots or data."""
+    from kartcli.cli.writers import emit
+
     out = destination(
         "diagram",
         fmt,

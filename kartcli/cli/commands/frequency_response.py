@@ -26,7 +26,6 @@ from kartcli.cli.options import (
     load,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
 
@@ -102,6 +101,8 @@ def command(
 ) -> None:
     """Yaw rate and lateral acceleration per steer: resonance, phase, bandwidth, or Bode points."""
     import numpy as np
+
+    from kartcli.cli.writers import emit
 
     out = destination(
         "frequency-response",

@@ -31,7 +31,6 @@ from kartcli.cli.options import (
     load,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.manoeuvre import ModelChoice
 
@@ -152,6 +151,7 @@ def command(
     """Statistics of the figures when kart values have tolerances (Monte Carlo)."""
     from kartcli.analysis import montecarlo
     from kartcli.cli.destination import check_output_path
+    from kartcli.cli.writers import emit
 
     warn = Warnings(strict)  # the plan's warnings come before the output is known
     study = plan(

@@ -33,7 +33,6 @@ from kartcli.cli.options import (
     ramp_time,
     value,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
 
@@ -89,6 +88,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
+    from kartcli.cli.writers import emit
+
     out = destination("sensitivity", fmt, output, columns, strict)
     at = value(speed, "speed", "--speed", warn=out.warn)
     T = ramp_time(ramp, warn=out.warn)

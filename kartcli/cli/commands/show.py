@@ -15,7 +15,6 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.cli.writers import emit
 from kartcli.inputs.columns import COLUMNS, Column
 
 if TYPE_CHECKING:
@@ -33,6 +32,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """The parsed parameters in SI and engineering units, with derived a, b and weight split."""
+    from kartcli.cli.writers import emit
+
     out = destination("show", fmt, output, columns, strict)
     karts = load(configs, sets, warn=out.warn)
     emit(rows(karts), out, configs=karts)

@@ -19,7 +19,6 @@ from kartcli.cli.options import (
     spoken,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import CheckFailed
 
 if TYPE_CHECKING:
@@ -59,6 +58,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """Eigenvalues, natural frequency and damping of straight running at each speed."""
+    from kartcli.cli.writers import emit
+
     out = destination("stability", fmt, output, columns, strict)
     speeds = values(speed, "speed", "--speed", warn=out.warn)
     karts = load(configs, sets, warn=out.warn)

@@ -31,7 +31,6 @@ from kartcli.cli.options import (
     value,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 
@@ -156,6 +155,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """ISO 7401 step steer: response and peak times, overshoot, TB factor, or time histories."""
+    from kartcli.cli.writers import emit
+
     out = destination(
         "step-steer",
         fmt,

@@ -25,7 +25,6 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError, printable
 from kartcli.manoeuvre import Manoeuvre
 
@@ -87,6 +86,8 @@ def command(
     strict: Strict = False,
 ) -> None:
     """The value of a kart-file key that gives a figure a target value (every root in range)."""
+    from kartcli.cli.writers import emit
+
     out = destination("target", fmt, output, columns, strict)
     figures, values, keys = figure or [], value or [], adjust or []
     if not figures or not values or not keys:

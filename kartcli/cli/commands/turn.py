@@ -25,7 +25,6 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 
 if TYPE_CHECKING:
@@ -89,6 +88,8 @@ def command(
     """One steady turn placed by any two of --speed, --radius, --steer and
     --lateral-acceleration: steer, slip angles, axle forces, the locked axle's moment,
     the rear tyres' drive and braking, traction and scrubbed power."""
+    from kartcli.cli.writers import emit
+
     out = destination("turn", fmt, output, columns, strict)
     given = {
         "speed": speed,

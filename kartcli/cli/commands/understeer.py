@@ -28,7 +28,6 @@ from kartcli.cli.options import (
     load,
     values,
 )
-from kartcli.cli.writers import emit
 from kartcli.errors import InputError
 from kartcli.manoeuvre import Manoeuvre
 
@@ -92,6 +91,8 @@ def command(
 ) -> None:
     """Understeer gradient K, handling-line intercept, and ISO 4138's steering-wheel angle
     and sideslip gradients for one manoeuvre."""
+    from kartcli.cli.writers import emit
+
     out = destination("understeer", fmt, output, columns, strict)
     given = {"speed": speed, "radius": radius, "steer_angle": steer}
     held_values = held(manoeuvre, given, HELD_DEFAULTS, warn=out.warn)
