@@ -176,10 +176,7 @@ Size = Annotated[
 ]
 
 
-def _complete_columns(_ctx: object, _param: object, incomplete: str) -> list[str]:
-    """Completion of ``--columns`` as click calls it (``shell_complete``): given to click
-    as it is, where typer's ``autocompletion`` would read its signature on every start
-    of every command (4 ms of ``kartcli --help``, 14 commands taking it)."""
+def _complete_columns(incomplete: str) -> list[str]:
     from kartcli.inputs.columns import COLUMNS as DECLARED
 
     done, _, start = incomplete.rpartition(",")
@@ -193,7 +190,7 @@ Columns = Annotated[
     typer.Option(
         "--columns",
         metavar="NAME,...",
-        shell_complete=_complete_columns,
+        autocompletion=_complete_columns,
         help="Only these output columns, in this order, their names separated by "
         "commas (table, CSV and JSON).",
         show_default=False,
