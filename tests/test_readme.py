@@ -68,10 +68,10 @@ def expected_status(command: str) -> int:
 @contextlib.contextmanager
 def as_examples_run() -> Iterator[None]:
     """In an empty working directory, with stdout taken for a terminal :data:`WIDTH` wide."""
-    from kartcli.cli import options
+    from kartcli.cli import writers
 
-    terminal_width, cwd = options.terminal_width, os.getcwd()
-    options.terminal_width = lambda: WIDTH
+    terminal_width, cwd = writers.terminal_width, os.getcwd()
+    writers.terminal_width = lambda: WIDTH
     try:
         with tempfile.TemporaryDirectory() as work:
             os.chdir(work)
@@ -80,7 +80,7 @@ def as_examples_run() -> Iterator[None]:
             finally:
                 os.chdir(cwd)
     finally:
-        options.terminal_width = terminal_width
+        writers.terminal_width = terminal_width
 
 
 def run_example(command: str) -> str:
