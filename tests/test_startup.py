@@ -120,7 +120,7 @@ def test_entry_point_runs_a_command_end_to_end() -> None:
 
 
 def test_the_numeric_core_imports_numpy_and_nothing_of_the_command_line() -> None:
-    """kartcli/core is pure numpy: no typer, rich, yaml, polars, matplotlib, and of kartcli
+    """kartcli/dynamics is pure numpy: no typer, rich, yaml, polars, matplotlib, and of kartcli
     only its own modules, the error types and the manoeuvre names."""
     probe = (
         "import importlib, pkgutil, sys, json\n"
