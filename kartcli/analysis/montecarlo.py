@@ -37,7 +37,7 @@ import numpy as np
 from kartcli import dynamics
 from kartcli.analysis.figure_points import FigureAt
 from kartcli.analysis.validity import UnreachableTurns
-from kartcli.errors import InputError, printable
+from kartcli.errors import InputError
 from kartcli.inputs.karts import KEYS, KartConfig, assembled, check_alternatives, freed
 from kartcli.interrupts import stops_deferred
 
@@ -84,58 +84,6 @@ class Tolerance:
     def spread(self, nominal: float) -> float:
         """The half-width (uniform) or standard deviation (normal), SI."""
         return self.amount * abs(nominal) if self.relative else self.amount
-
-
-def parse_tolerance(item: str) -> Tolerance:
-    """``rear_track=±15mm``, ``front_cornering_stiffness=±20%``, ``mass=+-5kg``.
-
-    ``%`` is always relative to the key's value, also for
-    ``rear_weight_fraction``, whose absolute tolerance is a fraction
-    (``±0.01`` is one percentage point).
-
-    Raises
-    ------
-    InputError
-        For a key that is not a numeric key the model uses, or a bad amount.
-    """
-    from kartcli.errors import suggest
-    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
-
-    key, sep, spec = item.partition("=")
-    key = key.strip()
-    option = f"--tolerance {printable(key)}"
-    if not sep or not key:
-        raise InputError(
-            f"--tolerance {item!r}: expected KEY=±SPEC, e.g. mass=±5kg or "
-            "front_cornering_stiffness=±20%"
-        )
-    numeric = [k for k, s in KEYS.items() if s.dimension is not None]
-    if key not in KEYS or KEYS[key].dimension is None:
-        raise InputError(
-            f"{option}: not a numeric kart-file key{suggest(key, numeric)}; "
-            f"expected one of {', '.join(numeric)}"
-        )
-    if not KEYS[key].used:
-        raise InputError(f"{option}: the model does not use {key}; varying it changes nothing")
-    text = spec.strip()
-    amount = text.removeprefix("±").removeprefix("+-").removeprefix("+/-").strip()
-    quantity = split_quantity(amount)
-    if quantity is None:
-        raise InputError(f"{option}: expected ±AMOUNT such as ±20% or ±15mm, got {text!r}")
-    number, unit = quantity
-    if unit.strip() == "%":
-        tolerance = Tolerance(key, number / 100, True, text)
-    else:
-        dimension = KEYS[key].dimension
-        assert dimension is not None
-        try:
-            si = parse_quantity(amount, dimension)
-        except UnitError as error:
-            raise InputError(f"{option}: {error}") from None
-        tolerance = Tolerance(key, si, False, text)
-    if not (math.isfinite(tolerance.amount) and tolerance.amount > 0):
-        raise InputError(f"{option}: the tolerance must be greater than zero, got {text!r}")
-    return tolerance
 
 
 # ---- what is computed ---------------------------------------------------------------------
@@ -218,7 +166,7 @@ class Study:
 def check_used(tolerances: tuple[Tolerance, ...], configs: list[KartConfig]) -> None:
     """Refuse a tolerance on a key no config's model uses: a differential's own key
     (``rolling_radius``) is ignored by the other differentials, so varying it there
-    changes nothing, as for the keys the model never uses (:func:`parse_tolerance`)."""
+    changes nothing, as for the keys the model never uses (refused when read)."""
     for tolerance in tolerances:
         if all(config.unused(tolerance.key) for config in configs):
             kinds = ", ".join(sorted({config.differential for config in configs}))

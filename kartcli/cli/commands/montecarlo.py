@@ -36,7 +36,7 @@ from kartcli.manoeuvre import ModelChoice
 
 if TYPE_CHECKING:
     from kartcli.analysis.figure_points import FigureAt
-    from kartcli.analysis.montecarlo import Study, Summary
+    from kartcli.analysis.montecarlo import Study, Summary, Tolerance
     from kartcli.inputs.karts import KartConfig
 
 MONTECARLO_COLUMNS = (
@@ -242,7 +242,7 @@ def plan(
 
     if not tolerances:
         raise InputError("montecarlo needs at least one --tolerance KEY=±SPEC, e.g. mass=±5kg")
-    parsed = montecarlo.check_tolerances([montecarlo.parse_tolerance(t) for t in tolerances])
+    parsed = montecarlo.check_tolerances([parse_tolerance(t) for t in tolerances])
     if not 2 <= samples <= MAX_SAMPLES:
         raise InputError(f"--samples {samples}: expected 2 to {MAX_SAMPLES:,}")
     if seed is None:
@@ -543,3 +543,59 @@ def _events_panel(ax: Any, summaries: list[Summary], colours: list[str]) -> None
     ax.set_xlim(0, 100)
     ax.set_xlabel("% of samples")
     ax.set_title("events", fontsize=9)
+
+
+def parse_tolerance(item: str) -> Tolerance:
+    """``rear_track=±15mm``, ``front_cornering_stiffness=±20%``, ``mass=+-5kg``.
+
+    ``%`` is always relative to the key's value, also for
+    ``rear_weight_fraction``, whose absolute tolerance is a fraction
+    (``±0.01`` is one percentage point).
+
+    Raises
+    ------
+    InputError
+        For a key that is not a numeric key the model uses, or a bad amount.
+    """
+    import math
+
+    from kartcli.analysis.montecarlo import Tolerance
+    from kartcli.errors import printable, suggest
+    from kartcli.inputs.keys import KEYS
+    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
+
+    key, sep, spec = item.partition("=")
+    key = key.strip()
+    option = f"--tolerance {printable(key)}"
+    if not sep or not key:
+        raise InputError(
+            f"--tolerance {item!r}: expected KEY=±SPEC, e.g. mass=±5kg or "
+            "front_cornering_stiffness=±20%"
+        )
+    numeric = [k for k, s in KEYS.items() if s.dimension is not None]
+    if key not in KEYS or KEYS[key].dimension is None:
+        raise InputError(
+            f"{option}: not a numeric kart-file key{suggest(key, numeric)}; "
+            f"expected one of {', '.join(numeric)}"
+        )
+    if not KEYS[key].used:
+        raise InputError(f"{option}: the model does not use {key}; varying it changes nothing")
+    text = spec.strip()
+    amount = text.removeprefix("±").removeprefix("+-").removeprefix("+/-").strip()
+    quantity = split_quantity(amount)
+    if quantity is None:
+        raise InputError(f"{option}: expected ±AMOUNT such as ±20% or ±15mm, got {text!r}")
+    number, unit = quantity
+    if unit.strip() == "%":
+        tolerance = Tolerance(key, number / 100, True, text)
+    else:
+        dimension = KEYS[key].dimension
+        assert dimension is not None
+        try:
+            si = parse_quantity(amount, dimension)
+        except UnitError as error:
+            raise InputError(f"{option}: {error}") from None
+        tolerance = Tolerance(key, si, False, text)
+    if not (math.isfinite(tolerance.amount) and tolerance.amount > 0):
+        raise InputError(f"{option}: the tolerance must be greater than zero, got {text!r}")
+    return tolerance
