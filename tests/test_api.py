@@ -322,6 +322,7 @@ def test_the_ordinary_counterpart_is_the_same_in_a_sweep_as_in_its_figures(name:
             r"^figures\['intercept'\]: needs steer_angle for manoeuvre='constant-steer'; add "
             r"vary=\{'steer_angle': '...'\}, e.g. vary=\{'steer_angle': '1:3:1deg'\}$",
         ),
+        ({"vary": {"mass": [-1.0]}}, kartcli.InputError, r"^vary\['mass'\]: must be greater"),
         (
             {"vary": {"speed": "5:40:5 kg"}},
             kartcli.InputError,

@@ -81,6 +81,7 @@ class Plan:
     fmt: str = "csv"  #: output format, which sets the chunk size
     test: Transient = DEFAULT_TEST  #: the step-steer test of the step metrics
     explicit: bool = False  #: the figures were named, not taken by default
+    spelling: Spelling = PYTHON  #: how messages name the arguments of :func:`plan`
 
     @property
     def shape(self) -> tuple[int, ...]:
@@ -175,7 +176,14 @@ def plan(
     varied = {a.name for a in axes}
     chosen = _figures(figures, varied, manoeuvre, spelling)
     return Plan(
-        result.axes, chosen, manoeuvre, result.models, fmt, test, explicit=figures is not None
+        result.axes,
+        chosen,
+        manoeuvre,
+        result.models,
+        fmt,
+        test,
+        explicit=figures is not None,
+        spelling=spelling,
     )
 
 
@@ -227,9 +235,9 @@ def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[st
         if TYRE_KEY.get(error.key) in varied:
             error = dynamics.ParameterError(TYRE_KEY[error.key], error.rule)
         if error.key in varied:
-            where = f"--vary {error.key}"
+            where = plan.spelling("vary", key=error.key)
         elif varied:
-            where = f"{config.source} with --vary {', '.join(varied)}: {error.key}"
+            where = f"{config.source} with {plan.spelling('vary')} {', '.join(varied)}: {error.key}"
         else:
             where = f"{config.source}: {error.key}"
         raise InputError(f"{where}: {error.rule}") from None
@@ -335,7 +343,7 @@ def fit(plan: Plan, configs: list[KartConfig]) -> Plan:
         if problem is None:
             kept.append(name)
         elif plan.explicit:
-            raise NotComputableError(f"--figures {name}: {problem}")
+            raise NotComputableError(f"{plan.spelling('figures', key=name)}: {problem}")
     return replace(plan, figures=tuple(kept))
 
 
@@ -345,7 +353,9 @@ def _cannot(plan: Plan, name: str, config: KartConfig, first: dict[str, Array]) 
         try:
             FIGURES[name].compute(Evaluation(kart, first, plan.manoeuvre))
         except dynamics.OperatingPointError as error:
-            return f"{config.label}: {error}; add --vary {error.needs[0]}=..."
+            return (
+                f"{config.label}: {error}; add {plan.spelling.entry('vary', error.needs[0], '...')}"
+            )
     return None
 
 
