@@ -38,7 +38,7 @@ COMMANDS = (
     ("sensitivity", "reference", "--format", "csv"),
     (
         "target",
-        "reference",
+        "oversteer",
         "--figure",
         "understeer_gradient@u=15",
         "--value",

@@ -9,7 +9,6 @@ are also :class:`ValueError`.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from enum import IntEnum
 
 
@@ -90,7 +89,6 @@ def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
-@dataclass(frozen=True)
 class Spelling:
     """How a message names an argument, one of its entries or its value.
 
@@ -104,7 +102,12 @@ class Spelling:
         Each argument's option on the command line; empty for the Python spelling.
     """
 
-    options: Mapping[str, str] = field(default_factory=dict)
+    # A plain class, not a dataclass: this module is on every start-up's path
+    # (kartcli --version), and dataclasses is not otherwise imported there.
+    __slots__ = ("options",)
+
+    def __init__(self, options: Mapping[str, str] | None = None) -> None:
+        self.options: Mapping[str, str] = dict(options or {})
 
     def __call__(self, argument: str, *, key: str | None = None, value: object = None) -> str:
         """``vary``, ``vary['speed']``, ``max_points=0``; ``--vary``, ``--vary speed``, …"""
