@@ -138,19 +138,6 @@ def check_known_root(
     assert abs(nearest - chosen) <= max(1e-7 * abs(chosen), slope_scale), (roots, chosen)
 
 
-def test_golden_section_search_finds_each_intervals_minimum_at_once() -> None:
-    calls = []
-
-    def g(x: np.ndarray) -> np.ndarray:
-        calls.append(x.size)
-        distance: np.ndarray = (x - np.round(x)) ** 2 + 0.5  # minima at the integers, never 0
-        return distance
-
-    lowest = target._golden(g, np.array([0.6, 2.7, 9.8]), np.array([1.3, 3.2, 10.1]))
-    np.testing.assert_allclose(lowest, [1.0, 3.0, 10.0], atol=1e-7)
-    assert set(calls) == {6}  # two points per interval per step, one call per step
-
-
 def test_a_flat_figure_away_from_its_target_gives_no_candidate_roots() -> None:
     scan = np.linspace(1.0, 100.0, 4097)
     flat = target._bracketed(lambda p: np.zeros_like(p), scan, target=0.05, scale=0.05)

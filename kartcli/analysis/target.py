@@ -35,6 +35,7 @@ import numpy as np
 from kartcli import dynamics
 from kartcli.analysis.figure_points import FigureAt
 from kartcli.dynamics.rational import Symbols, rational_form
+from kartcli.dynamics.roots import boundary, bracketed_minimum
 from kartcli.errors import InputError, NotComputableError
 from kartcli.inputs.columns import engineering
 from kartcli.inputs.karts import (
@@ -64,6 +65,8 @@ SCAN = 4097
 CHECKS = 9
 #: Relative agreement a closed form must show at those points.
 AGREEMENT = 1e-9
+#: The largest scaled residual at which Newton's method for several keys stops stepping.
+CONVERGED = 1e-14
 #: Starts of Newton's method per axis of the box (a grid), for several keys.
 STARTS_PER_AXIS = 5
 
@@ -220,8 +223,8 @@ def solve_one(setup: Setup, goal: Goal, unknown: Unknown) -> Answer:
             for low, high in flats
         ]
     found: list[tuple[float, float]] = []  # (root, |F − T|)
-    for candidate in candidates:
-        root = _polish(evaluate, candidate, target, unknown)
+    polished = _polish(evaluate, np.array(candidates, dtype=float), target, unknown)
+    for root in (float(x) for x in polished):
         error = abs(float(evaluate(np.array([root]))[0]) - target)
         if error <= TOLERANCE * scale and unknown.low <= root <= unknown.high:
             found.append((root, error))
@@ -423,27 +426,36 @@ def _bracketed(
     candidates: list[float] = []
     flats: list[tuple[float, float]] = []
     starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
-    for first, last in zip(starts, ends, strict=True):
-        if first == last:
-            candidates.append(float(scan[first]))
-            continue
-        begins = float(scan[first]) if first == 0 else _edge(g, scan[first - 1], scan[first])
-        stops = float(scan[last]) if last == len(scan) - 1 else _edge(g, scan[last + 1], scan[last])
-        candidates += [begins, stops]
-        flats.append((begins, stops))
+    single = starts == ends
+    candidates += [float(x) for x in scan[starts[single]]]
+    starts, ends = starts[~single], ends[~single]
+    if starts.size:
+        # the ends of a run of exact roots, unless it reaches an end of the scan: the
+        # last values at which g is still 0, from the run outwards
+        def zero(p: Array) -> Array:
+            return np.asarray(g(p) == 0)
+
+        first = np.maximum(starts - 1, 0)
+        last = np.minimum(ends + 1, len(scan) - 1)
+        begins = np.where(
+            starts == 0, scan[starts], boundary(zero, scan[starts], scan[first]).inside
+        )
+        stops = np.where(
+            ends == len(scan) - 1, scan[ends], boundary(zero, scan[ends], scan[last]).inside
+        )
+        for begin, stop in zip(begins, stops, strict=True):
+            candidates += [float(begin), float(stop)]
+            flats.append((float(begin), float(stop)))
     pairs = np.flatnonzero(defined[:-1] & defined[1:] & (sign[:-1] * sign[1:] < 0))
     if pairs.size:
-        low, high = scan[pairs].copy(), scan[pairs + 1].copy()
         sign_low = sign[pairs]
-        for _ in range(200):
-            middle = (low + high) / 2
-            if np.all((middle == low) | (middle == high)):
-                break
+
+        def low_side(p: Array) -> Array:
             # a NaN in between (a pole, or where F does not exist) moves the upper end
-            same = np.sign(g(middle)) == sign_low
-            low = np.where(same, middle, low)
-            high = np.where(same, high, middle)
-        candidates += [float(x) for x in (low + high) / 2]
+            return np.asarray(np.sign(g(p)) == sign_low)
+
+        edge = boundary(low_side, scan[pairs], scan[pairs + 1])
+        candidates += [float(x) for x in (edge.inside + edge.outside) / 2]
     size = np.abs(values)
     inner = np.arange(1, len(values) - 1)
     valleys = inner[
@@ -458,65 +470,94 @@ def _bracketed(
     if valleys.size:
         # every point of a plateau (an overshoot that stays 0) is such an extreme: only
         # those where F comes close to T can be roots, the rest are not polished
-        lowest = _golden(g, scan[valleys - 1], scan[valleys + 1])
-        candidates += [float(x) for x in lowest[np.abs(g(lowest)) <= TOUCH * scale]]
+        lowest = bracketed_minimum(lambda p: np.abs(g(p)), scan[valleys - 1], scan[valleys + 1])
+        candidates += [float(x) for x in lowest.x[lowest.value <= TOUCH * scale]]
     return candidates, flats
 
 
-def _edge(g: Callable[[Array], Array], outside: float, inside: float) -> float:
-    """Where ``g`` stops being exactly 0, between ``outside`` (not 0) and ``inside`` (0),
-    by bisection: the last value at which it is 0."""
-    for _ in range(200):
-        middle = (outside + inside) / 2
-        if middle in (outside, inside):
-            break
-        if g(np.array([middle]))[0] == 0:
-            inside = middle
-        else:
-            outside = middle
-    return float(inside)
+def _polish(
+    evaluate: Callable[[Array], Array], roots: Array, target: float, unknown: Unknown
+) -> Array:
+    """Newton steps on the registry figure from each of ``roots``, with central
+    differences, while they help (at most 6, each kept only if it brings F nearer T)."""
+    span = unknown.high - unknown.low
+
+    def residual(x: Array) -> Array:
+        found: Array = evaluate(x[:, 0]) - target
+        return found[:, None]
+
+    def slope(x: Array) -> Array:
+        best = x[:, 0]
+        h = 1e-7 * np.maximum(np.abs(best), 1e-3 * span)
+        F = evaluate(np.concatenate([best - h, best + h])).reshape(2, -1)
+        found: Array = (F[1] - F[0]) / (2 * h)
+        return found[:, None, None]
+
+    if not roots.size:
+        return roots
+    x, _ = _damped_newton(
+        residual, slope, roots[:, None], (unknown.low, unknown.high), (1.0,), 6, 0.0
+    )
+    polished: Array = x[:, 0]
+    return polished
 
 
-def _golden(g: Callable[[Array], Array], low: Array, high: Array) -> Array:
-    """The points of least ``|g|`` between each ``low`` and ``high`` (golden-section
-    search), all intervals at once: one evaluation of ``g`` per step, not one per interval."""
-    ratio = (math.sqrt(5) - 1) / 2
-    a, b = np.array(low, dtype=float), np.array(high, dtype=float)
-    for _ in range(200):
-        c = b - ratio * (b - a)
-        d = a + ratio * (b - a)
-        active = (a < c) & (c < d) & (d < b)
+def _damped_newton(
+    residual: Callable[[Array], Array],
+    jacobian: Callable[[Array], Array],
+    x: Array,
+    box: tuple[Any, Any],
+    damping: tuple[float, ...] | Array,
+    iterations: int,
+    floor: float,
+) -> tuple[Array, Array]:
+    """Damped Newton from each row of ``x`` (points × keys) for ``residual = 0``.
+
+    Each step ``δ = −J⁻¹ r`` is tried at the fractions ``damping`` of itself in turn,
+    clipped to the ``box`` (its low and high ends, scalars or per key), and the first
+    that lowers the largest ``|r|`` is taken (the line search); a point stops when none
+    does, when that norm is not finite, or, after a step, when it is at most ``floor``
+    (the convergence test). ``jacobian(x)`` is points × residuals × keys.
+
+    Returns
+    -------
+    tuple of ndarray
+        The points reached and the norm of the residual at each (inf where not finite).
+    """
+    x = np.array(x, dtype=float)
+    n = x.shape[1]
+    lambdas = np.asarray(damping, dtype=float)
+    r = residual(x)
+    norm = np.max(np.abs(r), axis=1)
+    active = np.isfinite(norm)
+    for _ in range(iterations):
         if not active.any():
             break
-        fc, fd = np.abs(g(np.concatenate([c, d]))).reshape(2, -1)
-        left = (fc <= fd) | np.isnan(fd)
-        b = np.where(active & left, d, b)
-        a = np.where(active & ~left, c, a)
-    middle: Array = (a + b) / 2
-    return middle
-
-
-def _polish(
-    evaluate: Callable[[Array], Array], root: float, target: float, unknown: Unknown
-) -> float:
-    """Newton steps on the registry figure, with central differences, while they help."""
-    best, best_error = root, abs(float(evaluate(np.array([root]))[0]) - target)
-    span = unknown.high - unknown.low
-    for _ in range(6):
-        if not math.isfinite(best_error) or best_error == 0:
-            break
-        h = 1e-7 * max(abs(best), 1e-3 * span)
-        F = evaluate(np.array([best, best - h, best + h]))
-        slope = (F[2] - F[1]) / (2 * h)
-        if not (math.isfinite(slope) and slope != 0):
-            break
-        step = best - (F[0] - target) / slope
-        step = min(max(step, unknown.low), unknown.high)
-        error = abs(float(evaluate(np.array([step]))[0]) - target)
-        if not error < best_error:
-            break
-        best, best_error = step, error
-    return best
+        J = jacobian(x[active])
+        with np.errstate(all="ignore"):
+            if n == 1:
+                delta = -r[active] / J[..., 0]  # one key: a division, not a factorisation
+            else:
+                try:
+                    delta = np.linalg.solve(J, -r[active][..., None])[..., 0]
+                except np.linalg.LinAlgError:
+                    delta = np.stack([_lstsq(j, -v) for j, v in zip(J, r[active], strict=True)])
+        trial = np.clip(x[active][:, None, :] + lambdas[None, :, None] * delta[:, None, :], *box)
+        trial_r = residual(trial.reshape(-1, n)).reshape(len(delta), len(lambdas), -1)
+        trial_norm = np.max(np.abs(trial_r), axis=2)
+        trial_norm = np.where(np.isfinite(trial_norm), trial_norm, np.inf)
+        # a step of no finite length (a zero slope) is no Newton step
+        better = (trial_norm < norm[active][:, None]) & np.isfinite(delta).all(axis=1)[:, None]
+        choice = np.argmax(better, axis=1)
+        improved = better[np.arange(len(choice)), choice]
+        indices = np.flatnonzero(active)
+        moved = indices[improved]
+        x[moved] = trial[improved, choice[improved]]
+        r[moved] = trial_r[improved, choice[improved]]
+        norm[moved] = trial_norm[improved, choice[improved]]
+        active[indices[~improved]] = False
+        active &= norm > floor
+    return x, np.where(np.isfinite(norm), norm, np.inf)
 
 
 def _unreachable(figure: FigureAt, target: float, unknown: Unknown, scan: Array, F: Array) -> str:
@@ -595,34 +636,9 @@ def solve_many(setup: Setup, goals: list[Goal], unknowns: list[Unknown]) -> Answ
     grid = np.stack(np.meshgrid(*[axis] * n, indexing="ij"), axis=-1).reshape(-1, n)
     starts = np.vstack([current_x[None, :], grid])
     _check_singular(jacobian(starts), goals, unknowns)
-    x = starts.copy()
-    r = residual(x)
-    norm = np.max(np.abs(r), axis=1)
-    active = np.isfinite(norm)
-    lambdas = 0.5 ** np.arange(12)
-    for _ in range(60):
-        if not active.any():
-            break
-        J = jacobian(x[active])
-        with np.errstate(all="ignore"):
-            try:
-                delta = np.linalg.solve(J, -r[active][..., None])[..., 0]
-            except np.linalg.LinAlgError:
-                delta = np.stack([_lstsq(j, -v) for j, v in zip(J, r[active], strict=True)])
-        trial = np.clip(x[active][:, None, :] + lambdas[None, :, None] * delta[:, None, :], -1, 1)
-        trial_r = residual(trial.reshape(-1, n)).reshape(len(delta), len(lambdas), -1)
-        trial_norm = np.max(np.abs(trial_r), axis=2)
-        trial_norm = np.where(np.isfinite(trial_norm), trial_norm, np.inf)
-        better = trial_norm < norm[active][:, None]
-        choice = np.argmax(better, axis=1)
-        improved = better[np.arange(len(choice)), choice]
-        indices = np.flatnonzero(active)
-        moved = indices[improved]
-        x[moved] = trial[improved, choice[improved]]
-        r[moved] = trial_r[improved, choice[improved]]
-        norm[moved] = trial_norm[improved, choice[improved]]
-        active[indices[~improved]] = False
-        active &= norm > 1e-14
+    x, norm = _damped_newton(
+        residual, jacobian, starts, (-1, 1), 0.5 ** np.arange(12), 60, CONVERGED
+    )
     found: list[Solution] = []
     converged = np.flatnonzero(norm <= TOLERANCE)
     for i in converged[np.argsort(norm[converged])]:

@@ -42,6 +42,7 @@ if TYPE_CHECKING:
 
 from kartcli.dynamics._arrays import scalar_or_array
 from kartcli.dynamics.parameters import ArrayLike, Kart
+from kartcli.dynamics.roots import bracketed_root
 from kartcli.dynamics.stability import (
     critical_speed,
     determinant,
@@ -445,46 +446,14 @@ class _Signal:
 
 
 def _refine(f: _Signal, lo: Array, hi: Array) -> Array:
-    """The root of ``f`` in each bracket ``[lo, hi]`` (``f(lo)``, ``f(hi)`` of opposite signs).
+    """The root of ``f`` in each bracket ``[lo, hi]`` (``f(lo)``, ``f(hi)`` of opposite
+    signs), s: :func:`kartcli.dynamics.roots.bracketed_root` to :data:`_TIME_TOLERANCE`."""
+    slope = f.derivative()
 
-    Newton's method kept inside the shrinking bracket, falling back to
-    bisection when a step leaves it or does not halve (rtsafe), to 1e-13 s.
-    Converged points leave the working set.
-    """
-    root = (lo + hi) / 2
-    negative_at_lo = f(lo) < 0
-    below = np.where(negative_at_lo, lo, hi)  # f(below) < 0 ≤ f(above)
-    above = np.where(negative_at_lo, hi, lo)
-    step_before = np.abs(hi - lo)
-    step = step_before.copy()
-    x = root.copy()
-    index = np.arange(x.size)
-    work, slope = f, f.derivative()
-    for _ in range(_MAX_ITERATIONS):
-        fx, dfx = work(x), slope(x)
-        below = np.where(fx < 0, x, below)
-        above = np.where(fx < 0, above, x)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            newton = x - fx / dfx
-        low, high = np.minimum(below, above), np.maximum(below, above)
-        use_newton = (
-            np.isfinite(newton)
-            & (newton >= low)
-            & (newton <= high)
-            & (np.abs(2 * fx) <= np.abs(step_before * dfx))
-        )
-        x_next = np.where(fx == 0, x, np.where(use_newton, newton, (below + above) / 2))
-        step_before, step = step, np.abs(x_next - x)
-        x = x_next
-        done = (step <= _TIME_TOLERANCE) | (high - low <= _TIME_TOLERANCE)
-        root[index[done]] = x[done]
-        if done.all():
-            return root
-        keep = ~done
-        index, x, below, above = index[keep], x[keep], below[keep], above[keep]
-        step_before, step = step_before[keep], step[keep]
-        work, slope = work.take(keep), slope.take(keep)
-    raise ArithmeticError("root refinement did not converge")  # pragma: no cover
+    def with_slope(t: Array) -> tuple[Array, Array]:
+        return f(t), slope(t)
+
+    return bracketed_root(with_slope, lo, hi, tolerance=_TIME_TOLERANCE)
 
 
 def _zeros(f: _Signal, end: Array, first_only: bool) -> list[Array]:
