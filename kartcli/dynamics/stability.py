@@ -117,7 +117,10 @@ def _viscous_critical_speed(kart: Kart) -> ArrayLike:
         value = C1 * C2 * l**2 + coupled * factor - m * D * u**2
         return value, coupled * slope - 2 * m * D * u
 
-    return scalar_or_array(bracketed_root(polynomial, open_speed, locked_speed))
+    # the ends are the roots at λ = 0 and λ = 1: the root is an end, up to rounding, where
+    # the coupling is no coupling or a locked axle at that speed
+    root = bracketed_root(polynomial, open_speed, locked_speed, unbracketed="nearer end")
+    return scalar_or_array(root)
 
 
 def steady_state_exists(

@@ -351,7 +351,8 @@ def _viscous_characteristic_speed(kart: Kart) -> ArrayLike:
     with np.errstate(divide="ignore", invalid="ignore"):
         low = np.where(K0 > 0, np.sqrt(l / K0), np.nan)
         high = np.where(K0 > 0, np.sqrt((l + KR) / K0), np.nan)
-    return scalar_or_array(bracketed_root(stationary, low, high))
+    # the ends are the open (λ = 0) and locked (λ = 1) u_ch: met there, up to rounding
+    return scalar_or_array(bracketed_root(stationary, low, high, unbracketed="nearer end"))
 
 
 def _steady_denominator(kart: Kart, speed: ArrayLike) -> ArrayLike:

@@ -134,7 +134,13 @@ def _steer_lateral(kart: Kart, delta: Array, a_y: Array) -> tuple[Array, Array]:
                 factor, slope = _lambda(kart, u)
                 return kart.l + factor * KR - W * u**2, slope * KR - 2 * W * u
 
-            u = bracketed_root(balance, np.sqrt(kart.l / W), np.sqrt((kart.l + KR) / W))
+            # the ends solve it at λ = 0 and λ = 1: met there, up to rounding
+            u = bracketed_root(
+                balance,
+                np.sqrt(kart.l / W),
+                np.sqrt((kart.l + KR) / W),
+                unbracketed="nearer end",
+            )
             return u, a_y / u**2
         if kart.differential is Differential.CLUTCH:
             q_locked = w / (kart.l + KR)
@@ -201,17 +207,23 @@ def _viscous_radius_steer(kart: Kart, target: Array, root: str) -> Array:
         falling = K0 < 0
         # D′(u) ≤ KR/s + 2 K0 u, which is zero at KR / (2 |K0| s): the peak is below that
         bound = np.where(falling & (KR > 0) & np.isfinite(s), KR / (-2 * K0 * s), 0.0)
-        peak = np.where(bound > 0, bracketed_root(rise, np.zeros(shape), bound), 0.0)
+        # the ends of these brackets are where D′ or D − target vanish in a limit (u = 0,
+        # the peak, the critical speed): a root met there is an end, up to rounding
+        peak = np.where(
+            bound > 0, bracketed_root(rise, np.zeros(shape), bound, unbracketed="nearer end"), 0.0
+        )
         reachable = falling & (excess(peak)[0] >= 0)
         twice = reachable & (target > l)
         beyond = falling & (target > 0) & (target <= l)
         if root == "high":
-            return bracketed_root(excess, np.where(twice, peak, np.nan), crit)
+            return bracketed_root(
+                excess, np.where(twice, peak, np.nan), crit, unbracketed="nearer end"
+            )
         rising = (K0 > 0) & (target > l)
         rising_end = np.sqrt(np.maximum(target - l, 0.0) / K0)
         low = np.where(rising, 0.0, np.where(twice, 0.0, np.where(beyond, peak, np.nan)))
         high = np.where(rising, rising_end, np.where(twice, peak, crit))
-        u = bracketed_root(excess, low, high)
+        u = bracketed_root(excess, low, high, unbracketed="nearer end")
         fraction = (target - l) / KR
         flat = np.where((fraction > 0) & (fraction < 1), s * fraction / (1 - fraction), np.nan)
         return np.where(K0 == 0, flat, u)
