@@ -212,3 +212,15 @@ def test_a_minimum_stops_at_its_tolerance_and_where_f_is_nan_moves_away() -> Non
     # a bracket where f does not exist gives NaN for its value
     nowhere = roots.bracketed_minimum(f, np.array(2.5), np.array(3.0))
     assert np.isnan(nowhere.value)
+
+
+def test_what_has_not_converged_is_an_error_not_a_number(monkeypatch) -> None:
+    """The documented failure mode: no element leaves unconverged (here with too few steps)."""
+    monkeypatch.setattr(roots, "MAX_ITERATIONS", 3)
+    e, M = np.array([0.9, 0.5]), np.array([0.1, 2.0])
+    with pytest.raises(ArithmeticError, match="did not converge at 2 points"):
+        roots.bracketed_root(kepler(e, M), np.zeros(2), np.full(2, math.pi))
+    with pytest.raises(ArithmeticError, match="bisection did not converge"):
+        roots.boundary(lambda x: x <= 0.3, np.zeros(2), np.ones(2))
+    with pytest.raises(ArithmeticError, match="golden-section search did not converge"):
+        roots.bracketed_minimum(np.cos, np.full(2, 2.0), np.full(2, 4.0))

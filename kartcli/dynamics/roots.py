@@ -58,6 +58,7 @@ def bracketed_root(
     *,
     tolerance: float = 0.0,
     unbracketed: Literal["nan", "nearer end"] = "nan",
+    subset: Callable[[npt.NDArray[np.intp]], WithSlope] | None = None,
 ) -> npt.NDArray[np.float64]:
     """The root of ``f`` between ``low`` and ``high``, elementwise.
 
@@ -87,6 +88,12 @@ def bracketed_root(
         What an element whose ends give ``f`` the same sign (not zero) is:
         NaN, or, for a bracket from the equation's own limits where the root
         lies at an end up to rounding, the end where ``|f|`` is smaller.
+    subset : callable, optional
+        ``subset(index)``: ``f`` for only the elements at the flat positions
+        ``index`` of the bracket, taking and giving 1-D arrays. With it, elements
+        that have converged leave the work (whenever half of them have), so that
+        a few slow elements do not cost a whole array's evaluation each step;
+        the roots are the same.
 
     Returns
     -------
@@ -101,8 +108,9 @@ def bracketed_root(
         If an element has not converged after :data:`MAX_ITERATIONS` steps.
     """
     lo, hi = (np.array(x, dtype=float) for x in np.broadcast_arrays(low, high))
+    shape = lo.shape
     wanted = np.isfinite(lo) & np.isfinite(hi)
-    lo, hi = np.where(wanted, lo, 0.0), np.where(wanted, hi, 0.0)
+    lo, hi = np.where(wanted, np.minimum(lo, hi), 0.0), np.where(wanted, np.maximum(lo, hi), 0.0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         f_lo, f_hi = f(lo)[0], f(hi)[0]
     wanted &= ~np.isnan(f_lo) & ~np.isnan(f_hi)
@@ -119,40 +127,58 @@ def bracketed_root(
     )
     x = np.where(lo == hi, lo, x)
     done = ~wanted | (f_lo == 0) | (f_hi == 0) | unbracketed_here | (lo == hi)
-    step = np.abs(hi - lo)
+    root = x.ravel()
+    # The elements still iterating, by flat position: all of them unless ``subset`` lets
+    # the converged ones leave (f is then called on those that remain, 1-D).
+    if subset is None:
+        index = np.arange(root.size)
+    else:
+        index = np.flatnonzero(~done)
+        done = done.ravel()[index]
+    work = f if subset is None else subset(index)
+    lo, hi, x, sign_lo = (v.ravel()[index] for v in (lo, hi, x, sign_lo))
+    done = done.ravel()
+    step = hi - lo
     step_before = step
     for _ in range(MAX_ITERATIONS):
         if done.all():
-            return np.where(wanted, x, np.nan)
+            root[index] = x
+            return np.where(wanted, root.reshape(shape), np.nan)
+        if subset is not None and 2 * np.count_nonzero(~done) <= done.size:
+            root[index[done]] = x[done]
+            keep = ~done
+            index, lo, hi, x, sign_lo = index[keep], lo[keep], hi[keep], x[keep], sign_lo[keep]
+            step, step_before, done = step[keep], step_before[keep], done[keep]
+            work = subset(index)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            fx, slope = f(x)
+            if subset is None:
+                fx, slope = (np.ravel(v) for v in work(x.reshape(shape)))
+            else:
+                fx, slope = work(x)
             on_low_side = np.sign(fx) == sign_lo
             lo = np.where(done | ~on_low_side, lo, x)
             hi = np.where(done | on_low_side, hi, x)
             newton = x - fx / slope
-            inside = (newton > np.minimum(lo, hi)) & (newton < np.maximum(lo, hi))
             # a step onto an end of the bracket (to x itself, say) is taken only to finish
             finishing = np.abs(newton - x) < tolerance
             use_newton = (
                 np.isfinite(newton)
-                & (inside | finishing)
+                & (((newton > lo) & (newton < hi)) | finishing)
                 & (np.abs(2 * fx) <= np.abs(step_before * slope))
             )
         following = np.where(use_newton, newton, 0.5 * (lo + hi))
         step_before, step = step, np.abs(following - x)
-        width = np.abs(hi - lo)
         converged = (
             (fx == 0)
             | (step <= tolerance + 2 * _EPS * np.abs(x))
-            | (width <= tolerance + 2 * _EPS * np.maximum(np.abs(lo), np.abs(hi)))
+            | (hi - lo <= tolerance + 2 * _EPS * np.maximum(np.abs(lo), np.abs(hi)))
         )
         x = np.where(done | (fx == 0), x, following)
         done |= converged
     if done.all():
-        return np.where(wanted, x, np.nan)
-    raise ArithmeticError(  # pragma: no cover - the safeguards bound the steps
-        f"root finding did not converge at {np.count_nonzero(~done)} points"
-    )
+        root[index] = x
+        return np.where(wanted, root.reshape(shape), np.nan)
+    raise ArithmeticError(f"root finding did not converge at {np.count_nonzero(~done)} points")
 
 
 class Edge(NamedTuple):
@@ -191,9 +217,7 @@ def boundary(
         inner = holds(middle)
         a = np.where(active & inner, middle, a)
         b = np.where(active & ~inner, middle, b)
-    raise ArithmeticError(  # pragma: no cover - bisection ends within 2,100 halvings
-        "bisection did not converge"
-    )
+    raise ArithmeticError("bisection did not converge")
 
 
 class Minimum(NamedTuple):
@@ -263,6 +287,4 @@ def bracketed_minimum(
             np.where(shrink_b, f_new, np.where(shrink_a, fd, fc)),
             np.where(shrink_b, fc, np.where(shrink_a, f_new, fd)),
         )
-    raise ArithmeticError(  # pragma: no cover - the bracket shrinks by 0.618 per step
-        "golden-section search did not converge"
-    )
+    raise ArithmeticError("golden-section search did not converge")

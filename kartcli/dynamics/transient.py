@@ -38,6 +38,8 @@ from typing import TYPE_CHECKING, NamedTuple, TypeAlias
 import numpy as np
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     import numpy.typing as npt
 
 from kartcli.dynamics._arrays import scalar_or_array
@@ -450,10 +452,14 @@ def _refine(f: _Signal, lo: Array, hi: Array) -> Array:
     signs), s: :func:`kartcli.dynamics.roots.bracketed_root` to :data:`_TIME_TOLERANCE`."""
     slope = f.derivative()
 
+    def at(index: npt.NDArray[np.intp]) -> Callable[[Array], tuple[Array, Array]]:
+        value, rate = f.take(index), slope.take(index)
+        return lambda t: (value(t), rate(t))
+
     def with_slope(t: Array) -> tuple[Array, Array]:
         return f(t), slope(t)
 
-    return bracketed_root(with_slope, lo, hi, tolerance=_TIME_TOLERANCE)
+    return bracketed_root(with_slope, lo, hi, tolerance=_TIME_TOLERANCE, subset=at)
 
 
 def _zeros(f: _Signal, end: Array, first_only: bool) -> list[Array]:
