@@ -224,3 +224,13 @@ def test_what_has_not_converged_is_an_error_not_a_number(monkeypatch) -> None:
         roots.boundary(lambda x: x <= 0.3, np.zeros(2), np.ones(2))
     with pytest.raises(ArithmeticError, match="golden-section search did not converge"):
         roots.bracketed_minimum(np.cos, np.full(2, 2.0), np.full(2, 4.0))
+
+
+def test_a_scalar_bracket_is_broadcast_over_the_functions_own_shape() -> None:
+    c = np.array([1.0, 2.0, 3.0])
+
+    def f(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return x**2 - c, 2 * x + 0 * c
+
+    found = roots.bracketed_root(f, np.array(0.0), np.array(2.0))
+    np.testing.assert_allclose(found, np.sqrt(c), rtol=4 * EPS)

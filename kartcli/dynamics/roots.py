@@ -113,6 +113,12 @@ def bracketed_root(
     lo, hi = np.where(wanted, np.minimum(lo, hi), 0.0), np.where(wanted, np.maximum(lo, hi), 0.0)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         f_lo, f_hi = f(lo)[0], f(hi)[0]
+    # f may broadcast a scalar bracket over its own parameters' shape
+    lo, hi, f_lo, f_hi, wanted = (
+        np.array(np.broadcast_to(v, np.broadcast_shapes(lo.shape, np.shape(f_lo), np.shape(f_hi))))
+        for v in (lo, hi, f_lo, f_hi, wanted)
+    )
+    shape = lo.shape
     wanted &= ~np.isnan(f_lo) & ~np.isnan(f_hi)
     sign_lo = np.sign(f_lo)
     unbracketed_here = (sign_lo == np.sign(f_hi)) & (f_lo != 0)
