@@ -71,8 +71,11 @@ def test_roots_where_newton_alone_diverges_agree_with_brentq(
             lambda t, ri=ri, ci=ci, ki=ki: math.atan(ki * (t - ri)) + ci * (t - ri) ** 3,
             ri - 2000.0,
             ri + 3000.0,
-            xtol=1e-300,
+            # a root near 0 is wanted to 1e-12 only (abs below): an xtol of 1e-300 there
+            # leaves brentq short of its 100 iterations, a RuntimeError of the reference
+            xtol=1e-15,
             rtol=4 * EPS,
+            maxiter=1000,
         )
         assert x == pytest.approx(expected, rel=8 * EPS, abs=1e-12), (ri, ci, ki)
 
