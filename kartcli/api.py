@@ -325,7 +325,7 @@ def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
 def sweep(
     configs: str | os.PathLike[str] | Kart | Iterable[str | os.PathLike[str] | Kart],
     vary: Mapping[str, str | Sequence[float] | ArrayLike],
-    figures: Sequence[str] | None = None,
+    figures: str | Sequence[str] | None = None,
     *,
     manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED,
     model: str = "both",
@@ -341,8 +341,8 @@ def sweep(
         Each variable (a numeric kart-file key, ``speed``, ``radius`` or
         ``steer_angle``) and its values: a spec as on the command line
         (``"5:40:1"``, ``"20:140:20km/h"``), or SI numbers (a sequence or an array).
-    figures : sequence of str, optional
-        Figure names; default every figure the grid allows.
+    figures : str or sequence of str, optional
+        A figure's name, or several; default every figure the grid allows.
     manoeuvre : Manoeuvre or str
         The manoeuvre of ``understeer_gradient`` and ``intercept``.
     model : str
@@ -362,10 +362,11 @@ def sweep(
     if model not in ("kart", "ordinary", "both"):
         raise ValueError(f"unknown model {model!r}; expected 'kart', 'ordinary' or 'both'")
     limit = MAX_POINTS if max_points is None else max_points
+    analysis_sweep.check_max_points(limit)  # before the axes are read against it
     axes = {name: _axis(name, values, limit) for name, values in vary.items()}
     plan = analysis_sweep.plan(
         axes,
-        None if figures is None else list(figures),
+        [figures] if isinstance(figures, str) else None if figures is None else list(figures),
         Manoeuvre.parse(manoeuvre),
         model,
         max_points=limit,

@@ -285,6 +285,7 @@ def test_the_ordinary_counterpart_is_the_same_in_a_sweep_as_in_its_figures(name:
             r"radius, steer_angle, lateral_acceleration \(did you mean 'speed'\?\)$",
         ),
         ({"vary": {"speed": [10.0]}, "max_points": 0}, ValueError, r"^max_points=0: must be"),
+        ({"vary": {"speed": "5:25:5"}, "max_points": 0}, ValueError, r"^max_points=0: must be"),
         ({"vary": {"speed": []}}, kartcli.InputError, r"^vary\['speed'\]: expected a list of one"),
         (
             {"vary": {"speed": 10.0}},
@@ -358,3 +359,9 @@ def test_sweep_takes_one_config_as_it_takes_a_list() -> None:
 def test_dir_lists_only_the_public_names() -> None:
     assert dir(kartcli) == sorted(kartcli.__all__)
     assert {"Any", "TYPE_CHECKING", "annotations"}.isdisjoint(dir(kartcli))
+
+
+def test_sweep_takes_one_figure_by_its_name() -> None:
+    """A figure's name is one figure, not a list of one-letter names."""
+    one = kartcli.sweep("reference", {"speed": [10.0]}, "critical_speed")
+    assert one.equals(kartcli.sweep("reference", {"speed": [10.0]}, ["critical_speed"]))

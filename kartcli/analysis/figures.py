@@ -253,8 +253,13 @@ class Figure:
             yield hit, absence
 
 
+def _ordinary_gradient(kart: dynamics.Kart) -> Array:
+    """K0, the understeer gradient of the ordinary vehicle, rad/(m/s²)."""
+    return np.asarray(dynamics.understeer_gradient_ordinary(kart))
+
+
 def _K0(e: Evaluation) -> Array:
-    return np.asarray(dynamics.understeer_gradient_ordinary(e.kart))
+    return _ordinary_gradient(e.kart)
 
 
 def _KR(e: Evaluation) -> Array:
@@ -371,10 +376,6 @@ def _of_modes(name: str, description: str, si_unit: str, **declared: Any) -> Fig
     """A property of the state matrix of straight running at a speed (docs/model.md,
     "Stability of straight running")."""
     return Figure(name, description, si_unit, lambda e: getattr(e.modes, name), SPEED, **declared)
-
-
-def _ordinary_gradient(kart: dynamics.Kart) -> Array:
-    return np.asarray(dynamics.understeer_gradient_ordinary(kart))
 
 
 _REGISTRY = (

@@ -36,7 +36,7 @@ from kartcli.inputs.karts import (
     without_alternatives,
 )
 from kartcli.inputs.tyre_keys import TYRE_KEY
-from kartcli.inputs.values import GRID_VARIABLES, LinearRange, Values, unknown_variable
+from kartcli.inputs.values import LinearRange, Values, unknown_variable
 from kartcli.interrupts import raise_if_stopped, stops_deferred
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
@@ -57,7 +57,6 @@ STEP_FIGURES = (
     ),
     "tb_factor",
 )
-VARIABLES = GRID_VARIABLES
 #: A --vary of each operating variable, for messages.
 EXAMPLES = {"speed": "5:40:5", "radius": "10,20,40", "steer_angle": "1:3:1deg"}
 
@@ -147,8 +146,7 @@ def plan(
     NotComputableError
         For a figure that needs a variable the grid does not vary.
     """
-    if max_points < 1:
-        raise InputError(f"{spelling('max_points', value=max_points)}: must be at least 1")
+    check_max_points(max_points, spelling)
     axes: list[Axis] = []
     for name, given in vary.items():
         unknown_variable(name, spelling("vary", key=name))
@@ -185,6 +183,12 @@ def plan(
         explicit=figures is not None,
         spelling=spelling,
     )
+
+
+def check_max_points(max_points: int, spelling: Spelling = PYTHON) -> None:
+    """Refuse a limit on the grid's points below 1, before any axis is read against it."""
+    if max_points < 1:
+        raise InputError(f"{spelling('max_points', value=max_points)}: must be at least 1")
 
 
 def _models(model: str) -> tuple[str, ...]:

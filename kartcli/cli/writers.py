@@ -183,6 +183,8 @@ def emit_sweep(plan: sweep.Plan, configs: list[KartConfig], out: Destination) ->
     with ``--strict`` they are found, and refused, before the first row is written."""
     from kartcli.analysis import sweep  # numpy, which --help does without
 
+    for config in configs:  # every chunk's karts once: a bad one fails before any output
+        sweep.validate(plan, config)
     plan = sweep.fit(plan, configs)  # the figures every config's differential can compute
     chosen = out.pick(plan.columns)
     if out.strict:  # the rows stream out: their warnings must be known before
@@ -197,16 +199,14 @@ def write_sweep(
     output: Path | None,
     columns: Sequence[str] | None = None,
 ) -> list[str]:
-    """Evaluate the plan on every config and stream the rows as csv, json or parquet.
+    """Evaluate a plan, validated and fitted to ``configs`` (:func:`emit_sweep`), on every
+    config and stream the rows as csv, json or parquet.
 
     ``columns`` are those written (default: all of ``plan.columns``, in order).
     Returns warnings for results beyond the small-angle range of the model.
     """
     from kartcli.analysis import sweep  # numpy, which --help does without
 
-    for config in configs:
-        sweep.validate(plan, config)
-    plan = sweep.fit(plan, configs)
     tally = sweep.Tally(plan)
     with open_output(output) as stream, _progress(plan.points * len(configs)) as advance:
         frames = sweep.frames(plan, configs, advance, tally)

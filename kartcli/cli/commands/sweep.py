@@ -103,8 +103,7 @@ def command(
         if lateral_acceleration is not None
         else DEFAULT_TEST.lateral_acceleration,
     )
-    if max_points < 1:
-        raise InputError(f"--max-points {max_points}: must be at least 1")
+    sweep.check_max_points(max_points, SPELLING)  # before the axes are read against it
     axes = grid_axes(vary or [], max_points, warn)
     plan = sweep.plan(
         axes,
