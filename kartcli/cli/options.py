@@ -25,10 +25,9 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
 from enum import Enum, StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, NamedTuple
 
 import typer
 
@@ -212,8 +211,11 @@ Strict = Annotated[
 HELD_DEFAULTS = {"speed": "8,12,16 m/s", "radius": "10,20,40 m", "steer_angle": "1,2,3 deg"}
 
 
-@dataclass(frozen=True)
-class Warnings:
+# NamedTuples rather than frozen dataclasses: this module is imported by every command
+# that runs, and the three dataclasses cost 1.5 ms of its start-up (2 % of `turn`'s).
+
+
+class Warnings(NamedTuple):
     """What one run does with its warnings: a ``kartcli: warning:`` line each on stderr,
     or with ``--strict`` the error (exit status 2) that stops the run before anything
     is written. The parsers of this module are handed one (``warn=``)."""
@@ -236,8 +238,7 @@ class Warnings:
             self(warnings)
 
 
-@dataclass(frozen=True)
-class Plot:
+class Plot(NamedTuple):
     """A drawing to write: its format (png, svg, pdf), where (None: stdout), its pixels
     per inch (None: :data:`kartcli.cli.plotting.DEFAULT_DPI`) and its size in inches
     (None: the drawing's own)."""
@@ -248,8 +249,7 @@ class Plot:
     size: tuple[float, float] | None
 
 
-@dataclass(frozen=True)
-class Destination:
+class Destination(NamedTuple):
     """Where and how a command's output is written, resolved once (:func:`destination`).
 
     ``format`` is that of the rows (table, csv, json, parquet), or the plot's when
@@ -337,7 +337,6 @@ def destination(
     """
     # here, not at the top: kartcli --help imports every command module, and this one,
     # and has no use for the -o rules (2-3 ms of its start-up)
-    from kartcli.cli import plotting
     from kartcli.cli.destination import check_output_path, is_stdout
 
     chosen = fmt.value if isinstance(fmt, Enum) else fmt
@@ -372,10 +371,17 @@ def destination(
             raise InputError(
                 f"{command} needs -o FILE.png|svg|pdf for a plot, or --format csv|json"
             )
+        from kartcli.cli import plotting
+
         written = plot = plotting.check_plot_path(path)
     if written in BINARY_FORMATS and is_stdout(path):
         raise InputError("--format parquet needs -o FILE (Parquet is not written to stdout)")
-    inches, plot_warnings = plotting.settings(plot or written, path, dpi, size, plot_size)
+    if plot or written in PLOT_FORMATS or dpi is not None or size is not None:
+        from kartcli.cli import plotting  # only where a plot, --dpi or --size is in play
+
+        inches, plot_warnings = plotting.settings(plot or written, path, dpi, size, plot_size)
+    else:
+        inches, plot_warnings = plot_size, []
     Warnings(strict).refuse(plot_warnings)
     picked = _column_names(columns)
     if picked is not None and written in PLOT_FORMATS:
