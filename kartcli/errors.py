@@ -13,7 +13,7 @@ from enum import IntEnum
 
 
 class ExitStatus(IntEnum):
-    """The documented exit statuses of kartcli (README, "Errors and exit codes")."""
+    """The documented exit statuses of kartcli (docs/output.md, "Errors and exit statuses")."""
 
     OK = 0
     #: A figure was asked for that cannot be computed for this kart.

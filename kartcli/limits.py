@@ -1,7 +1,7 @@
 """The limits on what one run may read or ask for, each defined once.
 
 They keep a mistyped range or a wrong file from exhausting memory or time,
-and are documented in the README.
+and are documented in docs/output.md.
 """
 
 #: Points of one value range, or of one sweep grid per config (``--max-points`` raises it).

@@ -54,6 +54,16 @@ TABLES = {
 }
 #: What a terminal shows a table at most.
 WIDTHS = (80, 120)
+#: The commands that print no table: import writes a kart file.
+NO_TABLE = ("import",)
+
+
+def test_every_command_that_prints_a_table_is_fitted_here() -> None:
+    """A new command is in TABLES (or, printing none, in NO_TABLE), so that its table is
+    measured at every width below."""
+    from kartcli.cli.app import COMMANDS
+
+    assert sorted((*TABLES, *NO_TABLE)) == sorted(COMMANDS)
 
 
 def _on_terminal(cli, monkeypatch, width: int, *args: str):

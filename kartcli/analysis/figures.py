@@ -224,8 +224,9 @@ class Figure:
 
     def shown(self, manoeuvre: Manoeuvre) -> str:
         """The row name, before any operating point: a figure that depends on the manoeuvre
-        names it (``understeer_gradient_constant_steer``), unless at constant speed, where
-        its point names it (``intercept@R=20``) or where an alias does."""
+        names it (``understeer_gradient_constant_steer``), but for constant speed, for a
+        manoeuvre whose point names it (``intercept@R=20`` at constant radius) and for one
+        an alias names."""
         if manoeuvre is Manoeuvre.CONSTANT_SPEED or not self.depends_on_manoeuvre:
             return self.name
         if self.needs(manoeuvre):

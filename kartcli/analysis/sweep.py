@@ -2,8 +2,8 @@
 
 A grid point is addressed by its flat index; each chunk of indices is turned
 into per-axis values with ``numpy.unravel_index`` and evaluated as one array
-expression, so memory stays flat however many points there are. Rows are
-written by polars (CSV, JSON, Parquet), imported only here.
+expression, so memory stays flat however many points there are. The chunks are
+polars frames, which :mod:`kartcli.cli.writers` streams out (CSV, JSON, Parquet).
 """
 
 from __future__ import annotations

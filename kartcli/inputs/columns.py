@@ -1,8 +1,8 @@
 """Every output column, declared once: its SI unit (CSV, JSON, Parquet), its table unit.
 
-A column's table value is its SI value times ``scale``. The README's column
-table is generated from :data:`COLUMNS`. The kart keys' columns are derived from
-their declaration, :data:`kartcli.inputs.keys.KEYS`.
+A column's table value is its SI value times ``scale``. The column tables of
+docs/output.md and of each command's page are generated from :data:`COLUMNS`. The
+kart keys' columns are derived from their declaration, :data:`kartcli.inputs.keys.KEYS`.
 """
 
 from __future__ import annotations

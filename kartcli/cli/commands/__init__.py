@@ -39,12 +39,15 @@ whose function ``command`` is the command, and one line, its name, in
    at all, then the warnings. Rows too many to hold are streamed by the same
    module (:func:`kartcli.cli.writers.emit_sweep`).
 
-It never opens an output file, renders a format or prints a warning itself.
+It never renders a format or prints a warning itself, and writes rows and plots only
+through ``emit`` (import's kart file and check's JUnit report, which are not rows,
+go through :func:`kartcli.cli.destination.write_text`).
 The writer is imported in the function's body, as the numeric work is:
 ``kartcli --help`` imports every command module and needs no writer.
 
 Files a new command touches: 2 in the package (its module and the line in
-kartcli/cli/app.py), its test file tests/test_cli_NAME.py, and its docs page
-with the generated CLI reference: 5 in all, plus one entry in
-kartcli/inputs/columns.py for each output column no command has yet.
+kartcli/cli/app.py), its test file tests/test_cli_NAME.py, its docs page, its
+README row and the generated CLI reference: 6 in all, plus one entry in
+kartcli/inputs/columns.py for each output column no command has yet and its example
+in tests/test_tables.py (CONTRIBUTING.md, "Adding a command").
 """
