@@ -20,6 +20,7 @@ from kartcli.dynamics.parameters import (
     Kart,
     Violation,
     oversteer_moment,
+    understeer_gradient_ordinary,
 )
 from kartcli.dynamics.stability import (
     Modes,
@@ -42,7 +43,6 @@ from kartcli.dynamics.steady_state import (
     steady_turn,
     steering_wheel_angle_gradient,
     understeer_gradient,
-    understeer_gradient_ordinary,
     yaw_rate_gain,
 )
 from kartcli.dynamics.turn import LineSlopes, Turn, line_slopes, turn

@@ -36,7 +36,7 @@ import numpy as np
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-from kartcli.dynamics import stability, steady_state, transient
+from kartcli.dynamics import parameters, stability, steady_state, transient
 from kartcli.dynamics.differential import axle_moment, linearised
 from kartcli.dynamics.errors import OperatingPointError
 from kartcli.dynamics.parameters import NEEDED, ArrayLike, Differential, Kart
@@ -255,7 +255,7 @@ def understeer_gradient_ordinary(kart: Kart) -> Partials[ArrayLike]:
     """``K0 = (m/l)(b/C1 − a/C2)``, rad/(m/s²), and its partials (none in u)."""
     m, _, a, b, _, C1, C2, _ = _symbols(kart)
     l = a + b  # noqa: E741
-    K0 = np.asarray(steady_state.understeer_gradient_ordinary(kart))
+    K0 = np.asarray(parameters.understeer_gradient_ordinary(kart))
     return _by_symbol(
         K0,
         m=K0 / m,

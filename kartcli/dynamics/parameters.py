@@ -235,3 +235,12 @@ NEEDED = {Differential.VISCOUS: ("R0", "c"), Differential.CLUTCH: ("R0", "Tp")}
 def oversteer_moment(kart: Kart) -> ArrayLike:
     """``a C1 − b C2``, N: positive for a vehicle whose ordinary counterpart oversteers."""
     return kart.a * kart.C1 - kart.b * kart.C2
+
+
+def understeer_gradient_ordinary(kart: Kart) -> ArrayLike:
+    """Understeer gradient of the ordinary vehicle, ``K0 = (m/l)(b/C1 − a/C2)``, rad/(m/s²).
+
+    Written as ``m (b C2 − a C1) / (l C1 C2)`` so that an exactly neutral
+    vehicle (``a C1 = b C2``) gives exactly zero.
+    """
+    return -kart.m * oversteer_moment(kart) / (kart.l * kart.C1 * kart.C2)

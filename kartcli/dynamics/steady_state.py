@@ -33,21 +33,19 @@ from kartcli.dynamics.differential import (
     locking_factor,
     locking_factor_slope,
 )
-from kartcli.dynamics.parameters import ArrayLike, Differential, Kart, oversteer_moment
+from kartcli.dynamics.errors import OperatingPointError
+from kartcli.dynamics.parameters import (
+    ArrayLike,
+    Differential,
+    Kart,
+    understeer_gradient_ordinary,
+)
 from kartcli.dynamics.roots import bracketed_root
+from kartcli.dynamics.turn import OPERATING, _operating_point, line_slopes, turn
 from kartcli.manoeuvre import Manoeuvre
 
 #: The differentials whose handling lines are straight: their gradients are closed forms.
 _STRAIGHT = (Differential.LOCKED, Differential.OPEN)
-
-
-def understeer_gradient_ordinary(kart: Kart) -> ArrayLike:
-    """Understeer gradient of the ordinary vehicle, ``K0 = (m/l)(b/C1 − a/C2)``, rad/(m/s²).
-
-    Written as ``m (b C2 − a C1) / (l C1 C2)`` so that an exactly neutral
-    vehicle (``a C1 = b C2``) gives exactly zero.
-    """
-    return -kart.m * oversteer_moment(kart) / (kart.l * kart.C1 * kart.C2)
 
 
 def locked_axle_coefficient(
@@ -78,8 +76,6 @@ def locked_axle_coefficient(
             return spool
         case Differential.OPEN:
             return 0 * spool
-    from kartcli.dynamics.errors import OperatingPointError
-    from kartcli.dynamics.turn import OPERATING, _operating_point
 
     given = {
         name: value
@@ -144,8 +140,6 @@ def understeer_gradient(
         the values given do not fix.
     """
     if kart.differential not in _STRAIGHT:
-        from kartcli.dynamics.turn import line_slopes
-
         slopes = line_slopes(
             kart,
             manoeuvre,
@@ -185,7 +179,6 @@ def sideslip_gradient(
     "Gradients along a curved line"). Arguments and errors as
     :func:`understeer_gradient`.
     """
-    from kartcli.dynamics.turn import line_slopes
 
     return line_slopes(
         kart,
@@ -214,7 +207,6 @@ def steering_wheel_angle_gradient(
     speed for a locked axle, and zero at constant steer, where δ is what is
     held. Arguments and errors as :func:`understeer_gradient`.
     """
-    from kartcli.dynamics.turn import line_slopes
 
     slope = line_slopes(
         kart,
@@ -253,8 +245,6 @@ def handling_line_intercept(
         A ValueError: when the differential needs a point the values do not fix.
     """
     if kart.differential not in _STRAIGHT:
-        from kartcli.dynamics.turn import line_slopes
-
         held = Manoeuvre.parse(manoeuvre).held
         if held != "speed" and {"radius": radius, "steer_angle": steer_angle}[held] is None:
             raise ValueError(
@@ -410,8 +400,6 @@ def steady_turn(kart: Kart, speed: ArrayLike, steer_angle: ArrayLike) -> SteadyT
     u = np.asarray(speed, dtype=float)
     delta = np.asarray(steer_angle, dtype=float)
     if kart.differential is Differential.CLUTCH:
-        from kartcli.dynamics.turn import turn
-
         full = turn(kart, speed=u, steer_angle=delta)
         return SteadyTurn(
             speed=full.speed,

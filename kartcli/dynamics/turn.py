@@ -30,8 +30,9 @@ from kartcli.dynamics.differential import (
     slip_moment,
 )
 from kartcli.dynamics.errors import OperatingPointError
-from kartcli.dynamics.parameters import ArrayLike, Differential, Kart
+from kartcli.dynamics.parameters import ArrayLike, Differential, Kart, understeer_gradient_ordinary
 from kartcli.dynamics.roots import bracketed_root
+from kartcli.dynamics.stability import critical_speed
 from kartcli.manoeuvre import Manoeuvre
 
 Array: TypeAlias = "npt.NDArray[np.float64]"
@@ -74,9 +75,8 @@ def locked_axle_coefficient_of_spool(kart: Kart) -> ArrayLike:
 
 
 def _K0(kart: Kart) -> npt.NDArray[np.float64]:
-    """K0, rad/(m/s²), as steady_state.understeer_gradient_ordinary (kept here to avoid a cycle)."""
-    D = kart.a * kart.C1 - kart.b * kart.C2
-    return np.asarray(-kart.m * D / (kart.l * kart.C1 * kart.C2))
+    """K0, rad/(m/s²), as an array."""
+    return np.asarray(understeer_gradient_ordinary(kart))
 
 
 def _compliance(kart: Kart) -> npt.NDArray[np.float64]:
@@ -181,7 +181,6 @@ def _viscous_radius_steer(kart: Kart, target: Array, root: str) -> Array:
     ``(l, D(u_peak)]`` is met on each side of the peak (``"low"`` and
     ``"high"``), one in ``(0, l]`` only beyond it (the ``"low"`` root, the one there is).
     """
-    from kartcli.dynamics.stability import critical_speed
 
     KR = np.asarray(locked_axle_coefficient_of_spool(kart), dtype=float)
     K0, l = _K0(kart), np.asarray(kart.l, dtype=float)  # noqa: E741
