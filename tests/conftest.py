@@ -17,7 +17,7 @@ import pytest
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
-from kartcli.cli.app import app
+from kartcli.cli.app import app_for
 from kartcli.dynamics import Kart
 from kartcli.dynamics.derivatives import PARAMETERS
 from kartcli.inputs.karts import SHIPPED_DIR, kart_from_keys, load_kart
@@ -111,11 +111,17 @@ class Run:
 @pytest.fixture
 def cli() -> object:
     """``cli(*args, input=None, env=None)`` runs kartcli in-process and returns exit code,
-    stdout and stderr; ``input`` is stdin, ``env`` environment variables for the run."""
+    stdout and stderr; ``input`` is stdin, ``env`` environment variables for the run.
+
+    The app is the one the entry point builds for these arguments (``app_for``: the
+    command named alone, else the index of commands), as ``kartcli`` runs them; typer
+    converts every registered command's signature on each call, which for the whole app
+    was most of the cost of a test's run."""
     runner = CliRunner()
 
     def run(*args: str, input: str | None = None, env: dict[str, str] | None = None) -> Run:
-        result = runner.invoke(app, list(args), input=input, env=env, catch_exceptions=False)
+        built = app_for(list(args))
+        result = runner.invoke(built, list(args), input=input, env=env, catch_exceptions=False)
         return Run(result.exit_code, result.stdout, result.stderr)
 
     return run

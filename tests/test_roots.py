@@ -32,6 +32,7 @@ def kepler(e: np.ndarray, M: np.ndarray):
     return f
 
 
+@pytest.mark.slow  # a hundred hypothesis examples against scipy, about a second
 @given(keplers)
 def test_roots_of_keplers_equation_agree_with_brentq(cases: list[tuple[float, float]]) -> None:
     e, M = (np.array(c) for c in zip(*cases, strict=True))
@@ -80,6 +81,7 @@ def test_roots_where_newton_alone_diverges_agree_with_brentq(
         assert x == pytest.approx(expected, rel=8 * EPS, abs=1e-12), (ri, ci, ki)
 
 
+@pytest.mark.slow  # a hundred hypothesis examples against scipy, about a second
 @given(keplers, st.sampled_from([1e-3, 1e-6, 1e-9, 1e-13]))
 def test_an_absolute_tolerance_is_met(cases: list[tuple[float, float]], tolerance: float) -> None:
     e, M = (np.array(c) for c in zip(*cases, strict=True))
@@ -144,6 +146,7 @@ def test_a_nan_inside_the_bracket_counts_as_the_sign_at_its_high_end() -> None:
     assert np.isnan(roots.bracketed_root(f, np.array(0.0), np.array(3.0)))
 
 
+@pytest.mark.slow  # a hundred hypothesis examples against scipy, about a second
 @given(st.lists(st.floats(-1e6, 1e6), min_size=1, max_size=30))
 def test_the_edge_of_a_set_is_two_adjacent_doubles_either_side(edges: list[float]) -> None:
     edge = np.array(edges)
@@ -168,6 +171,7 @@ unimodal = st.lists(
 )
 
 
+@pytest.mark.slow  # a hundred hypothesis examples against scipy, about a second
 @given(unimodal)
 def test_minima_agree_with_minimize_scalar(cases: list[tuple[float, float, float]]) -> None:
     """``cosh(k (x − m)) + c (x − m)⁴`` on [m − 3, m + 5]: one minimum, at m."""

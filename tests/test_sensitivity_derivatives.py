@@ -267,6 +267,7 @@ def karts_and_speeds(draw: st.DrawFn) -> tuple[dict[str, float], float]:
     return values, draw(st.floats(0.1, 0.7)) * u_cr
 
 
+@pytest.mark.slow  # Richardson differences of every figure, hypothesis: about 2 s
 @given(karts_and_speeds())
 def test_derivatives_agree_with_richardson_central_differences(
     case: tuple[dict[str, float], float],
