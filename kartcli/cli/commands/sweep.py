@@ -135,17 +135,17 @@ def command(
 def grid_axes(items: list[str], max_points: int, warn: Warnings) -> dict[str, Values]:
     """The ``--vary NAME=SPEC`` options as the SI values of each axis, in order; the
     warnings for bare numbers implausible in SI go to ``warn`` as they are read."""
-    from kartcli.inputs.values import grid_axis
+    from kartcli.inputs.values import grid_axis, unknown_variable
 
     axes: dict[str, Values] = {}
     for item in items:
         name, _, spec = item.partition("=")
         name = name.strip()
         said = f"--vary {printable(name)}"
+        if name:
+            unknown_variable(name, said)  # a misspelt name first, as it is the likelier slip
         if name in axes:
             raise InputError(f"{said}: given twice; list every value in one SPEC")
-        if not spec.strip() and name:
-            grid_axis(name, "1", said=said, max_points=max_points, limit_option="--max-points")
         if not spec.strip():
             raise InputError(f"--vary {item!r}: expected NAME=SPEC, e.g. --vary speed=5:40:5")
         values, warning = grid_axis(
