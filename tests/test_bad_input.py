@@ -120,8 +120,13 @@ CASES: dict[str, Case] = {
     "inf": case(kart_yaml(mass=".inf"), says="got a non-finite value"),
     "1e400": case(kart_yaml(mass="1e400"), says="got a non-finite value '1e400'"),
     "boolean": case(
-        kart_yaml(mass="yes"),
+        kart_yaml(mass="true"),
         says="mass: expected a mass (kg, g, lb; a bare number is kg), got a boolean (true)",
+    ),
+    # text under YAML 1.2's rules, which kart files are read by (a boolean in YAML 1.1)
+    "yes": case(
+        kart_yaml(mass="yes"),
+        says="mass: expected a mass (kg, g, lb; a bare number is kg), got 'yes'",
     ),
     "date": case(
         kart_yaml(mass="2024-05-01"),

@@ -565,7 +565,7 @@ def _parse_yaml(spec: str, text: str) -> Any:
     import yaml
 
     with yaml_errors(spec, text):
-        return yaml.load(text, Loader=_loader_class())
+        return yaml.load(text, Loader=_loader_class(core_schema=True))
 
 
 def yaml_node(spec: str, text: str) -> Any:
@@ -630,9 +630,28 @@ class _DuplicateKey(Exception):
         self.line = line
 
 
+#: The plain scalars YAML 1.2's core schema resolves to booleans, integers and floats
+#: (PyYAML resolves YAML 1.1's: ``11:1`` a base-60 integer 661, ``010`` octal 8,
+#: ``yes``/``no``/``on``/``off`` booleans).
+_CORE_SCHEMA = {
+    "bool": (r"^(?:true|True|TRUE|false|False|FALSE)$", list("tTfF")),
+    "int": (r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", list("-+0123456789")),
+    "float": (
+        r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+        list("-+.0123456789"),
+    ),
+}
+
+
 @functools.cache
-def _loader_class() -> Any:
-    """A safe loader that also refuses duplicate keys (PyYAML keeps the last silently)."""
+def _loader_class(core_schema: bool = False) -> Any:
+    """A safe loader that also refuses duplicate keys (PyYAML keeps the last silently);
+    with ``core_schema``, plain scalars resolve as YAML 1.2's core schema says
+    (:data:`_CORE_SCHEMA`), not as YAML 1.1's: a kart file's ``steering_ratio: 11:1`` is
+    the text ``11:1``, which the key reads as a ratio, not the number 661."""
+    import re
+
     import yaml
 
     base: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -651,7 +670,41 @@ def _loader_class() -> Any:
                 seen.add(key)
             return super().construct_mapping(node, deep)
 
+    if core_schema:
+        resolvers = {
+            first: [(tag, regexp) for tag, regexp in found if not _yaml11_scalar(tag)]
+            for first, found in base.yaml_implicit_resolvers.items()
+        }
+        KartLoader.yaml_implicit_resolvers = resolvers
+        for name, (pattern, firsts) in _CORE_SCHEMA.items():
+            tag = f"tag:yaml.org,2002:{name}"
+            KartLoader.add_implicit_resolver(tag, re.compile(pattern), firsts)
+        KartLoader.add_constructor("tag:yaml.org,2002:int", _core_int)
+        KartLoader.add_constructor("tag:yaml.org,2002:float", _core_float)
     return KartLoader
+
+
+def _yaml11_scalar(tag: str) -> bool:
+    return tag in ("tag:yaml.org,2002:bool", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float")
+
+
+def _core_float(loader: Any, node: Any) -> float | str:
+    """A float of YAML 1.2's core schema; one too large for a double (``1e400``) stays
+    the text written, so that its key's message shows it as written."""
+    text = loader.construct_scalar(node)
+    special = {".inf": math.inf, "+.inf": math.inf, "-.inf": -math.inf, ".nan": math.nan}
+    if text.lower() in special:
+        return special[text.lower()]
+    value = float(text)
+    return value if math.isfinite(value) else str(text)
+
+
+def _core_int(loader: Any, node: Any) -> int:
+    """An integer of YAML 1.2's core schema: decimal (``010`` is ten), ``0o`` or ``0x``."""
+    text = loader.construct_scalar(node)
+    if text[:2] in ("0o", "0x"):
+        return int(text[2:], 8 if text[1] == "o" else 16)
+    return int(text, 10)
 
 
 def parse_value(key: str, value: object, where: str) -> float:
