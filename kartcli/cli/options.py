@@ -241,12 +241,12 @@ class Warnings(NamedTuple):
 class Plot(NamedTuple):
     """A drawing to write: its format (png, svg, pdf), where (None: stdout), its pixels
     per inch (None: :data:`kartcli.cli.plotting.DEFAULT_DPI`) and its size in inches
-    (None: the drawing's own)."""
+    (``--size``, else the command's own ``plot_size``, resolved once here)."""
 
     format: str
     path: Path | None
     dpi: int | None
-    size: tuple[float, float] | None
+    size: tuple[float, float]
 
 
 class Destination(NamedTuple):
@@ -390,7 +390,7 @@ def destination(
         )
     if path is not None:
         check_output_path(path)
-    drawing = None if plot is None else Plot(plot, path, dpi, inches if size else None)
+    drawing = None if plot is None else Plot(plot, path, dpi, inches)
     rows_path = None if plot is not None and written not in PLOT_FORMATS else path
     return Destination(command, written, rows_path, picked, strict, drawing, tuple(plot_warnings))
 

@@ -186,9 +186,7 @@ def command(
     if out.plot is None:
         emit(result, out, configs=karts)
         return
-    figure_size = out.plot.size or (
-        GRADIENT_SIZE if kind is DiagramKind.gradient_vs_speed else HANDLING_SIZE
-    )
+    figure_size = out.plot.size
     names = display_names(karts)
     if kind is DiagramKind.gradient_vs_speed:
         marks = marked_speeds(karts, at)

@@ -127,7 +127,7 @@ def command(
     karts = load(configs, sets, warn=out.warn)
     if out.plot is not None:
         points = bode(karts, speeds, frequencies)
-        inches = out.plot.size or PLOT_SIZE
+        inches = out.plot.size
         points.drawing = lambda: plot(rows(karts, speeds), points, inches)
         emit(points, out, configs=karts)
         return

@@ -185,7 +185,7 @@ def command(
         metrics = rows(karts, speeds, level, T)
         curves = histories(karts, speeds, level, T, length, step)
         metrics.warnings = list(dict.fromkeys(metrics.warnings + curves.warnings))
-        inches = out.plot.size or PLOT_SIZE
+        inches = out.plot.size
         metrics.drawing = lambda: plot(metrics, curves, level, T, inches)
         emit(metrics, out, configs=karts)
         return
