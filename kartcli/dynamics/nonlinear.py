@@ -638,6 +638,7 @@ def _equilibrium(kart: NonlinearKart, z: Any, status: Any) -> Equilibrium:
         vxl, vxr = wheels.rear_vx
         kl, kr = wheels.rear_kappa
         A = state_matrix(kart, np.where(ok, z, 0.0))
+    A = np.where(ok[:, None, None], A, 0.0)
     modes = Modes(np.trace(A, axis1=1, axis2=2), np.linalg.det(A))
     eigenvalues = np.stack([modes.eigenvalue_1, modes.eigenvalue_2], axis=-1)
     nan = np.where(ok, 1.0, np.nan)
