@@ -55,14 +55,16 @@ __all__ = [
 STANDARD_GRAVITY = 9.80665
 
 #: Newton's method: iterations per step and the residual (relative to the weight) it stops at.
-NEWTON_ITERATIONS = 25
+NEWTON_ITERATIONS = 12
 NEWTON_TOLERANCE = 1e-12
 #: Continuation: first step and smallest step, as shares of the way to the target.
 FIRST_STEP = 0.05
 MAX_STEP = 0.2
-SMALLEST_STEP = 1e-7
-#: The complex step, relative to each unknown's scale.
+SMALLEST_STEP = 1e-6
+#: The complex step, relative to each unknown's scale (the stability matrix).
 COMPLEX_STEP = 1e-30
+#: The forward difference, relative to each unknown's scale (Newton's Jacobians).
+DIFFERENCE_STEP = 1e-7
 #: A stalled branch is at a fold when its Jacobian is this close to singular
 #: (smallest singular value over largest, unknowns and residuals scaled).
 FOLD_CONDITION = 1e-2
@@ -397,9 +399,9 @@ def _constraints(kart: NonlinearKart, z: Any, kinds: tuple[str, str], targets: A
         elif kind == "steer_angle":
             rows.append(delta - target)
         elif kind == "rear_margin":
-            rows.append(_wheels(kart, z).rear_margin / (kart.m * kart.g))
+            rows.append((_wheels(kart, z).rear_margin - target) / (kart.m * kart.g))
         elif kind == "front_margin":
-            rows.append(_wheels(kart, z).front_margin / (kart.m * kart.g))
+            rows.append((_wheels(kart, z).front_margin - target) / (kart.m * kart.g))
         else:  # pragma: no cover - the kinds are this module's own
             raise ValueError(kind)
     return np.stack(rows)
@@ -419,65 +421,89 @@ def _scales(kart: NonlinearKart, z: Any) -> Any:
 def _jacobian(
     kart: NonlinearKart, tiled: NonlinearKart, z: Any, kinds: tuple[str, str], targets: Any
 ) -> tuple[Any, Any]:
-    """The residual and its Jacobian in scaled unknowns, by the complex step: ``(F, J)``,
-    shapes ``(5, n)`` and ``(n, 5, 5)``. ``tiled`` is the kart's lanes five times over:
-    the five perturbed points are one evaluation."""
+    """The residual and its Jacobian in scaled unknowns, by forward differences: ``(F, J)``,
+    shapes ``(5, n)`` and ``(n, 5, 5)``. ``tiled`` is the kart's lanes six times over: the
+    point and its five neighbours are one evaluation.
+
+    Differences (good to about 1e-8) are enough for Newton's steps, whose residual is
+    computed exactly; :func:`state_matrix`, an output, takes the complex step.
+    """
     n = z.shape[1]
     scale = _scales(kart, z)
-    steps = np.zeros((5, 5, n), dtype=complex)  # [unknown perturbed, unknown, lane]
+    steps = np.zeros((6, 5, n))  # [point, unknown, lane]: the point itself, then each unknown moved
     for j in range(5):
-        steps[j, j] = 1j * COMPLEX_STEP * scale[j]
-    points = (z[None] + steps).transpose(1, 0, 2).reshape(5, 5 * n)
-    value = _residual(tiled, points, kinds, np.tile(targets, 5)).reshape(5, 5, n)
-    F = np.real(value[:, 0])
-    J = (np.imag(value) / COMPLEX_STEP).transpose(2, 0, 1)  # [lane, residual, unknown]
+        steps[j + 1, j] = DIFFERENCE_STEP * scale[j]
+    points = (z[None] + steps).transpose(1, 0, 2).reshape(5, 6 * n)
+    value = _residual(tiled, points, kinds, np.tile(targets, 6)).reshape(5, 6, n)
+    F = value[:, 0]
+    J = ((value[:, 1:] - F[:, None]) / DIFFERENCE_STEP).transpose(
+        2, 0, 1
+    )  # [lane, residual, unknown]
     return F, J
 
 
 def _tiled(kart: NonlinearKart, n: int) -> NonlinearKart:
-    return _subset(kart, np.tile(np.arange(n), 5))
+    return _subset(kart, np.tile(np.arange(n), 6))
 
 
 def _newton(
     kart: NonlinearKart, z: Any, kinds: tuple[str, str], targets: Any
 ) -> tuple[Any, npt.NDArray[np.bool_]]:
-    """Newton's method from ``z``: ``(z, converged)``.
+    """Newton's method from ``z``, keeping each lane's Jacobian while it serves: ``(z, converged)``.
 
-    A lane whose residual stops falling (less than halving after a few
-    iterations) or turns non-finite is given up: near a fold a continuation step
-    that Newton cannot take quickly is halved instead.
+    A lane's Jacobian is taken afresh when a step with an old one does not
+    halve the residual. A lane is given up when a step with a fresh Jacobian
+    fails to halve it, or it turns non-finite: near a fold a continuation
+    step that Newton cannot take quickly is halved instead.
     """
     z = np.array(z, dtype=float)
     n = z.shape[1]
-    tiled = _tiled(kart, n)
-    converged = np.zeros(n, dtype=bool)
-    alive = np.ones(n, dtype=bool)
-    previous = np.full(n, np.inf)
-    for iteration in range(NEWTON_ITERATIONS):
-        F, J = _jacobian(kart, tiled, z, kinds, targets)
-        size = np.max(np.abs(F), axis=0)
-        finite = np.isfinite(size) & np.all(np.isfinite(J), axis=(1, 2))
-        alive &= finite
-        converged = alive & (size < NEWTON_TOLERANCE)
-        if iteration >= 4:
-            alive &= converged | (size < 0.5 * previous)
-        previous = np.where(finite, size, np.inf)
-        working = alive & ~converged
-        if not working.any():
+    F = _residual(kart, z, kinds, targets)
+    size = np.max(np.abs(F), axis=0)
+    alive = np.isfinite(size)
+    converged = alive & (size < NEWTON_TOLERANCE)
+    inverse = np.zeros((n, 5, 5))
+    current = np.zeros(n, dtype=bool)  # the lane's Jacobian is of its present point
+    has_inverse = np.zeros(n, dtype=bool)
+    strikes = np.zeros(n, dtype=np.int64)
+    for _ in range(NEWTON_ITERATIONS):
+        refresh = np.flatnonzero(alive & ~converged & ~has_inverse)
+        if refresh.size:
+            sub = _subset(kart, refresh)
+            _, J = _jacobian(
+                sub, _tiled(sub, refresh.size), z[:, refresh], kinds, targets[:, refresh]
+            )
+            finite = np.all(np.isfinite(J), axis=(1, 2))
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                usable = finite & (
+                    np.abs(np.linalg.det(np.where(finite[:, None, None], J, np.eye(5)))) > 1e-300
+                )
+            alive[refresh[~usable]] = False
+            good = refresh[usable]
+            inverse[good] = np.linalg.inv(J[usable])
+            has_inverse[good] = True
+            current[good] = True
+        index = np.flatnonzero(alive & ~converged)
+        if index.size == 0:
             break
-        J = np.where(working[:, None, None], J, np.eye(5))
-        F = np.where(working, F, 0.0)
-        try:
-            dz = np.linalg.solve(J, -F.T[..., None])[..., 0].T
-        except np.linalg.LinAlgError:
-            dz = np.stack(
-                [np.linalg.lstsq(Jk, -Fk, rcond=None)[0] for Jk, Fk in zip(J, F.T, strict=True)]
-            ).T
-        dz *= _scales(kart, z)
+        sub = _subset(kart, index)
+        dz = -np.einsum("nij,jn->in", inverse[index], F[:, index]) * _scales(sub, z[:, index])
         # a step of more than about a third of a radian in an angle is no Newton step
         worst = np.max(np.abs(dz[3:]), axis=0)
         dz *= np.where(worst > 0.3, 0.3 / np.maximum(worst, 1e-300), 1.0)
-        z = np.where(working, z + dz, z)
+        z[:, index] += dz
+        F[:, index] = _residual(sub, z[:, index], kinds, targets[:, index])
+        new_size = np.max(np.abs(F[:, index]), axis=0)
+        finite = np.isfinite(new_size)
+        # a fresh Jacobian must at least halve the residual; an old one is renewed
+        # once it no longer divides it by four
+        slow = finite & (new_size >= 0.25 * size[index])
+        strikes[index] += finite & (new_size >= 0.5 * size[index]) & current[index]
+        alive[index] &= finite & (strikes[index] < 1)
+        has_inverse[index] &= ~slow
+        current[index] = False
+        size[index] = np.where(finite, new_size, np.inf)
+        converged[index] = alive[index] & (size[index] < NEWTON_TOLERANCE)
     return z, converged
 
 
@@ -982,8 +1008,13 @@ def _lift(
     )
     k = np.argmax(below, axis=0)[lanes]
     z0 = z_hist[k, :, lanes].T
-    z, ok = _newton(_subset(kart, lanes), z0, ("speed", kind), np.stack([u[lanes], 0 * u[lanes]]))
-    result[lanes] = np.where(ok, z[0] * z[2], np.nan)
+    sub = _subset(kart, lanes)
+    wheels = _wheels(sub, z0)
+    margin = np.real(wheels.rear_margin if kind == "rear_margin" else wheels.front_margin)
+    ul = u[lanes]
+    # from the margin there down to zero, so that no Newton step crosses the lift
+    path = _continue(sub, ("speed", kind), np.stack([ul, margin]), np.stack([ul, 0 * ul]), z0)
+    result[lanes] = np.where(path.reached, path.z[0] * path.z[2], np.nan)
     return result
 
 
