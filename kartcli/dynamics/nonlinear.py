@@ -486,7 +486,8 @@ def _newton(
         index = np.flatnonzero(alive & ~converged)
         if index.size == 0:
             break
-        sub = _subset(kart, index)
+        # taking the lanes apart costs more than it saves while most still work
+        sub = kart if index.size == n else _subset(kart, index)
         dz = -np.einsum("nij,jn->in", inverse[index], F[:, index]) * _scales(sub, z[:, index])
         # a step of more than about a third of a radian in an angle is no Newton step
         worst = np.max(np.abs(dz[3:]), axis=0)
