@@ -61,6 +61,8 @@ NEWTON_TOLERANCE = 1e-12
 FIRST_STEP = 0.05
 MAX_STEP = 0.2
 SMALLEST_STEP = 1e-6
+#: Toward an estimated fold, a step goes at most this share of the way.
+FOLD_APPROACH = 0.7
 #: The complex step, relative to each unknown's scale (the stability matrix).
 COMPLEX_STEP = 1e-30
 #: The forward difference, relative to each unknown's scale (Newton's Jacobians).
@@ -538,6 +540,11 @@ def _continue(
 
     The targets move as ``start + t (end − start)``, ``t`` from 0 to 1; a step that
     fails is halved, and a lane whose step falls below :data:`SMALLEST_STEP` stops.
+    Where the last three points say that a fold is ahead (:func:`_fold_ahead`), a
+    step goes at most :data:`FOLD_APPROACH` of the way to it, so the fold is
+    approached geometrically rather than by halvings; a step of
+    :data:`SMALLEST_STEP` that fails there confirms it, one that succeeds means the
+    estimate was wrong, and the lane goes on by halvings alone.
     """
     n = z0.shape[1]
     z, ok = _newton(kart, z0, kinds, start)
@@ -547,6 +554,10 @@ def _continue(
     stalled = ~ok
     previous = z.copy()
     previous_t = np.full(n, np.nan)
+    older = z.copy()
+    older_t = np.full(n, np.nan)
+    trust = np.ones(n, dtype=bool)  # the fold estimate has not been proved wrong
+    probing = np.zeros(n, dtype=bool)  # the step is the smallest, toward an estimated fold
     tipped = np.zeros(n, dtype=bool)
     history: list[tuple[npt.NDArray[np.int64], Any]] = []
     if keep_history:
@@ -569,12 +580,27 @@ def _continue(
         guess = z[:, active] + slope * (t_try - t[active])
         z_new, converged = _newton(lanes, guess, kinds, targets)
         good = active[converged]
+        older[:, good] = previous[:, good]
+        older_t[good] = previous_t[good]
         previous[:, good] = z[:, good]
         previous_t[good] = t[good]
         z[:, good] = z_new[:, converged]
         t[good] = t_try[converged]
         step[good] = np.minimum(step[good] * 1.5, MAX_STEP)
         reached[good] = t[good] >= 1.0
+        trust[good] &= ~probing[good]
+        probing[good] = False
+        aiming = good[trust[good] & ~reached[good] & np.isfinite(older_t[good])]
+        if aiming.size:
+            fold = _fold_ahead(
+                np.stack([older_t[aiming], previous_t[aiming], t[aiming]]),
+                np.stack([older[:, aiming], previous[:, aiming], z[:, aiming]]),
+                _scales(_subset(kart, aiming), z[:, aiming]),
+            )
+            room = FOLD_APPROACH * (fold - t[aiming])
+            near = room < SMALLEST_STEP
+            step[aiming] = np.where(near, SMALLEST_STEP, np.minimum(step[aiming], room))
+            probing[aiming] = near
         if keep_history and good.size:
             history.append((good, z[:, good].copy()))
         bad = active[~converged]
@@ -584,7 +610,8 @@ def _continue(
                 _subset(kart, bad), z[:, bad], targets[:, ~converged], kinds
             )
             step[bad] /= 2
-            stalled[bad] = step[bad] < SMALLEST_STEP
+            stalled[bad] = step[bad] < SMALLEST_STEP * (1 - 1e-9)
+            probing[bad] = False
     conditioning = np.full(n, np.nan)
     stopped = np.flatnonzero(~reached)
     if stopped.size:
@@ -592,6 +619,29 @@ def _continue(
         targets = start[:, stopped] + at * (end[:, stopped] - start[:, stopped])
         conditioning[stopped] = _conditioning(_subset(kart, stopped), z[:, stopped], kinds, targets)
     return _Path(z, reached, conditioning, tipped, history)
+
+
+def _fold_ahead(t: Any, z: Any, scale: Any) -> Any:
+    """Where ``t`` has its maximum along the branch through three points, or inf.
+
+    ``t`` (3, n) and the unknowns ``z`` (3, 5, n) of the last three accepted points.
+    The branch is parametrised by the scaled unknown that moved most in the last
+    step (near a fold, the one along the null direction); ``t`` is fitted as a
+    parabola in it, and its vertex counts when the parabola is concave and the
+    vertex lies ahead.
+    """
+    moved = np.abs((z[2] - z[1]) / scale)
+    j = np.argmax(moved, axis=0)
+    lanes = np.arange(z.shape[2])
+    sigma = z[:, j, lanes] / scale[j, lanes]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f01 = (t[1] - t[0]) / (sigma[1] - sigma[0])
+        f12 = (t[2] - t[1]) / (sigma[2] - sigma[1])
+        c2 = (f12 - f01) / (sigma[2] - sigma[0])
+        vertex = (sigma[1] + sigma[2]) / 2 - f12 / (2 * c2)
+        peak = t[2] + f12 * (vertex - sigma[2]) + c2 * (vertex - sigma[2]) * (vertex - sigma[1])
+    ahead = (c2 < 0) & ((vertex - sigma[2]) * (sigma[2] - sigma[1]) > 0) & (peak > t[2])
+    return np.where(ahead & np.isfinite(peak), peak, np.inf)
 
 
 def _tips_beyond(kart: NonlinearKart, z: Any, targets: Any, kinds: tuple[str, str]) -> Any:
