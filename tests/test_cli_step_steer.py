@@ -335,14 +335,14 @@ def test_many_speeds_take_memory_for_their_rows_only() -> None:
     330 kB a speed, 6.6 GB)."""
     import tracemalloc
 
-    from kartcli.cli.commands import step_steer
+    from kartcli.analysis import response
     from kartcli.cli.options import Warnings, load
 
     karts = load(["reference"], None, warn=Warnings())
     speeds = np.arange(1.0, 20001.0)
     tracemalloc.start()
     try:
-        result = step_steer.rows(karts, speeds, step_steer.Level(None, 4.0), 0.1)
+        result = response.step_rows(karts, speeds, response.Level(None, 4.0), 0.1)
         held, peak = tracemalloc.get_traced_memory()
     finally:
         tracemalloc.stop()

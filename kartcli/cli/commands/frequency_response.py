@@ -8,11 +8,18 @@ or their Bode points.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import Annotated, Any
 
 import typer
 
-from kartcli.analysis.result import Result, Value, row_values
+from kartcli.analysis.response import (
+    BODE_COLUMNS,
+    FREQUENCY_COLUMNS,
+    OUTPUTS,
+    bode,
+    frequency_rows,
+)
+from kartcli.analysis.result import Result, Value
 from kartcli.cli.options import (
     Columns,
     Configs,
@@ -26,35 +33,14 @@ from kartcli.cli.options import (
     load,
     values,
 )
-from kartcli.errors import InputError
+from kartcli.errors import InputError, Spelling
 from kartcli.inputs.units import KMH
 
-if TYPE_CHECKING:
-    import numpy as np
-    import numpy.typing as npt
+__all__ = ["BODE_COLUMNS", "FREQUENCY_COLUMNS", "command", "plot"]
 
-    from kartcli.inputs.karts import KartConfig
+#: How messages of the analysis name this command's options.
+SPELLING = Spelling({"history": "--history", "frequency": "--frequency"})
 
-OUTPUTS = ("yaw_rate", "lateral_acceleration")
-METRICS = ("gain_steady", "resonance_frequency", "peak_ratio", "phase_1hz", "bandwidth")
-FREQUENCY_COLUMNS = (
-    "config",
-    "model",
-    "speed",
-    *(f"{output}_{metric}" for output in OUTPUTS for metric in METRICS),
-)
-BODE_COLUMNS = (
-    "config",
-    "model",
-    "speed",
-    "frequency",
-    "yaw_rate_gain",
-    "yaw_rate_phase",
-    "lateral_acceleration_gain",
-    "lateral_acceleration_phase",
-)
-#: Bode points one run may write (about 1 kB of memory each).
-MAX_BODE_ROWS = 500_000
 #: The Bode plot's frequencies unless --frequency is given: log-spaced, Hz.
 PLOT_FREQUENCIES = (0.05, 20.0, 400)
 
@@ -126,108 +112,21 @@ def command(
         frequencies = values("0.05:10:0.05", "frequency", "--frequency", warn=out.warn)
     karts = load(configs, sets, warn=out.warn)
     if out.plot is not None:
-        points = bode(karts, speeds, frequencies)
+        points = bode(karts, speeds, frequencies, SPELLING)
         inches = out.plot.size
-        points.drawing = lambda: plot(rows(karts, speeds), points, inches)
+        points.drawing = lambda: plot(frequency_rows(karts, speeds), points, inches)
         emit(points, out, configs=karts)
         return
     if history:
-        result = bode(karts, speeds, frequencies)
+        result = bode(karts, speeds, frequencies, SPELLING)
         if out.format == "table":
             from kartcli.cli.render import check_table_size
 
             remedy = "use --format csv or json, or fewer --frequency values"
             check_table_size(len(result.rows), remedy)
     else:
-        result = rows(karts, speeds)
+        result = frequency_rows(karts, speeds)
     emit(result, out, configs=karts)
-
-
-def rows(configs: list[KartConfig], speeds: npt.NDArray[np.float64]) -> Result:
-    """The frequency-response metrics of every config, speed and model (SI; Hz)."""
-    from kartcli.analysis.validity import NoSteadyState
-    from kartcli.dynamics import transient
-
-    found: list[dict[str, Value]] = []
-    missing = NoSteadyState("the frequency-response metrics are empty there")
-    listed: list[Value] = speeds.tolist()
-    for config in configs:
-        columns: dict[str, list[tuple[Value, ...]]] = {}
-        for model, kart in config.models():
-            response = transient.frequency_response(kart, speeds)
-            missing.add(f"{config.label} ({model})", kart, speeds)
-            metrics = [
-                row_values(speeds.shape, getattr(getattr(response, output), metric))
-                for output in OUTPUTS
-                for metric in METRICS
-            ]
-            columns[model] = list(zip(*metrics, strict=True))
-        for i, u in enumerate(listed):
-            for model, cells in columns.items():
-                row: dict[str, Value] = {"config": config.label, "model": model, "speed": u}
-                row.update(zip(FREQUENCY_COLUMNS[3:], cells[i], strict=True))
-                found.append(row)
-    return Result(
-        "Frequency response to steer", FREQUENCY_COLUMNS, found, warnings=missing.warnings()
-    )
-
-
-def bode(
-    configs: list[KartConfig],
-    speeds: npt.NDArray[np.float64],
-    frequencies: npt.NDArray[np.float64],
-) -> Result:
-    """Gain (SI) and unwrapped phase (rad) of r/δ and a_y/δ at each frequency (Hz).
-
-    At or above the critical speed the sinusoidal steady state does not exist:
-    those points are left out, with a warning.
-    """
-    from kartcli.analysis.validity import NoSteadyState
-    from kartcli.dynamics import transient
-
-    total = 0
-    missing = NoSteadyState("no sinusoidal steady state either, so no Bode points there")
-    kept: list[tuple[str, str, Any, npt.NDArray[np.float64]]] = []
-    for config in configs:
-        for model, kart in config.models():
-            missing.add(f"{config.label} ({model})", kart, speeds)
-            u = speeds[transient.has_steady_state(kart, speeds)]
-            kept.append((config.label, model, kart, u))
-            total += u.size * frequencies.size
-    if total > MAX_BODE_ROWS:
-        raise InputError(
-            f"--history: {total:,} rows; at most {MAX_BODE_ROWS:,}: fewer --frequency values"
-        )
-    curves: dict[tuple[str, float, str], dict[str, list[Value]]] = {}
-    for label, model, kart, u in kept:
-        tfs = transient.transfer_functions(kart, u[:, None])
-        for output in OUTPUTS:
-            tf = getattr(tfs, output)
-            shape = (u.size, frequencies.size)
-            gain, phase = (
-                row_values(shape, tf.gain(frequencies)),
-                row_values(shape, tf.phase(frequencies)),
-            )
-            for i, speed in enumerate(u.tolist()):
-                columns = curves.setdefault((label, speed, model), {})
-                columns[f"{output}_gain"] = gain[i]
-                columns[f"{output}_phase"] = phase[i]
-    found: list[dict[str, Value]] = []
-    listed: list[Value] = frequencies.tolist()
-    for label in dict.fromkeys(label for label, *_ in kept):
-        for speed in speeds:
-            for model in ("kart", "ordinary"):
-                cells = curves.get((label, float(speed), model))
-                if cells is None:
-                    continue
-                head: dict[str, Value] = {"config": label, "model": model, "speed": float(speed)}
-                found += [
-                    head | {"frequency": f} | {name: cells[name][k] for name in BODE_COLUMNS[4:]}
-                    for k, f in enumerate(listed)
-                ]
-    return Result(
-        "Frequency response to steer, Bode points", BODE_COLUMNS, found, warnings=missing.warnings()
-    )
 
 
 def plot(metrics: Result, points: Result, size: tuple[float, float] = PLOT_SIZE) -> Any:
