@@ -143,6 +143,7 @@ def columns_table() -> str:
 
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
+    from kartcli.analysis import target as target_rows
     from kartcli.cli.commands import (
         check,
         compare,
@@ -154,7 +155,6 @@ def command_columns() -> list[tuple[str, str]]:
         show,
         stability,
         step_steer,
-        target,
         turn,
         understeer,
     )
@@ -183,7 +183,7 @@ def command_columns() -> list[tuple[str, str]]:
             f"{listed(montecarlo.MONTECARLO_COLUMNS)}; `--samples-out`: `config, sample, "
             "model`, the toleranced keys, the figures and events",
         ),
-        ("`target`", listed(target.TARGET_COLUMNS)),
+        ("`target`", listed(target_rows.TARGET_COLUMNS)),
     ]
 
 
@@ -196,6 +196,7 @@ def command_columns_table() -> str:
 def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
+    from kartcli.analysis import target as target_rows
     from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
         check,
@@ -208,7 +209,6 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         show,
         stability,
         step_steer,
-        target,
         turn,
         understeer,
     )
@@ -233,7 +233,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         "sensitivity": [("", sensitivity.SENSITIVITY_COLUMNS)],
         "check": [("", check.CHECK_COLUMNS)],
         "montecarlo": [("", montecarlo.MONTECARLO_COLUMNS)],
-        "target": [("", target.TARGET_COLUMNS)],
+        "target": [("", target_rows.TARGET_COLUMNS)],
     }
 
 

@@ -7,7 +7,8 @@ named as ``compare`` names its rows (the registry's label grammar,
 :data:`kartcli.analysis.figures.SUFFIXES`): the speed (m/s) after ``@u=``,
 the radius (m) after ``@R=``, the steer angle (rad) after ``@delta=``; an
 alias of the registry (``understeer_gradient_ordinary``, K0) is a name too.
-This module reads such names as the options give them (:func:`figure_at`).
+This module reads such names as the arguments give them (:func:`figure_at`), naming
+those arguments as the caller spells them (:class:`kartcli.errors.Spelling`).
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ from kartcli.analysis.figures import (
     label,
     named,
 )
-from kartcli.errors import InputError, NotComputableError, printable, suggest
+from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling, suggest
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
@@ -61,7 +62,7 @@ class FigureAt:
     label : str
         The row name, e.g. ``understeer_gradient@u=15``.
     taken : tuple of str
-        The operating variables of ``point`` taken from the options (``--speed``), not
+        The operating variables of ``point`` taken from the arguments (``speed``), not
         written into the name.
     """
 
@@ -105,9 +106,12 @@ class FigureAt:
         return self.figure.compute(Evaluation(kart, grid, self.manoeuvre))
 
 
-def distinct(values: Sequence[float], variable: str, option: str, text: str) -> list[float]:
-    """``values`` of an operating variable (SI) as given by ``option`` (``text``), refused
-    when two of them would give their rows one name (:func:`label`).
+def distinct(
+    values: Sequence[float], variable: str, option: str, text: str | None = None
+) -> list[float]:
+    """``values`` of an operating variable (SI) as given by ``option`` (``text``, or
+    ``option`` alone names them when None), refused when two of them would give their rows
+    one name (:func:`label`).
 
     Raises
     ------
@@ -131,7 +135,7 @@ def distinct(values: Sequence[float], variable: str, option: str, text: str) -> 
                 f"{first!r} and {value!r} {unit} would both name rows {shown}; give values "
                 f"that differ in their first {DIGITS} significant digits"
             )
-        raise InputError(f"{option} {text!r}: {problem}")
+        raise InputError(f"{option if text is None else f'{option} {text!r}'}: {problem}")
     return list(values)
 
 
@@ -139,7 +143,8 @@ def figure_at(
     text: str,
     manoeuvre: Manoeuvre,
     given: dict[str, float | None],
-    option: str,
+    argument: str,
+    spelling: Spelling = PYTHON,
 ) -> FigureAt:
     """One figure by name, at the operating point it needs.
 
@@ -148,7 +153,8 @@ def figure_at(
     (``understeer_gradient_constant_steer``, overriding ``manoeuvre``), or any
     of them with its operating point written in
     (``understeer_gradient@u=54km/h``); otherwise the point comes from
-    ``given`` (``--speed``, ``--radius``, ``--steer``).
+    ``given`` (the arguments ``speed``, ``radius``, ``steer_angle``). Messages name
+    ``argument`` (the one that gave ``text``) and those as ``spelling`` spells them.
 
     Raises
     ------
@@ -163,26 +169,26 @@ def figure_at(
     if name not in FIGURES:
         names = [*FIGURES, *ALIASES]
         raise InputError(
-            f"{option} {printable(name)}: unknown figure{suggest(name, names)}; "
+            f"{spelling(argument, value=name)}: unknown figure{suggest(name, names)}; "
             f"expected one of {', '.join(names)}"
         )
     figure = FIGURES[name]
-    point = {**given, **_written_point(written, text, option)}
+    point = {**given, **_written_point(written, text, spelling(argument, value=text))}
     needed = figure.needs(manoeuvre)
     missing = [n for n in needed if point.get(n) is None]
     if missing:
-        flag = {"speed": "--speed", "radius": "--radius", "steer_angle": "--steer"}[missing[0]]
         shown = figure.shown(manoeuvre)
         raise NotComputableError(
-            f"{option} {shown}: needs {missing[0]} for --manoeuvre {manoeuvre.value}; "
-            f"give {flag} or write {shown}@{SUFFIXES[missing[0]]}=VALUE"
+            f"{spelling(argument, value=shown)}: needs {missing[0]} for "
+            f"{spelling('manoeuvre', value=manoeuvre.value)}; give {spelling(missing[0])} or "
+            f"write {shown}@{SUFFIXES[missing[0]]}=VALUE"
         )
     at = {n: float(v) for n in needed if (v := point.get(n)) is not None}
     # a lateral acceleration written in, with one other variable (written in, or else the
     # manoeuvre's held value), places the point on a line that a viscous or clutch
     # differential bends (see docs/model.md, "Gradients along a curved line"); what else
     # the figure does not need is left out
-    extra = _written_point(written, text, option)
+    extra = _written_point(written, text, spelling(argument, value=text))
     if "lateral_acceleration" in extra:
         at["lateral_acceleration"] = extra["lateral_acceleration"]
         for n in (*extra, manoeuvre.held):
@@ -211,12 +217,14 @@ def registry_name(text: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
     return named(text.split("@")[0].strip(), manoeuvre)
 
 
-def written_variables(text: str, option: str) -> set[str]:
+def written_variables(text: str, argument: str, spelling: Spelling = PYTHON) -> set[str]:
     """The operating variables written into a figure's name (``speed`` of ``K@u=15``)."""
-    return set(_written_point([p.strip() for p in text.split("@")[1:]], text, option))
+    parts = [p.strip() for p in text.split("@")[1:]]
+    return set(_written_point(parts, text, spelling(argument, value=text)))
 
 
-def _written_point(parts: list[str], text: str, option: str) -> dict[str, float]:
+def _written_point(parts: list[str], text: str, said: str) -> dict[str, float]:
+    """The point written into ``text``'s name; ``said`` names it in messages."""
     from kartcli.inputs.units import UnitError, parse_quantity
 
     by_suffix = {v: k for k, v in SUFFIXES.items()}
@@ -226,13 +234,13 @@ def _written_point(parts: list[str], text: str, option: str) -> dict[str, float]
         variable = by_suffix.get(suffix.strip())
         if not sep or variable is None:
             raise InputError(
-                f"{option} {printable(text)}: expected NAME@u=SPEED, NAME@R=RADIUS, "
+                f"{said}: expected NAME@u=SPEED, NAME@R=RADIUS, "
                 "NAME@delta=STEER or NAME@ay=LATERAL_ACCELERATION"
             )
         try:
             point[variable] = parse_quantity(value.strip(), OPERATING_DIMENSIONS[variable])
         except UnitError as error:
-            raise InputError(f"{option} {printable(text)}: {error}") from None
+            raise InputError(f"{said}: {error}") from None
         if variable != "steer_angle" and not point[variable] > 0:
-            raise InputError(f"{option} {printable(text)}: the {variable} must be positive")
+            raise InputError(f"{said}: the {variable} must be positive")
     return point

@@ -26,7 +26,7 @@ differences of the registry figures for the Jacobian.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypeAlias
 
@@ -34,9 +34,10 @@ import numpy as np
 
 from kartcli import dynamics
 from kartcli.analysis.figure_points import FigureAt
+from kartcli.analysis.result import Result, Value, clean
 from kartcli.dynamics.rational import Symbols, rational_form
 from kartcli.dynamics.roots import boundary, bracketed_minimum
-from kartcli.errors import InputError, NotComputableError
+from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling
 from kartcli.inputs.columns import engineering
 from kartcli.inputs.karts import (
     CG_PLACEMENTS,
@@ -48,6 +49,7 @@ from kartcli.inputs.karts import (
     freed,
     model_values,
 )
+from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -114,10 +116,10 @@ class Answer:
 class Setup:
     """A config with some keys free: karts for arrays of their values."""
 
-    def __init__(self, config: KartConfig, keys: list[str]) -> None:
-        check_alternatives(keys, "--adjust", "adjust")
+    def __init__(self, config: KartConfig, keys: list[str], spelling: Spelling = PYTHON) -> None:
+        check_alternatives(keys, spelling("adjust"), "adjust")
         self.config = config
-        self.base, self.tyres = freed(config, keys, "--adjust")
+        self.base, self.tyres = freed(config, keys, spelling("adjust"))
 
     def current(self, key: str) -> float:
         """The key's value in the config, SI (:func:`kartcli.inputs.karts.given_directly`)."""
@@ -690,3 +692,221 @@ def _check_singular(J: Array, goals: list[Goal], unknowns: list[Unknown]) -> Non
         f"singular system: {_names(goals)} change together with {_keys(unknowns)} (their "
         "Jacobian is singular), so they cannot be set independently"
     )
+
+
+# ---- a request, as the command line and the library make it ----------------------------------
+
+#: The columns of a target's rows: one per key of each solution.
+TARGET_COLUMNS = (
+    "config",
+    "solution",
+    "parameter",
+    "value",
+    "figure",
+    "target",
+    "achieved",
+    "change",
+)
+#: Keys solved for at once, at most.
+MAX_KEYS = 3
+#: The operating variables a request may give once for all its figures.
+GIVEN = ("speed", "radius", "steer_angle")
+
+
+def plan(
+    figures: Sequence[str],
+    values: Sequence[str | float],
+    manoeuvre: Manoeuvre,
+    given: Mapping[str, float | None],
+    written: Mapping[str, object],
+    spelling: Spelling = PYTHON,
+) -> list[Goal]:
+    """The figures and their targets (SI), checked before any config is read.
+
+    Parameters
+    ----------
+    figures : sequence of str
+        Figures of the registry, a point maybe written in (``understeer_gradient@u=15``).
+    values : sequence of str or float
+        Each figure's target: a number in SI or text with units (``0.5deg/g``).
+    manoeuvre : Manoeuvre
+    given : mapping
+        ``speed``, ``radius`` and ``steer_angle`` (SI) for the figures that need one, or None.
+    written : mapping
+        The same as the caller gave them (text or numbers), for messages.
+    spelling : Spelling
+        How messages name the arguments ``figure``, ``value``, ``speed``, ...
+
+    Raises
+    ------
+    InputError
+        For a yes/no figure, a figure given twice, a bad target, or a point no figure takes.
+    """
+    from kartcli.analysis.figure_points import figure_at, resolved
+
+    goals = []
+    for text, wanted in zip(figures, values, strict=True):
+        name = text.split("@")[0].strip()
+        # a yes/no figure is refused before its point is read: it has no value to reach
+        figure = resolved(text, manoeuvre)
+        if figure is not None and figure.boolean:
+            raise InputError(
+                f"{spelling('figure', value=name)}: is yes or no, not a number; target a number "
+                "such as the critical_speed instead"
+            )
+        at = figure_at(text, manoeuvre, dict(given), "figure", spelling)
+        goals.append(Goal(at, target_value(wanted, at, spelling)))
+    labels = [g.figure.label for g in goals]
+    if len(set(labels)) != len(labels):
+        raise InputError(f"{spelling('figure')}: a figure is given twice")
+    for variable in GIVEN:
+        shown = written.get(variable)
+        if shown is None or any(variable in g.figure.taken for g in goals):
+            continue
+        own = [g.figure.label for g in goals if variable in dict(g.figure.point)]
+        problem = f"no {spelling('figure')} needs it"
+        if own:
+            has = "has" if len(own) == 1 else "have"
+            problem = (
+                f"no {spelling('figure')} takes it ({', '.join(own)} {has} its own); give it once"
+            )
+        raise InputError(f"{spelling(variable, value=shown)}: {problem}")
+    return goals
+
+
+def target_value(value: str | float, figure: FigureAt, spelling: Spelling = PYTHON) -> float:
+    """``90km/h`` or ``0.5deg/g``: a target in SI, as a requirement of ``kartcli check``
+    takes it (:func:`kartcli.inputs.columns.parse_value`); a bare number is SI."""
+    from kartcli.inputs.columns import parse_value
+    from kartcli.inputs.units import UnitError
+
+    if not isinstance(value, str):
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            raise InputError(
+                f"{spelling('value', value=value)}: expected a number in SI or text with units"
+            ) from None
+    try:
+        return parse_value(figure.column, value)
+    except UnitError as error:
+        raise InputError(f"{spelling('value', value=value)}: {error}") from None
+
+
+def check_keys(keys: Sequence[str], spelling: Spelling = PYTHON) -> None:
+    """Refuse a key that is not a numeric key the model uses, or one given twice."""
+    from kartcli.errors import suggest
+
+    numeric = [k for k, s in KEYS.items() if s.dimension is not None and s.used]
+    for key in keys:
+        if key not in numeric:
+            hint = suggest(key, numeric)
+            unused = key in KEYS and KEYS[key].dimension is not None
+            reason = "the model does not use it" if unused else f"not a numeric key{hint}"
+            raise InputError(
+                f"{spelling('adjust', value=key)}: {reason}; expected one of {', '.join(numeric)}"
+            )
+    if len(set(keys)) != len(keys):
+        raise InputError(f"{spelling('adjust')}: a key is given twice")
+
+
+def within_range(
+    given: str | Sequence[str | float], key: str, spelling: Spelling = PYTHON
+) -> tuple[float, float]:
+    """``1000:1400mm`` (a unit written once at the end applying to both), or LO and HI
+    as numbers in SI or text with units: LO and HI in SI."""
+    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
+
+    option = spelling("within", value=given)
+    dimension = KEYS[key].dimension
+    assert dimension is not None
+    if isinstance(given, str):
+        parts: list[str | float] = [p.strip() for p in given.split(":")]
+        if len(parts) != 2 or not all(parts):
+            raise InputError(f"{option}: expected LO:HI, e.g. 1.0:1.4 or 1000:1400mm")
+        first, second = (split_quantity(str(p)) for p in parts)
+        if first is not None and second is not None and not first[1] and second[1]:
+            parts[0] = f"{parts[0]} {second[1]}"  # 1000:1400mm: the unit is both ends'
+    else:
+        parts = list(given)
+        if len(parts) != 2:
+            raise InputError(f"{option}: expected (LO, HI), e.g. (1.0, 1.4) or ('1000mm', '1.4m')")
+    try:
+        low, high = (
+            parse_quantity(p, dimension) if isinstance(p, str) else float(p) for p in parts
+        )
+    except UnitError as error:
+        raise InputError(f"{option} ({key}): {error}") from None
+    except (TypeError, ValueError):
+        raise InputError(f"{option}: expected numbers in SI or text with units") from None
+    if not low < high:
+        raise InputError(f"{option}: LO must be below HI")
+    return low, high
+
+
+def rows(
+    config: KartConfig,
+    goals: list[Goal],
+    keys: list[str],
+    ranges: Sequence[str | Sequence[str | float]],
+    spelling: Spelling = PYTHON,
+) -> Result:
+    """Every solution, nearest the current values first: a row per key of each solution
+    (:data:`TARGET_COLUMNS`, SI). ``ranges`` gives each key's range (:func:`within_range`),
+    or is empty for the keys' plausible ranges."""
+    from kartcli.analysis.validity import UnreachableTurns, values_of
+
+    setup = Setup(config, keys, spelling)
+    unknowns = []
+    for i, key in enumerate(keys):
+        if ranges:
+            low, high = within_range(ranges[i], key, spelling)
+            option = spelling("within", value=ranges[i])
+            low, high = clipped(setup, key, keys, low, high, option)
+        else:
+            low, high = default_range(setup, key, keys)
+        unknowns.append(Unknown(key, setup.current(key), low, high))
+    try:
+        if len(keys) == 1:
+            answer = solve_one(setup, goals[0], unknowns[0])
+        else:
+            answer = solve_many(setup, goals, unknowns)
+    except dynamics.OperatingPointError as error:
+        from kartcli.analysis.figure_points import missing_point
+
+        raise missing_point(config.label, error, spelling("figure")) from None
+    found: list[dict[str, Value]] = []
+    steady = [g for g in goals if g.figure.steady]
+    beyond = UnreachableTurns(values_of(g.figure.label for g in steady)) if steady else None
+    for number, solution in enumerate(answer.solutions, start=1):
+        for unknown, goal, new, achieved in zip(
+            unknowns, goals, solution.values, solution.achieved, strict=True
+        ):
+            found.append(
+                {
+                    "config": config.label,
+                    "solution": number,
+                    "parameter": unknown.key,
+                    "value": clean(new),
+                    "figure": goal.figure.label,
+                    "target": clean(goal.target),
+                    "achieved": clean(achieved),
+                    "change": clean(new - unknown.current),
+                }
+            )
+        if beyond is not None:
+            free = {u.key: np.array([v]) for u, v in zip(unknowns, solution.values, strict=True)}
+            kart = setup.kart(free)
+            for goal in steady:
+                speed = goal.figure.speed
+                if speed is not None:
+                    beyond.add(f"{config.label} (solution {number})", kart, np.array([speed]))
+    ranges_text = ", ".join(
+        f"{u.key} {engineering(u.key, u.low)} to {engineering(u.key, u.high)}" for u in unknowns
+    )
+    notes = [
+        f"searched: {ranges_text}; found by {answer.method}; each solution gives its "
+        f"figure{'s' if len(goals) > 1 else ''} to 1e-10 relative"
+    ]
+    warnings = answer.warnings + (beyond.warnings() if beyond is not None else [])
+    return Result(f"Target for {config.label}", TARGET_COLUMNS, found, notes, warnings)

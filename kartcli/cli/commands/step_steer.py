@@ -45,9 +45,7 @@ from kartcli.inputs.units import KMH
 __all__ = ["HISTORY_COLUMNS", "STEP_COLUMNS", "command", "plot", "steer_level"]
 
 #: How messages of the analysis name this command's options.
-SPELLING = Spelling(
-    {"history": "--history", "time_step": "--time-step", "duration": "--duration"}
-)
+SPELLING = Spelling({"history": "--history", "time_step": "--time-step", "duration": "--duration"})
 
 #: The plot's size in inches when --size is not given.
 PLOT_SIZE = (10.0, 4.2)

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from kartcli.analysis.result import Result, Value, clean
+from kartcli.analysis.result import Result
 from kartcli.cli.options import (
     Columns,
     Config,
@@ -25,26 +25,26 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.errors import InputError, printable
+from kartcli.errors import InputError, Spelling
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
-    from kartcli.analysis.figure_points import FigureAt
     from kartcli.analysis.target import Goal
     from kartcli.inputs.karts import KartConfig
 
-TARGET_COLUMNS = (
-    "config",
-    "solution",
-    "parameter",
-    "value",
-    "figure",
-    "target",
-    "achieved",
-    "change",
+#: How messages of the analysis name this command's options.
+SPELLING = Spelling(
+    {
+        "figure": "--figure",
+        "value": "--value",
+        "adjust": "--adjust",
+        "within": "--within",
+        "speed": "--speed",
+        "radius": "--radius",
+        "steer_angle": "--steer",
+        "manoeuvre": "--manoeuvre",
+    }
 )
-#: Keys solved for at once, at most.
-MAX_KEYS = 3
 
 
 def command(
@@ -86,6 +86,7 @@ def command(
     strict: Strict = False,
 ) -> None:
     """The value of a kart-file key that gives a figure a target value (every root in range)."""
+    from kartcli.analysis.target import MAX_KEYS, check_keys
     from kartcli.cli.writers import emit
 
     out = destination("target", fmt, output, columns, strict)
@@ -103,7 +104,7 @@ def command(
     if ranges and len(ranges) != len(keys):
         raise InputError("--within: give one range per --adjust, in the same order, or none")
     goals = plan(figures, values, manoeuvre, speed, radius, steer, warn=out.warn)
-    _check_keys(keys)
+    check_keys(keys, SPELLING)
     (kart,) = load([config], sets, warn=out.warn)
     emit(rows(kart, goals, keys, ranges), out, configs=[kart])
 
@@ -119,8 +120,7 @@ def plan(
     warn: Warnings,
 ) -> list[Goal]:
     """The figures and their targets (SI), checked before any config is read."""
-    from kartcli.analysis.figure_points import figure_at, resolved
-    from kartcli.analysis.target import Goal
+    from kartcli.analysis.target import plan as goals
     from kartcli.cli.options import value as one_value
 
     given: dict[str, float | None] = {
@@ -130,36 +130,8 @@ def plan(
         else None,
         "steer_angle": _steer(steer, warn) if steer is not None else None,
     }
-    goals = []
-    for text, wanted in zip(figures, values, strict=True):
-        name = text.split("@")[0].strip()
-        # a yes/no figure is refused before its point is read: it has no value to reach
-        figure = resolved(text, manoeuvre)
-        if figure is not None and figure.boolean:
-            raise InputError(
-                f"--figure {printable(name)}: is yes or no, not a number; target a number such "
-                "as the critical_speed instead"
-            )
-        at = figure_at(text, manoeuvre, given, "--figure")
-        goals.append(Goal(at, target_value(wanted, at)))
-    labels = [g.figure.label for g in goals]
-    if len(set(labels)) != len(labels):
-        raise InputError("--figure: a figure is given twice")
-    options: dict[str, tuple[str, str | None]] = {
-        "speed": ("--speed", speed),
-        "radius": ("--radius", radius),
-        "steer_angle": ("--steer", steer),
-    }
-    for variable, (option, written) in options.items():
-        if written is None or any(variable in g.figure.taken for g in goals):
-            continue
-        own = [g.figure.label for g in goals if variable in dict(g.figure.point)]
-        problem = "no --figure needs it"
-        if own:
-            has = "has" if len(own) == 1 else "have"
-            problem = f"no --figure takes it ({', '.join(own)} {has} its own); give it once"
-        raise InputError(f"{option} {printable(written)}: {problem}")
-    return goals
+    written = {"speed": speed, "radius": radius, "steer_angle": steer}
+    return goals(figures, values, manoeuvre, given, written, SPELLING)
 
 
 def _steer(text: str, warn: Warnings) -> float:
@@ -171,123 +143,12 @@ def _steer(text: str, warn: Warnings) -> float:
     return float(parsed[0])
 
 
-def target_value(text: str, figure: FigureAt) -> float:
-    """``90km/h`` or ``0.5deg/g``: a target in SI, as a requirement of ``kartcli check``
-    takes it (:func:`kartcli.inputs.columns.parse_value`); a bare number is SI."""
-    from kartcli.inputs.columns import parse_value
-    from kartcli.inputs.units import UnitError
-
-    try:
-        return parse_value(figure.column, text)
-    except UnitError as error:
-        raise InputError(f"--value {printable(text)}: {error}") from None
-
-
-def _check_keys(keys: list[str]) -> None:
-    from kartcli.errors import suggest
-    from kartcli.inputs.karts import KEYS
-
-    numeric = [k for k, s in KEYS.items() if s.dimension is not None and s.used]
-    for key in keys:
-        if key not in numeric:
-            hint = suggest(key, numeric)
-            unused = key in KEYS and KEYS[key].dimension is not None
-            reason = "the model does not use it" if unused else f"not a numeric key{hint}"
-            raise InputError(
-                f"--adjust {printable(key)}: {reason}; expected one of {', '.join(numeric)}"
-            )
-    if len(set(keys)) != len(keys):
-        raise InputError("--adjust: a key is given twice")
-
-
-def within_range(text: str, key: str) -> tuple[float, float]:
-    """``1000:1400mm``: LO and HI in SI, a unit written once at the end applying to both."""
-    from kartcli.inputs.karts import KEYS
-    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
-
-    option = f"--within {printable(text)}"
-    parts = [p.strip() for p in text.split(":")]
-    if len(parts) != 2 or not all(parts):
-        raise InputError(f"{option}: expected LO:HI, e.g. 1.0:1.4 or 1000:1400mm")
-    dimension = KEYS[key].dimension
-    assert dimension is not None
-    first, second = (split_quantity(p) for p in parts)
-    if first is not None and second is not None and not first[1] and second[1]:
-        parts[0] = f"{parts[0]} {second[1]}"  # 1000:1400mm: the unit is both ends'
-
-    try:
-        low, high = (parse_quantity(p, dimension) for p in parts)
-    except UnitError as error:
-        raise InputError(f"{option} ({key}): {error}") from None
-    if not low < high:
-        raise InputError(f"{option}: LO must be below HI")
-    return low, high
-
-
 def rows(config: KartConfig, goals: list[Goal], keys: list[str], ranges: list[str]) -> Result:
-    """Every solution, nearest the current values first: a row per key of each solution."""
-    import numpy as np
-
-    from kartcli import dynamics
+    """Every solution, nearest the current values first (:func:`kartcli.analysis.target.rows`),
+    laid out in engineering units."""
     from kartcli.analysis import target
-    from kartcli.analysis.validity import UnreachableTurns, values_of
-    from kartcli.inputs.columns import engineering
 
-    setup = target.Setup(config, keys)
-    unknowns = []
-    for i, key in enumerate(keys):
-        if ranges:
-            low, high = within_range(ranges[i], key)
-            option = f"--within {printable(ranges[i])}"
-            low, high = target.clipped(setup, key, keys, low, high, option)
-        else:
-            low, high = target.default_range(setup, key, keys)
-        unknowns.append(target.Unknown(key, setup.current(key), low, high))
-    try:
-        if len(keys) == 1:
-            answer = target.solve_one(setup, goals[0], unknowns[0])
-        else:
-            answer = target.solve_many(setup, goals, unknowns)
-    except dynamics.OperatingPointError as error:
-        from kartcli.analysis.figure_points import missing_point
-
-        raise missing_point(config.label, error, "--figure") from None
-    found: list[dict[str, Value]] = []
-    steady = [g for g in goals if g.figure.steady]
-    beyond = UnreachableTurns(values_of(g.figure.label for g in steady)) if steady else None
-    for number, solution in enumerate(answer.solutions, start=1):
-        for unknown, goal, new, achieved in zip(
-            unknowns, goals, solution.values, solution.achieved, strict=True
-        ):
-            found.append(
-                {
-                    "config": config.label,
-                    "solution": number,
-                    "parameter": unknown.key,
-                    "value": clean(new),
-                    "figure": goal.figure.label,
-                    "target": clean(goal.target),
-                    "achieved": clean(achieved),
-                    "change": clean(new - unknown.current),
-                }
-            )
-        if beyond is not None:
-            free = {u.key: np.array([v]) for u, v in zip(unknowns, solution.values, strict=True)}
-            kart = setup.kart(free)
-            for goal in steady:
-                speed = goal.figure.speed
-                if speed is not None:
-                    beyond.add(f"{config.label} (solution {number})", kart, np.array([speed]))
-    ranges_text = ", ".join(
-        f"{u.key} {engineering(u.key, u.low)} to {engineering(u.key, u.high)}" for u in unknowns
-    )
-    notes = [
-        f"searched: {ranges_text}; found by {answer.method}; each solution gives its "
-        f"figure{'s' if len(goals) > 1 else ''} to 1e-10 relative"
-    ]
-    title = f"Target for {config.label}"
-    warnings = answer.warnings + (beyond.warnings() if beyond is not None else [])
-    result = Result(title, TARGET_COLUMNS, found, notes, warnings)
+    result = target.rows(config, goals, keys, ranges, SPELLING)
     result.layout = lambda colour: to_table(result, colour=colour)
     return result
 
