@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import math
 import zlib
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypeAlias
 
@@ -36,8 +36,16 @@ import numpy as np
 
 from kartcli import dynamics
 from kartcli.analysis.figure_points import FigureAt
+from kartcli.analysis.result import Result, Value, clean
+from kartcli.analysis.study import (
+    DEFAULT_FIGURES,
+    EVENTS,
+    MAX_SAMPLES,
+    MAX_SEED,
+    MONTECARLO_COLUMNS,
+)
 from kartcli.analysis.validity import UnreachableTurns
-from kartcli.errors import InputError
+from kartcli.errors import PYTHON, InputError, Spelling
 from kartcli.inputs.karts import KEYS, KartConfig, assembled, check_alternatives, freed
 from kartcli.interrupts import stops_deferred
 
@@ -146,6 +154,8 @@ class Study:
     figures: tuple[FigureAt, ...]
     events: tuple[Event, ...]
     models: tuple[str, ...]
+    #: How messages name the arguments (``--tolerance`` or ``tolerances``).
+    spelling: Spelling = field(default=PYTHON, compare=False)
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -163,7 +173,9 @@ class Study:
         return min(BLOCK, self.samples - index * BLOCK)
 
 
-def check_used(tolerances: tuple[Tolerance, ...], configs: list[KartConfig]) -> None:
+def check_used(
+    tolerances: tuple[Tolerance, ...], configs: list[KartConfig], spelling: Spelling = PYTHON
+) -> None:
     """Refuse a tolerance on a key no config's model uses: a differential's own key
     (``rolling_radius``) is ignored by the other differentials, so varying it there
     changes nothing, as for the keys the model never uses (refused when read)."""
@@ -171,18 +183,22 @@ def check_used(tolerances: tuple[Tolerance, ...], configs: list[KartConfig]) -> 
         if all(config.unused(tolerance.key) for config in configs):
             kinds = ", ".join(sorted({config.differential for config in configs}))
             raise InputError(
-                f"--tolerance {tolerance.key}: no config's differential ({kinds}) uses it; "
+                f"{spelling('tolerances', key=tolerance.key)}: no config's differential "
+                f"({kinds}) uses it; "
                 "varying it changes nothing"
             )
 
 
-def check_tolerances(tolerances: list[Tolerance]) -> tuple[Tolerance, ...]:
+def check_tolerances(
+    tolerances: list[Tolerance], spelling: Spelling = PYTHON
+) -> tuple[Tolerance, ...]:
     """Each key once, at most one way of placing G and one of giving each stiffness."""
     keys = [t.key for t in tolerances]
     twice = sorted({k for k in keys if keys.count(k) > 1})
     if twice:
-        raise InputError(f"--tolerance {twice[0]}: given twice; give one tolerance per key")
-    check_alternatives(keys, "--tolerance", "vary")
+        said = spelling("tolerances", key=twice[0])
+        raise InputError(f"{said}: given twice; give one tolerance per key")
+    check_alternatives(keys, spelling("tolerances"), "vary")
     return tuple(tolerances)
 
 
@@ -206,7 +222,7 @@ class Draws:
     def __init__(self, config: KartConfig, study: Study) -> None:
         self.config = config
         self.study = study
-        self.base, self.tyres = freed(config, study.keys, "--tolerance")
+        self.base, self.tyres = freed(config, study.keys, study.spelling("tolerances"))
         by_key = {t.key: t for t in study.tolerances}
         self.nominal: dict[str, float] = {}
         self.spread: dict[str, float] = {}
@@ -215,7 +231,8 @@ class Draws:
             tolerance = by_key[key]
             if tolerance.relative and nominal == 0:
                 raise InputError(
-                    f"--tolerance {key}={tolerance.text}: {key} is 0 in {config.source}, so a "
+                    f"{study.spelling.entry('tolerances', key, tolerance.text)}: {key} is 0 in "
+                    f"{config.source}, so a "
                     "relative tolerance varies nothing; give an absolute one"
                 )
             self.nominal[key] = nominal
@@ -253,9 +270,9 @@ class Draws:
         if n - redrawn < MIN_VALID_SHARE * n:
             (key, rule), _count = max(broken.items(), key=lambda item: item[1])
             raise InputError(
-                f"--tolerance: {redrawn / n:.1%} of the draws for {self.config.source} make "
-                f"no valid kart ({key} {rule}); the tolerances reach far beyond where the "
-                "model is defined"
+                f"{self.study.spelling('tolerances')}: {redrawn / n:.1%} of the draws for "
+                f"{self.config.source} make no valid kart ({key} {rule}); the tolerances reach "
+                "far beyond where the model is defined"
             )
         redraws = {k: self._stream(index, k, 1) for k in keys}
         for _round in range(MAX_ROUNDS):
@@ -270,8 +287,8 @@ class Draws:
                 kart, _violations = self._assemble(drawn)
                 return Block(index, drawn, kart, redrawn, broken)
         raise InputError(
-            f"--tolerance: after {MAX_ROUNDS} redraws some samples of {self.config.source} "
-            "still make no valid kart; narrow the tolerances"
+            f"{self.study.spelling('tolerances')}: after {MAX_ROUNDS} redraws some samples of "
+            f"{self.config.source} still make no valid kart; narrow the tolerances"
         )
 
 
@@ -836,3 +853,243 @@ def sample_frames(study: Study, configs: list[KartConfig]) -> Iterator[Any]:
                 per_model = [figures[model, label] for model in study.models]
                 data[label] = np.stack(per_model, axis=1).reshape(-1)
             yield pl.DataFrame(data)
+
+
+# ---- a study, as the command line and the library request it ------------------------------
+
+
+def tolerance(key: str, spec: str | float, spelling: Spelling = PYTHON) -> Tolerance:
+    """The tolerance on ``key``: ``±15mm``, ``±20%``, ``+-5kg`` as text, or a number, an
+    absolute tolerance in SI.
+
+    ``%`` is always relative to the key's value, also for
+    ``rear_weight_fraction``, whose absolute tolerance is a fraction
+    (``±0.01`` is one percentage point).
+
+    Raises
+    ------
+    InputError
+        For a key that is not a numeric key the model uses, or a bad amount.
+    """
+    from kartcli.errors import suggest
+    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
+
+    said = spelling("tolerances", key=key)
+    numeric = [k for k, s in KEYS.items() if s.dimension is not None]
+    if key not in KEYS or KEYS[key].dimension is None:
+        raise InputError(
+            f"{said}: not a numeric kart-file key{suggest(key, numeric)}; "
+            f"expected one of {', '.join(numeric)}"
+        )
+    if not KEYS[key].used:
+        raise InputError(f"{said}: the model does not use {key}; varying it changes nothing")
+    if isinstance(spec, str):
+        text = spec.strip()
+        amount = text.removeprefix("±").removeprefix("+-").removeprefix("+/-").strip()
+        quantity = split_quantity(amount)
+        if quantity is None:
+            raise InputError(f"{said}: expected ±AMOUNT such as ±20% or ±15mm, got {text!r}")
+        number, unit = quantity
+        if unit.strip() == "%":
+            found = Tolerance(key, number / 100, True, text)
+        else:
+            dimension = KEYS[key].dimension
+            assert dimension is not None
+            try:
+                si = parse_quantity(amount, dimension)
+            except UnitError as error:
+                raise InputError(f"{said}: {error}") from None
+            found = Tolerance(key, si, False, text)
+    else:
+        try:
+            found = Tolerance(key, float(spec), False, f"±{float(spec)!r}")
+        except (TypeError, ValueError):
+            raise InputError(f"{said}: expected a number in SI or text such as '±20%'") from None
+        text = repr(spec)
+    if not (math.isfinite(found.amount) and found.amount > 0):
+        raise InputError(f"{said}: the tolerance must be greater than zero, got {text!r}")
+    return found
+
+
+def plan(
+    tolerances: list[Tolerance],
+    samples: int,
+    seed: int,
+    speeds: Sequence[float],
+    distribution: str,
+    figures: Sequence[str] | None,
+    model: str,
+    spelling: Spelling = PYTHON,
+    speeds_said: str | None = None,
+) -> Study:
+    """A checked study, before any config is read.
+
+    Parameters
+    ----------
+    tolerances : list of Tolerance
+        One per key (:func:`tolerance`).
+    samples, seed : int
+        Samples per config (2 to :data:`MAX_SAMPLES`) and the seed of the streams.
+    speeds : sequence of float
+        The speeds (m/s) of the figures that need one and of the events.
+    distribution : str
+        ``uniform`` or ``normal``.
+    figures : sequence of str, optional
+        Figures of the registry and the events of :data:`EVENTS`; default
+        :data:`DEFAULT_FIGURES`.
+    model : str
+        ``kart``, ``ordinary`` or ``both``.
+    spelling : Spelling
+        How messages name the arguments; ``speeds_said`` how they name the speeds as given.
+    """
+    from kartcli.analysis.figure_points import (
+        distinct,
+        figure_at,
+        label,
+        registry_name,
+        resolved,
+        written_variables,
+    )
+    from kartcli.manoeuvre import Manoeuvre
+
+    parsed = check_tolerances(tolerances, spelling)
+    if isinstance(samples, bool) or not 2 <= samples <= MAX_SAMPLES:
+        raise InputError(f"{spelling('samples', value=samples)}: expected 2 to {MAX_SAMPLES:,}")
+    if isinstance(seed, bool) or not 0 <= seed <= MAX_SEED:
+        raise InputError(
+            f"{spelling('seed', value=seed)}: expected a whole number from 0 to 2^128 - 1"
+        )
+    if distribution not in ("uniform", "normal"):
+        raise InputError(
+            f"{spelling('distribution', value=distribution)}: expected uniform or normal"
+        )
+    if model not in ("kart", "ordinary", "both"):
+        raise InputError(f"{spelling('model', value=model)}: expected kart, ordinary or both")
+    speeds = distinct([float(u) for u in speeds], "speed", speeds_said or spelling("speed"))
+    names = DEFAULT_FIGURES if figures is None else tuple(figures)
+    chosen: list[FigureAt] = []
+    events: list[Event] = []
+    constant_speed = Manoeuvre.CONSTANT_SPEED
+    for name in names:
+        if name in EVENTS:
+            rule = EVENT_RULES[name]
+            for u in speeds:
+                at = figure_at(rule.figure, constant_speed, {"speed": u}, "figures", spelling)
+                events.append(Event(label(name, {"speed": u}), at, rule.kind, rule.threshold(u)))
+            continue
+        figure = resolved(name, constant_speed)
+        held = registry_name(name, constant_speed)[1]
+        needs_speed = figure is not None and "speed" in figure.needs(held)
+        # the speeds apply unless the point is written in: a speed, or a lateral acceleration
+        # with a radius or steer angle (understeer_gradient@ay=4.9 alone takes the speeds)
+        written = written_variables(name, "figures", spelling)
+        placed = "lateral_acceleration" in written and bool(written & {"radius", "steer_angle"})
+        each: list[float | None] = [None]
+        if needs_speed and "speed" not in written and not placed:
+            each = list(speeds)
+        for at_speed in each:
+            at = figure_at(name, constant_speed, {"speed": at_speed}, "figures", spelling)
+            if at.boolean:
+                events.append(Event(at.label, at, "true"))
+            else:
+                chosen.append(at)
+    labels = [f.label for f in chosen] + [e.label for e in events]
+    if len(set(labels)) != len(labels):
+        raise InputError(f"{spelling('figures')}: a figure is listed twice")
+    return Study(
+        parsed,
+        distribution,
+        samples,
+        seed,
+        tuple(chosen),
+        tuple(events),
+        ("kart", "ordinary") if model == "both" else (model,),
+        spelling,
+    )
+
+
+def rows(
+    study: Study, configs: list[KartConfig], *, extra: tuple[float, ...] = ()
+) -> tuple[Result, list[Summary]]:
+    """The statistics of every figure for every config and model (:data:`MONTECARLO_COLUMNS`,
+    SI), and the summaries behind them, with the quantiles ``extra`` too (a plot's range)."""
+    from kartcli.analysis.validity import values_of
+
+    steady = [f.label for f in study.figures if f.steady]
+    unreachable = UnreachableTurns(values_of(steady)) if steady else None
+    quantiles = QUANTILES + extra
+    summaries = []
+    for config in configs:
+        try:
+            summary = summarise(study, config, quantiles=quantiles, unreachable=unreachable)
+        except dynamics.OperatingPointError as error:
+            from kartcli.analysis.figure_points import missing_point
+
+            raise missing_point(config.label, error, study.spelling("figures")) from None
+        summaries.append(summary)
+    found: list[dict[str, Value]] = []
+    for summary in summaries:
+        label = summary.config.label
+        by_figure: dict[str, list[dict[str, Value]]] = {}
+        for series in summary.series:
+            moments = series.moments
+            p05, p50, p95 = series.quantiles(QUANTILES)
+            row: dict[str, Value] = {
+                "config": label,
+                "model": series.model,
+                "figure": series.figure.label,
+                "mean": clean(moments.mean) if moments.count else None,
+                "std": clean(moments.std),
+                "p05": clean(p05),
+                "p50": clean(p50),
+                "p95": clean(p95),
+                "undefined_fraction": (summary.samples - moments.count) / summary.samples,
+            }
+            by_figure.setdefault(series.figure.label, []).append(row)
+        for tally in summary.tallies:
+            p = tally.happened / tally.count
+            std = (p * (1 - p) * tally.count / (tally.count - 1)) ** 0.5
+            row = {
+                "config": label,
+                "model": tally.model,
+                "figure": tally.event.label,
+                "mean": p,
+                "std": std,
+                "p05": None,
+                "p50": None,
+                "p95": None,
+                "undefined_fraction": 0.0,
+            }
+            by_figure.setdefault(tally.event.label, []).append(row)
+        for block in by_figure.values():
+            found += block
+    tolerances = ", ".join(f"{t.key} {t.text}" for t in study.tolerances)
+    spread = "value ± tolerance" if study.distribution == "uniform" else "std = tolerance"
+    title = (
+        f"Monte Carlo: {study.samples:,} samples per config, {study.distribution} "
+        f"({spread}), seed {study.seed}"
+    )
+    notes = [
+        f"tolerances: {tolerances}",
+        "mean, std (sample standard deviation), p05/p50/p95 over the samples where the figure "
+        "exists; its standard error is std / √(samples × (1 − undefined)). For oversteer@ "
+        "(K < 0 at u) and unstable@ (critical speed ≤ u) the mean is the probability.",
+    ]
+    warnings = [w for summary in summaries for w in redraw_warnings(summary)]
+    warnings += unreachable.warnings() if unreachable is not None else []
+    return Result(title, MONTECARLO_COLUMNS, found, notes, warnings), summaries
+
+
+def redraw_warnings(summary: Summary) -> list[str]:
+    """One line when some first draws made no valid kart and were redrawn."""
+    if not summary.redrawn:
+        return []
+    rules = "; ".join(
+        f"{key} {rule}: {count:,}" for (key, rule), count in sorted(summary.broken.items())
+    )
+    share = 100 * summary.redrawn / summary.samples
+    return [
+        f"{summary.config.label}: {summary.redrawn:,} of {summary.samples:,} samples "
+        f"({share:.3g} %) were redrawn because their first draw made no valid kart ({rules}); "
+        "the distributions are truncated there"
+    ]

@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from kartcli.analysis.result import Result, Value, clean
+from kartcli.analysis.result import Result
+from kartcli.analysis.study import DEFAULT_FIGURES, EVENTS, MONTECARLO_COLUMNS
 from kartcli.cli.options import (
     Columns,
     Configs,
@@ -31,44 +32,15 @@ from kartcli.cli.options import (
     load,
     values,
 )
-from kartcli.errors import InputError
+from kartcli.errors import InputError, Spelling
 from kartcli.manoeuvre import ModelChoice
 
+__all__ = ["MONTECARLO_COLUMNS", "command", "draw", "plan", "rows", "to_table"]
+
 if TYPE_CHECKING:
-    from kartcli.analysis.figure_points import FigureAt
     from kartcli.analysis.montecarlo import Study, Summary, Tolerance
     from kartcli.inputs.karts import KartConfig
 
-MONTECARLO_COLUMNS = (
-    "config",
-    "model",
-    "figure",
-    "mean",
-    "std",
-    "p05",
-    "p50",
-    "p95",
-    "undefined_fraction",
-)
-#: The figures of a study unless ``--figures`` says otherwise; ``oversteer`` and
-#: ``unstable`` are events, the others figures of the sweep registry.
-DEFAULT_FIGURES = (
-    "understeer_gradient",
-    "understeer_gradient_ordinary",
-    "neutral_steer_speed",
-    "critical_speed",
-    "damping_ratio",
-    "oversteer",
-    "unstable",
-)
-EVENTS = {
-    "oversteer": "K < 0 at the speed (constant speed)",
-    "unstable": "critical speed at or below the speed",
-}
-#: Samples of one study, per config: 10^8 take minutes.
-MAX_SAMPLES = 100_000_000
-#: Largest seed: what numpy's SeedSequence takes without complaint, and plenty.
-MAX_SEED = 2**128 - 1
 #: Extra quantiles when plotting: the histograms span the 0.5-99.5 % range of the samples.
 PLOT_RANGE = (0.005, 0.995)
 HISTOGRAM_BINS = 60
@@ -76,6 +48,19 @@ HISTOGRAM_BINS = 60
 
 #: Warnings said on stderr, for a plan made outside a command (tests).
 ON_STDERR = Warnings()
+#: How messages of the analysis name this command's options.
+SPELLING = Spelling(
+    {
+        "tolerances": "--tolerance",
+        "samples": "--samples",
+        "seed": "--seed",
+        "speed": "--speed",
+        "distribution": "--distribution",
+        "figures": "--figures",
+        "model": "--model",
+        "manoeuvre": "--manoeuvre",
+    }
+)
 
 
 class Distribution(StrEnum):
@@ -180,7 +165,7 @@ def command(
     if samples_out is not None:
         check_output_path(samples_out, "--samples-out")
     karts = load(configs, sets, warn=warn)
-    montecarlo.check_used(study.tolerances, karts)
+    montecarlo.check_used(study.tolerances, karts, SPELLING)
     if seed is None:
         warn_seed(study.seed)
     result, summaries = rows(study, karts, plot=out.plot is not None)
@@ -230,70 +215,26 @@ def plan(
 
     What is implausible in them is handed to ``warn`` (default: said on stderr)."""
     from kartcli.analysis import montecarlo
-    from kartcli.analysis.figure_points import (
-        distinct,
-        figure_at,
-        label,
-        registry_name,
-        resolved,
-        written_variables,
-    )
-    from kartcli.manoeuvre import Manoeuvre
 
     if not tolerances:
         raise InputError("montecarlo needs at least one --tolerance KEY=±SPEC, e.g. mass=±5kg")
-    parsed = montecarlo.check_tolerances([parse_tolerance(t) for t in tolerances])
-    if not 2 <= samples <= MAX_SAMPLES:
-        raise InputError(f"--samples {samples}: expected 2 to {MAX_SAMPLES:,}")
+    parsed = [parse_tolerance(t) for t in tolerances]
     if seed is None:
         import secrets
 
         seed = secrets.randbelow(10**12)
-    elif not 0 <= seed <= MAX_SEED:
-        raise InputError(f"--seed {seed}: expected a whole number from 0 to 2^128 - 1")
-    speeds = distinct(
-        [float(u) for u in values(speed, "speed", "--speed", warn=warn)], "speed", "--speed", speed
-    )
-    names = DEFAULT_FIGURES if figures is None else _names(figures)
-    chosen: list[FigureAt] = []
-    events: list[montecarlo.Event] = []
-    constant_speed = Manoeuvre.CONSTANT_SPEED
-    for name in names:
-        if name in EVENTS:
-            rule = montecarlo.EVENT_RULES[name]
-            for u in speeds:
-                at = figure_at(rule.figure, constant_speed, {"speed": u}, "--figures")
-                events.append(
-                    montecarlo.Event(label(name, {"speed": u}), at, rule.kind, rule.threshold(u))
-                )
-            continue
-        figure = resolved(name, constant_speed)
-        held = registry_name(name, constant_speed)[1]
-        needs_speed = figure is not None and "speed" in figure.needs(held)
-        # --speed applies unless the point is written in: a speed, or a lateral acceleration
-        # with a radius or steer angle (understeer_gradient@ay=4.9 alone takes --speed)
-        written = written_variables(name, "--figures")
-        placed = "lateral_acceleration" in written and bool(written & {"radius", "steer_angle"})
-        each: list[float | None] = [None]
-        if needs_speed and "speed" not in written and not placed:
-            each = list(speeds)
-        for at_speed in each:
-            at = figure_at(name, constant_speed, {"speed": at_speed}, "--figures")
-            if at.boolean:
-                events.append(montecarlo.Event(at.label, at, "true"))
-            else:
-                chosen.append(at)
-    labels = [f.label for f in chosen] + [e.label for e in events]
-    if len(set(labels)) != len(labels):
-        raise InputError("--figures: a figure is listed twice")
-    return montecarlo.Study(
+    speeds = values(speed, "speed", "--speed", warn=warn)
+    names = None if figures is None else _names(figures)
+    return montecarlo.plan(
         parsed,
-        distribution,
         samples,
         seed,
-        tuple(chosen),
-        tuple(events),
-        ("kart", "ordinary") if model == "both" else (model,),
+        speeds.tolist(),
+        distribution,
+        names,
+        model,
+        SPELLING,
+        f"--speed {speed!r}",
     )
 
 
@@ -308,93 +249,13 @@ def rows(
     study: Study, configs: list[KartConfig], *, plot: bool = False
 ) -> tuple[Result, list[Summary]]:
     """The statistics of every figure for every config and model, and the summaries behind
-    them (``plot`` adds the quantiles the histograms' range is taken from)."""
-    from kartcli import dynamics
+    them (``plot`` adds the quantiles the histograms' range is taken from), laid out in
+    engineering units (:func:`kartcli.analysis.montecarlo.rows`)."""
     from kartcli.analysis import montecarlo
-    from kartcli.analysis.validity import UnreachableTurns, values_of
 
-    steady = [f.label for f in study.figures if f.steady]
-    unreachable = UnreachableTurns(values_of(steady)) if steady else None
-    quantiles = montecarlo.QUANTILES + (PLOT_RANGE if plot else ())
-    summaries = []
-    for config in configs:
-        try:
-            summary = montecarlo.summarise(
-                study, config, quantiles=quantiles, unreachable=unreachable
-            )
-        except dynamics.OperatingPointError as error:
-            from kartcli.analysis.figure_points import missing_point
-
-            raise missing_point(config.label, error, "--figures") from None
-        summaries.append(summary)
-    found: list[dict[str, Value]] = []
-    for summary in summaries:
-        label = summary.config.label
-        by_figure: dict[str, list[dict[str, Value]]] = {}
-        for series in summary.series:
-            moments = series.moments
-            p05, p50, p95 = series.quantiles(montecarlo.QUANTILES)
-            row: dict[str, Value] = {
-                "config": label,
-                "model": series.model,
-                "figure": series.figure.label,
-                "mean": clean(moments.mean) if moments.count else None,
-                "std": clean(moments.std),
-                "p05": clean(p05),
-                "p50": clean(p50),
-                "p95": clean(p95),
-                "undefined_fraction": (summary.samples - moments.count) / summary.samples,
-            }
-            by_figure.setdefault(series.figure.label, []).append(row)
-        for tally in summary.tallies:
-            p = tally.happened / tally.count
-            std = (p * (1 - p) * tally.count / (tally.count - 1)) ** 0.5
-            row = {
-                "config": label,
-                "model": tally.model,
-                "figure": tally.event.label,
-                "mean": p,
-                "std": std,
-                "p05": None,
-                "p50": None,
-                "p95": None,
-                "undefined_fraction": 0.0,
-            }
-            by_figure.setdefault(tally.event.label, []).append(row)
-        for block in by_figure.values():
-            found += block
-    tolerances = ", ".join(f"{t.key} {t.text}" for t in study.tolerances)
-    spread = "value ± tolerance" if study.distribution == "uniform" else "std = tolerance"
-    title = (
-        f"Monte Carlo: {study.samples:,} samples per config, {study.distribution} "
-        f"({spread}), seed {study.seed}"
-    )
-    notes = [
-        f"tolerances: {tolerances}",
-        "mean, std (sample standard deviation), p05/p50/p95 over the samples where the figure "
-        "exists; its standard error is std / √(samples × (1 − undefined)). For oversteer@ "
-        "(K < 0 at u) and unstable@ (critical speed ≤ u) the mean is the probability.",
-    ]
-    warnings = [w for summary in summaries for w in redraw_warnings(summary)]
-    warnings += unreachable.warnings() if unreachable is not None else []
-    result = Result(title, MONTECARLO_COLUMNS, found, notes, warnings)
+    result, summaries = montecarlo.rows(study, configs, extra=PLOT_RANGE if plot else ())
     result.layout = lambda colour: to_table(result, colour=colour)
     return result, summaries
-
-
-def redraw_warnings(summary: Summary) -> list[str]:
-    """One line when some first draws made no valid kart and were redrawn."""
-    if not summary.redrawn:
-        return []
-    rules = "; ".join(
-        f"{key} {rule}: {count:,}" for (key, rule), count in sorted(summary.broken.items())
-    )
-    share = 100 * summary.redrawn / summary.samples
-    return [
-        f"{summary.config.label}: {summary.redrawn:,} of {summary.samples:,} samples "
-        f"({share:.3g} %) were redrawn because their first draw made no valid kart ({rules}); "
-        "the distributions are truncated there"
-    ]
 
 
 def unit_of(label: str) -> tuple[str, float]:
@@ -546,56 +407,21 @@ def _events_panel(ax: Any, summaries: list[Summary], colours: list[str]) -> None
 
 
 def parse_tolerance(item: str) -> Tolerance:
-    """``rear_track=±15mm``, ``front_cornering_stiffness=±20%``, ``mass=+-5kg``.
-
-    ``%`` is always relative to the key's value, also for
-    ``rear_weight_fraction``, whose absolute tolerance is a fraction
-    (``±0.01`` is one percentage point).
+    """``rear_track=±15mm``, ``front_cornering_stiffness=±20%``, ``mass=+-5kg``
+    (:func:`kartcli.analysis.montecarlo.tolerance`).
 
     Raises
     ------
     InputError
         For a key that is not a numeric key the model uses, or a bad amount.
     """
-    import math
-
-    from kartcli.analysis.montecarlo import Tolerance
-    from kartcli.errors import printable, suggest
-    from kartcli.inputs.keys import KEYS
-    from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
+    from kartcli.analysis.montecarlo import tolerance
 
     key, sep, spec = item.partition("=")
     key = key.strip()
-    option = f"--tolerance {printable(key)}"
     if not sep or not key:
         raise InputError(
             f"--tolerance {item!r}: expected KEY=±SPEC, e.g. mass=±5kg or "
             "front_cornering_stiffness=±20%"
         )
-    numeric = [k for k, s in KEYS.items() if s.dimension is not None]
-    if key not in KEYS or KEYS[key].dimension is None:
-        raise InputError(
-            f"{option}: not a numeric kart-file key{suggest(key, numeric)}; "
-            f"expected one of {', '.join(numeric)}"
-        )
-    if not KEYS[key].used:
-        raise InputError(f"{option}: the model does not use {key}; varying it changes nothing")
-    text = spec.strip()
-    amount = text.removeprefix("±").removeprefix("+-").removeprefix("+/-").strip()
-    quantity = split_quantity(amount)
-    if quantity is None:
-        raise InputError(f"{option}: expected ±AMOUNT such as ±20% or ±15mm, got {text!r}")
-    number, unit = quantity
-    if unit.strip() == "%":
-        tolerance = Tolerance(key, number / 100, True, text)
-    else:
-        dimension = KEYS[key].dimension
-        assert dimension is not None
-        try:
-            si = parse_quantity(amount, dimension)
-        except UnitError as error:
-            raise InputError(f"{option}: {error}") from None
-        tolerance = Tolerance(key, si, False, text)
-    if not (math.isfinite(tolerance.amount) and tolerance.amount > 0):
-        raise InputError(f"{option}: the tolerance must be greater than zero, got {text!r}")
-    return tolerance
+    return tolerance(key, spec, SPELLING)
