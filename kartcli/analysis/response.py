@@ -61,6 +61,10 @@ DEFAULT_TIME_STEP = 1e-3
 CHUNK = 8192
 
 
+#: The frequencies of the Bode points unless others are given: Hz.
+DEFAULT_FREQUENCIES = "0.05:10:0.05"
+
+
 class Level(NamedTuple):
     """What sets δ0: a steer angle (rad) or a steady lateral acceleration (m/s²)."""
 
@@ -74,6 +78,42 @@ class Level(NamedTuple):
         a_y = self.lateral_acceleration
         assert a_y is not None
         return f"δ0 for a steady {a_y:.4g} m/s² ({a_y / STANDARD_GRAVITY:.3g} g)"
+
+
+def level(
+    steer_angle: float | None, lateral_acceleration: float | None, spelling: Spelling = PYTHON
+) -> Level:
+    """What sets δ0: a steer angle (rad) or a steady lateral acceleration (m/s²; default
+    ISO 7401's usual 4 m/s²), one of them, not zero.
+
+    Raises
+    ------
+    InputError
+        When both are given, or either is zero or not finite.
+    """
+    import math
+
+    from kartcli.dynamics.transient import DEFAULT_LATERAL_ACCELERATION
+
+    if steer_angle is not None and lateral_acceleration is not None:
+        raise InputError(
+            f"{spelling('steer_angle')} and {spelling('lateral_acceleration')} both set the "
+            "steer angle: give one"
+        )
+    for name, given in (
+        ("steer_angle", steer_angle),
+        ("lateral_acceleration", lateral_acceleration),
+    ):
+        if given is not None and not (math.isfinite(given) and given != 0):
+            raise InputError(
+                f"{spelling(name, value=given)}: must be a finite number, not zero (a step of "
+                "nothing has no response)"
+            )
+    if steer_angle is not None:
+        return Level(steer_angle, None)
+    if lateral_acceleration is None:
+        return Level(None, DEFAULT_LATERAL_ACCELERATION)
+    return Level(None, lateral_acceleration)
 
 
 def steer_angles(

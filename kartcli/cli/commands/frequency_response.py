@@ -14,6 +14,7 @@ import typer
 
 from kartcli.analysis.response import (
     BODE_COLUMNS,
+    DEFAULT_FREQUENCIES,
     FREQUENCY_COLUMNS,
     OUTPUTS,
     bode,
@@ -109,7 +110,7 @@ def command(
     elif out.plot is not None:
         frequencies = np.geomspace(*PLOT_FREQUENCIES[:2], PLOT_FREQUENCIES[2])
     else:
-        frequencies = values("0.05:10:0.05", "frequency", "--frequency", warn=out.warn)
+        frequencies = values(DEFAULT_FREQUENCIES, "frequency", "--frequency", warn=out.warn)
     karts = load(configs, sets, warn=out.warn)
     if out.plot is not None:
         points = bode(karts, speeds, frequencies, SPELLING)

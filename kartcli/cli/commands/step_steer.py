@@ -45,7 +45,15 @@ from kartcli.inputs.units import KMH
 __all__ = ["HISTORY_COLUMNS", "STEP_COLUMNS", "command", "plot", "steer_level"]
 
 #: How messages of the analysis name this command's options.
-SPELLING = Spelling({"history": "--history", "time_step": "--time-step", "duration": "--duration"})
+SPELLING = Spelling(
+    {
+        "history": "--history",
+        "time_step": "--time-step",
+        "duration": "--duration",
+        "steer_angle": "--steer",
+        "lateral_acceleration": "--lateral-acceleration",
+    }
+)
 
 #: The plot's size in inches when --size is not given.
 PLOT_SIZE = (10.0, 4.2)
@@ -154,16 +162,14 @@ def command(
 
 def steer_level(steer: str | None, lateral_acceleration: str | None, warn: Warnings) -> Level:
     """δ0 from ``--steer`` or ``--lateral-acceleration`` (default 4 m/s²), nonzero, SI."""
-    from kartcli.dynamics.transient import DEFAULT_LATERAL_ACCELERATION
+    angle = nonzero(steer, "angle", "--steer", warn=warn) if steer is not None else None
+    given = None
+    if lateral_acceleration is not None:
+        option = "--lateral-acceleration"
+        given = nonzero(lateral_acceleration, "acceleration", option, warn=warn)
+    from kartcli.analysis.response import level
 
-    if steer is not None and lateral_acceleration is not None:
-        raise InputError("--steer and --lateral-acceleration both set the steer angle: give one")
-    if steer is not None:
-        return Level(nonzero(steer, "angle", "--steer", warn=warn), None)
-    if lateral_acceleration is None:
-        return Level(None, DEFAULT_LATERAL_ACCELERATION)
-    option = "--lateral-acceleration"
-    return Level(None, nonzero(lateral_acceleration, "acceleration", option, warn=warn))
+    return level(angle, given, SPELLING)
 
 
 def plot(
