@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from kartcli.api import Kart, Stability, load, sweep
+    from kartcli.api import Kart, Stability, check, load, montecarlo, sensitivity, sweep, target
     from kartcli.errors import InputError, KartcliError, ModelWarning, NotComputableError
     from kartcli.manoeuvre import Manoeuvre
 
@@ -27,8 +27,12 @@ if TYPE_CHECKING:
 _PUBLIC = {
     "Kart": "kartcli.api",
     "Stability": "kartcli.api",
+    "check": "kartcli.api",
     "load": "kartcli.api",
+    "montecarlo": "kartcli.api",
+    "sensitivity": "kartcli.api",
     "sweep": "kartcli.api",
+    "target": "kartcli.api",
     "Manoeuvre": "kartcli.manoeuvre",
     "InputError": "kartcli.errors",
     "KartcliError": "kartcli.errors",
@@ -45,8 +49,12 @@ __all__ = [
     "NotComputableError",
     "Stability",
     "__version__",
+    "check",
     "load",
+    "montecarlo",
+    "sensitivity",
     "sweep",
+    "target",
 ]
 
 

@@ -35,9 +35,19 @@ if TYPE_CHECKING:
     import numpy.typing as npt
     import polars as pl
 
+    from kartcli.analysis.result import Result
     from kartcli.inputs.values import Values
 
-__all__ = ["Kart", "Stability", "load", "sweep"]
+__all__ = [
+    "Kart",
+    "Stability",
+    "check",
+    "load",
+    "montecarlo",
+    "sensitivity",
+    "sweep",
+    "target",
+]
 
 
 class Stability(NamedTuple):
@@ -144,12 +154,12 @@ class Kart:
         manoeuvre : Manoeuvre or str
             ``"constant-speed"`` (needs ``speed``), ``"constant-radius"`` or
             ``"constant-steer"``.
-        speed : float or array, optional
-            Forward speed, m/s.
-        radius, steer_angle, lateral_acceleration : float or array, optional
-            The point on the line (m, rad, m/s²), where a viscous or clutch
-            differential bends or kinks it (docs/model.md, "Gradients along a
-            curved line").
+        speed : float, array or str, optional
+            Forward speed, m/s, or text with units (``"60 km/h"``, ``"40,80km/h"``).
+        radius, steer_angle, lateral_acceleration : float, array or str, optional
+            The point on the line (m, rad, m/s², or text with units: ``"25 m"``,
+            ``"2 deg"``, ``"0.5 g"``), where a viscous or clutch differential bends or
+            kinks it (docs/model.md, "Gradients along a curved line").
 
         Raises
         ------
@@ -158,10 +168,13 @@ class Kart:
             differential that needs a point the values do not place
             (:class:`kartcli.dynamics.OperatingPointError`).
         """
+        speed, radius, steer_angle, lateral_acceleration = _operating(
+            speed, radius, steer_angle, lateral_acceleration
+        )
         K = dynamics.understeer_gradient(
             self.model,
             manoeuvre,
-            speed=None if speed is None else _speed(speed),
+            speed=speed,
             radius=radius,
             steer_angle=steer_angle,
             lateral_acceleration=lateral_acceleration,
@@ -181,7 +194,8 @@ class Kart:
         lateral_acceleration: ArrayLike | None = None,
     ) -> dynamics.Turn:
         """The steady turn placed by two of speed (m/s), radius (m), steer angle (rad) and
-        lateral acceleration (m/s²), every quantity in SI, as ``kartcli turn`` gives it;
+        lateral acceleration (m/s²), each a number in SI or text with units
+        (``"40 km/h"``); every quantity of the turn in SI, as ``kartcli turn`` gives it;
         NaN where no steady turn can be held.
 
         Raises
@@ -189,9 +203,12 @@ class Kart:
         ValueError
             Unless exactly two are given.
         """
+        speed, radius, steer_angle, lateral_acceleration = _operating(
+            speed, radius, steer_angle, lateral_acceleration
+        )
         return dynamics.turn(
             self.model,
-            speed=None if speed is None else _speed(speed),
+            speed=speed,
             radius=radius,
             steer_angle=steer_angle,
             lateral_acceleration=lateral_acceleration,
@@ -205,27 +222,34 @@ class Kart:
     ) -> ArrayLike:
         """α1 − α2 of the manoeuvre's handling line at zero lateral acceleration, rad.
 
-        ``radius`` (m) for constant radius, ``steer_angle`` (rad) for constant steer.
+        ``radius`` (m) for constant radius, ``steer_angle`` (rad) for constant steer,
+        numbers in SI or text with units (``"25 m"``, ``"2 deg"``).
         """
+        _, radius, steer_angle, _ = _operating(None, radius, steer_angle, None)
         found = dynamics.handling_line_intercept(
             self.model, manoeuvre, radius=radius, steer_angle=steer_angle
         )
         return _array_like(found)
 
     def yaw_rate_gain(self, speed: ArrayLike) -> ArrayLike:
-        """Steady-state r/δ at ``speed`` (m/s), 1/s; nan at the critical speed."""
-        gain = dynamics.yaw_rate_gain(self.model, _speed(speed))
+        """Steady-state r/δ at ``speed`` (m/s, or text with units), 1/s; nan at the critical
+        speed."""
+        speed = _speed(speed)
+        gain = dynamics.yaw_rate_gain(self.model, speed)
         self._warn_beyond("yaw-rate gains", speed)
         return _array_like(gain)
 
     def lateral_acceleration_gain(self, speed: ArrayLike) -> ArrayLike:
-        """Steady-state a_y/δ at ``speed`` (m/s), m/s² per rad; nan at the critical speed."""
-        gain = dynamics.lateral_acceleration_gain(self.model, _speed(speed))
+        """Steady-state a_y/δ at ``speed`` (m/s, or text with units), m/s² per rad; nan at the
+        critical speed."""
+        speed = _speed(speed)
+        gain = dynamics.lateral_acceleration_gain(self.model, speed)
         self._warn_beyond("lateral-acceleration gains", speed)
         return _array_like(gain)
 
     def stability(self, speed: ArrayLike) -> Stability:
-        """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s)."""
+        """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s, or
+        text with units)."""
         modes = dynamics.modes(self.model, _speed(speed))
         stable = modes.stable
         return Stability(
@@ -238,7 +262,8 @@ class Kart:
     def figure(
         self, name: str, manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED, **at: ArrayLike
     ) -> Any:
-        """Any figure of the sweep registry by name, at an operating point (``speed=15``).
+        """Any figure of the sweep registry by name, at an operating point (``speed=15``,
+        ``radius="25 m"``: numbers in SI or text with units).
 
         Raises
         ------
@@ -254,8 +279,7 @@ class Kart:
         missing = [n for n in FIGURES[name].needs(held) if n not in at]
         if missing:
             raise ValueError(f"figure {name!r} needs {', '.join(missing)}")
-        if "speed" in at:
-            at = {**at, "speed": _speed(at["speed"])}
+        at = {name: _operating_value(name, value) for name, value in at.items()}
         found = _figure(evaluate(name, self.model, held, **at))
         if FIGURES[name].of_steady_turn(held):
             self._warn_beyond(values_of([name]), at["speed"], at.get("radius"))
@@ -263,6 +287,122 @@ class Kart:
             self._warn_beyond(values_of([name]), _placed_speed(at), at["radius"])
         self._warn_nonlinear(at.get("steer_angle"), at.get("lateral_acceleration"))
         return found
+
+    def step_steer(
+        self,
+        speed: ArrayLike | str,
+        *,
+        steer_angle: float | str | None = None,
+        lateral_acceleration: float | str | None = None,
+        ramp_time: float | str = 0.1,
+        history: bool = False,
+        duration: float | str | None = None,
+        time_step: float | str | None = None,
+    ) -> pl.DataFrame:
+        """The ISO 7401 ramp-step steer test, as ``kartcli step-steer`` gives it.
+
+        The front steer angle ramps from 0 to δ0 in ``ramp_time`` and is held
+        (docs/model.md, "Transient response"); times are measured from t50 = T/2.
+
+        Parameters
+        ----------
+        speed : float, sequence or str
+            Speed(s), m/s, or text with units (``"80 km/h"``, ``"40,80km/h"``).
+        steer_angle : float or str, optional
+            δ0, rad (or ``"1.5 deg"``); instead of ``lateral_acceleration``.
+        lateral_acceleration : float or str, optional
+            The steady lateral acceleration that sets δ0 for each vehicle and speed,
+            m/s² (or ``"0.4 g"``); default 4 m/s², ISO 7401's usual level.
+        ramp_time : float or str
+            Time the steer takes to reach δ0, s; 0 is an ideal step.
+        history : bool
+            The time histories instead of the metrics.
+        duration, time_step : float or str, optional
+            Length and step of the histories, s (default: until the slowest mode has
+            decayed to 1 %, at most 30 s; 1 ms).
+
+        Returns
+        -------
+        polars.DataFrame
+            The columns of ``kartcli step-steer --format json`` (SI): a row per model and
+            speed, or with ``history`` a row per model, speed and time.
+        """
+        from kartcli.analysis import response
+
+        speeds = _speeds(speed)
+        level = response.level(
+            None
+            if steer_angle is None
+            else _scalar("steer_angle", steer_angle, "angle", positive=False),
+            None
+            if lateral_acceleration is None
+            else _scalar(
+                "lateral_acceleration", lateral_acceleration, "acceleration", positive=False
+            ),
+        )
+        T = _scalar("ramp_time", ramp_time, "time", positive=False)
+        if T < 0:
+            raise InputError(f"ramp_time={T!r}: must not be negative (0 is an ideal step)")
+        if not history:
+            if duration is not None or time_step is not None:
+                given = "duration" if duration is not None else "time_step"
+                raise InputError(f"{given} applies to history=True")
+            found = response.step_rows([self._config], speeds, level, T)
+        else:
+            length = None if duration is None else _scalar("duration", duration, "time")
+            step = response.DEFAULT_TIME_STEP
+            if time_step is not None:
+                step = _scalar("time_step", time_step, "time")
+            found = response.histories([self._config], speeds, level, T, length, step)
+        _warn_user(found.warnings)
+        return _frame(found)
+
+    def frequency_response(
+        self,
+        speed: ArrayLike | str,
+        *,
+        history: bool = False,
+        frequency: ArrayLike | str | None = None,
+    ) -> pl.DataFrame:
+        """Yaw rate and lateral acceleration per unit of sinusoidal steer, as
+        ``kartcli frequency-response`` gives them (docs/model.md, "Transient response").
+
+        Parameters
+        ----------
+        speed : float, sequence or str
+            Speed(s), m/s, or text with units (``"80 km/h"``).
+        history : bool
+            The Bode points (gain and unwrapped phase at each frequency) instead of the
+            metrics.
+        frequency : float, sequence or str, optional
+            Frequencies of the Bode points, Hz (default ``"0.05:10:0.05"``).
+
+        Returns
+        -------
+        polars.DataFrame
+            The columns of ``kartcli frequency-response --format json`` (SI, Hz): a row per
+            model and speed, or with ``history`` a row per model, speed and frequency.
+        """
+        from kartcli.analysis import response
+        from kartcli.inputs.values import checked_values
+
+        speeds = _speeds(speed)
+        if not history:
+            if frequency is not None:
+                raise InputError("frequency applies to history=True")
+            found = response.frequency_rows([self._config], speeds)
+        else:
+            if frequency is None or isinstance(frequency, str):
+                text = response.DEFAULT_FREQUENCIES if frequency is None else frequency
+                frequencies, warning = checked_values(text, "frequency", "frequency")
+                _warn_user([warning] if warning else [])
+            else:
+                frequencies = np.atleast_1d(np.asarray(frequency, dtype=float)).ravel()
+                if not (np.isfinite(frequencies) & (frequencies > 0)).all():
+                    raise InputError("frequency: every value must be a finite number above zero")
+            found = response.bode([self._config], speeds, np.asarray(frequencies, dtype=float))
+        _warn_user(found.warnings)
+        return _frame(found)
 
     def __repr__(self) -> str:
         return f"kartcli.Kart({self.label!r})"
@@ -372,17 +512,255 @@ def sweep(
         max_points=limit,
         fmt="parquet",
     )
+    frame, found = analysis_sweep.frame(plan, _configs(configs))
+    _warn(found)
+    return cast("pl.DataFrame", frame)
+
+
+def target(
+    config: str | os.PathLike[str] | Kart,
+    figure: str | Sequence[str],
+    value: float | str | Sequence[float | str],
+    adjust: str | Sequence[str],
+    *,
+    speed: float | str | None = None,
+    radius: float | str | None = None,
+    steer_angle: float | str | None = None,
+    manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED,
+    within: str | Sequence[Any] | None = None,
+) -> pl.DataFrame:
+    """The value of a kart-file key that gives a figure a target value, as ``kartcli target``
+    finds it: every solution in the key's range, nearest the current value first.
+
+    Parameters
+    ----------
+    config : str, path or Kart
+        A kart file, shipped config name or :class:`Kart`.
+    figure : str or sequence of str
+        A figure of the sweep registry (or ``understeer_gradient_ordinary``), maybe at a
+        point written in (``"understeer_gradient@u=90km/h"``); several, one per key.
+    value : float, str or sequence of them
+        The value wanted, in SI or text with units (``"0.5 deg/g"``); one per figure.
+    adjust : str or sequence of str
+        The kart-file key to change; one per figure, at most three.
+    speed, radius, steer_angle : float or str, optional
+        The operating point of figures that need one (SI or text with units).
+    manoeuvre : Manoeuvre or str
+        The manoeuvre of the understeer gradient and the intercept.
+    within : str, (low, high) or sequence of them, optional
+        The range searched, one per key: ``"1000:1400mm"`` or ``(1.0, "1.4 m")``
+        (default: the key's plausible range).
+
+    Returns
+    -------
+    polars.DataFrame
+        The columns of ``kartcli target --format json`` (SI): a row per key of each
+        solution. No solution in the range is a :class:`kartcli.NotComputableError`.
+    """
+    from kartcli.analysis import target as analysis_target
+
+    figures, keys = _listed(figure), _listed(adjust)
+    values: list[float | str] = [value] if isinstance(value, str | int | float) else list(value)
+    if not figures or not values or not keys:
+        raise InputError("target needs a figure, a value and a key to adjust")
+    if not len(figures) == len(values) == len(keys):
+        raise InputError(
+            f"give as many figures as values and keys to adjust (got {len(figures)} figure, "
+            f"{len(values)} value, {len(keys)} adjust)"
+        )
+    if len(keys) > analysis_target.MAX_KEYS:
+        raise InputError(f"adjust: at most {analysis_target.MAX_KEYS} keys at once")
+    ranges: list[Any] = []
+    if within is not None:
+        one = isinstance(within, str) or (
+            len(within) == 2 and all(isinstance(v, str | int | float) for v in within)
+        )
+        ranges = [within] if one and len(keys) == 1 else list(within)
+        if len(ranges) != len(keys):
+            raise InputError("within: give one range per key to adjust, in the same order")
+    written = {"speed": speed, "radius": radius, "steer_angle": steer_angle}
+    given = {
+        "speed": None if speed is None else _scalar("speed", speed, "speed"),
+        "radius": None if radius is None else _scalar("radius", radius, "length"),
+        "steer_angle": None
+        if steer_angle is None
+        else _scalar("steer_angle", steer_angle, "angle", positive=False),
+    }
+    goals = analysis_target.plan(figures, values, Manoeuvre.parse(manoeuvre), given, written)
+    analysis_target.check_keys(keys)
+    found = analysis_target.rows(_config(config), goals, keys, ranges)
+    _warn_user(found.warnings)
+    return _frame(found)
+
+
+def montecarlo(
+    configs: str | os.PathLike[str] | Kart | Iterable[str | os.PathLike[str] | Kart],
+    tolerances: Mapping[str, str | float],
+    *,
+    samples: int = 100_000,
+    seed: int | None = None,
+    speed: ArrayLike | str = 15.0,
+    distribution: str = "uniform",
+    figures: str | Sequence[str] | None = None,
+    model: str = "both",
+) -> pl.DataFrame:
+    """Statistics of the figures when kart values have tolerances, as ``kartcli montecarlo``
+    gives them: each toleranced key drawn independently, invalid draws redrawn.
+
+    Parameters
+    ----------
+    configs : str, path, Kart or iterable of them
+        A kart file, shipped config name or :class:`Kart`, or several.
+    tolerances : mapping
+        Each kart-file key and its tolerance: relative or absolute text (``"±20%"``,
+        ``"±15mm"``), or a number, absolute in SI.
+    samples : int
+        Samples per config.
+    seed : int, optional
+        Seed of the random streams: the same seed gives the same rows, bit for bit, with
+        the same numpy; default a fresh seed each call.
+    speed : float, sequence or str
+        Speed(s) of K, the damping ratio and the events, m/s or text with units.
+    distribution : str
+        ``"uniform"`` (value ± tolerance) or ``"normal"`` (the tolerance is one std).
+    figures : str or sequence of str, optional
+        Figures of the sweep registry and the events ``oversteer``, ``unstable``; default
+        those of the command.
+    model : str
+        ``"kart"``, ``"ordinary"`` or ``"both"``.
+
+    Returns
+    -------
+    polars.DataFrame
+        The columns of ``kartcli montecarlo --format json`` (SI): a row per config, model
+        and figure.
+    """
+    import secrets
+
+    from kartcli.analysis import montecarlo as analysis_montecarlo
+
+    if not isinstance(tolerances, Mapping) or not tolerances:
+        raise InputError("montecarlo needs tolerances, e.g. tolerances={'mass': '±5kg'}")
+    parsed = [analysis_montecarlo.tolerance(key, spec) for key, spec in tolerances.items()]
+    if seed is None:
+        seed = secrets.randbelow(10**12)
+    names = None if figures is None else _listed(figures)
+    study = analysis_montecarlo.plan(
+        parsed, samples, seed, _speeds(speed).tolist(), distribution, names, model
+    )
+    karts = _configs(configs)
+    analysis_montecarlo.check_used(study.tolerances, karts)
+    found, _ = analysis_montecarlo.rows(study, karts)
+    _warn_user(found.warnings)
+    return _frame(found)
+
+
+def sensitivity(
+    config: str | os.PathLike[str] | Kart,
+    speed: float | str = 15.0,
+    *,
+    ramp_time: float | str = 0.1,
+    lateral_acceleration: float | str | None = None,
+) -> pl.DataFrame:
+    """Derivative and elasticity of K, K0, u*, u_cr, the damping ratio and the yaw response
+    to each parameter, analytic, as ``kartcli sensitivity`` gives them.
+
+    Parameters
+    ----------
+    config : str, path or Kart
+    speed : float or str
+        Speed of K (constant speed), the damping ratio and the yaw response, m/s or text
+        with units.
+    ramp_time : float or str
+        Steer ramp of the step-steer response time and overshoot, s.
+    lateral_acceleration : float or str, optional
+        Where on the constant-speed line K is taken, m/s² (or ``"0.4 g"``); needed for a
+        clutch differential.
+
+    Returns
+    -------
+    polars.DataFrame
+        The columns of ``kartcli sensitivity --format json`` (SI), ranked by |elasticity|
+        within each figure.
+    """
+    from kartcli.analysis import sensitivity as analysis_sensitivity
+
+    at = _scalar("speed", speed, "speed")
+    T = _scalar("ramp_time", ramp_time, "time", positive=False)
+    if T < 0:
+        raise InputError(f"ramp_time={T!r}: must not be negative (0 is an ideal step)")
+    along = None
+    if lateral_acceleration is not None:
+        along = _scalar("lateral_acceleration", lateral_acceleration, "acceleration")
+    found = analysis_sensitivity.rows(_config(config), at, T, along)
+    _warn_user(found.warnings)
+    return _frame(found)
+
+
+def check(spec: str | os.PathLike[str]) -> pl.DataFrame:
+    """The configs of a requirements file against its requirements, as ``kartcli check``
+    judges them.
+
+    Parameters
+    ----------
+    spec : str or path
+        A YAML requirements file (docs/commands/check.md).
+
+    Returns
+    -------
+    polars.DataFrame
+        The columns of ``kartcli check --format json`` (SI): a row per config,
+        requirement, model and operating point; ``passed`` says whether it meets the
+        requirement (``frame["passed"].all()``: whether all hold). ``value`` and
+        ``equals`` hold Python objects when yes/no figures and numbers are checked
+        together.
+
+    Raises
+    ------
+    InputError
+        For a bad file (:class:`kartcli.analysis.requirements.SpecError`, every problem on
+        its line) or a config that cannot be loaded.
+    """
+    from kartcli.analysis import verdicts
+    from kartcli.analysis.requirements import read_spec
+
+    parsed = read_spec(os.fspath(spec), warn=lambda message: _warn_user([message]))
+    problems, karts = [], []
+    for name in parsed.configs:
+        try:
+            karts.append(load_kart(name))
+        except InputError as error:
+            problems.append(str(error))
+    if problems:
+        raise InputError("\n".join(dict.fromkeys(problems)))
+    _warn_user([w for config in karts for w in implausible(config)])
+    found = verdicts.judge(parsed, distinct_labels(karts)).result
+    _warn_user(found.warnings)
+    return _frame(found)
+
+
+def _listed(given: str | Sequence[str]) -> list[str]:
+    """One name, or several."""
+    return [given] if isinstance(given, str) else list(given)
+
+
+def _config(config: str | os.PathLike[str] | Kart) -> KartConfig:
+    """The loaded kart file of a path, a shipped config's name or a :class:`Kart`."""
+    return config.config if isinstance(config, Kart) else load(config).config
+
+
+def _configs(
+    configs: str | os.PathLike[str] | Kart | Iterable[str | os.PathLike[str] | Kart],
+) -> list[KartConfig]:
+    """One config or several, those loaded here labelled apart (two files with one stem)."""
     listed: list[str | os.PathLike[str] | Kart] = (
         [configs] if isinstance(configs, str | os.PathLike | Kart) else list(configs)
     )
     if not listed:
-        raise ValueError("sweep needs at least one config")
+        raise ValueError("expected at least one config")
     named = [load(c).config for c in listed if not isinstance(c, Kart)]
     labelled = iter(distinct_labels(named))
-    karts = [c.config if isinstance(c, Kart) else next(labelled) for c in listed]
-    frame, found = analysis_sweep.frame(plan, karts)
-    _warn(found)
-    return cast("pl.DataFrame", frame)
+    return [c.config if isinstance(c, Kart) else next(labelled) for c in listed]
 
 
 def _axis(name: str, values: str | Sequence[float] | ArrayLike, max_points: int) -> Values:
@@ -416,20 +794,136 @@ def _warn(messages: list[str], stacklevel: int = 3) -> None:
 
 
 def _speed(value: object) -> ArrayLike:
-    """A forward speed (m/s) checked as the command line checks ``--speed``, as floats."""
+    """A forward speed (m/s, or text with units) checked as the command line checks
+    ``--speed``, as floats."""
+    return cast("ArrayLike", _operating_value("speed", value))
+
+
+def _operating(
+    speed: object, radius: object, steer_angle: object, lateral_acceleration: object
+) -> tuple[Any, Any, Any, Any]:
+    """The operating values given (None for those not given), each in SI."""
+    given = (
+        ("speed", speed),
+        ("radius", radius),
+        ("steer_angle", steer_angle),
+        ("lateral_acceleration", lateral_acceleration),
+    )
+    found = tuple(None if v is None else _operating_value(name, v) for name, v in given)
+    return found[0], found[1], found[2], found[3]
+
+
+def _operating_value(name: str, value: object) -> Any:
+    """An operating value in SI: text with units read as the command line reads its options
+    (``"60 km/h"``, ``"40,80km/h"``, ``"20:120:20km/h"``, a bare number in SI, warned of when
+    implausible); a speed also checked finite and positive. Other names pass unchanged."""
+    from kartcli.inputs.values import checked_values
+    from kartcli.manoeuvre import OPERATING_DIMENSIONS
+
+    if name not in OPERATING_DIMENSIONS:
+        return value
+    if isinstance(value, str):
+        positive = name in ("speed", "radius")
+        parsed, warning = checked_values(value, OPERATING_DIMENSIONS[name], name, positive=positive)
+        _warn_user([warning] if warning else [])
+        array = np.asarray(parsed, dtype=float)
+        return float(array[0]) if array.size == 1 else array
+    if name != "speed":
+        return value
     try:
-        if isinstance(value, str | bytes):
-            raise TypeError  # a number in SI, not text with units as overrides take
+        if isinstance(value, bytes):
+            raise TypeError
         speed = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise InputError(
-            f"speed {printable(repr(value))}: expected a number or an array of numbers, m/s"
+            f"speed {printable(repr(value))}: expected a number or an array of numbers, m/s, "
+            "or text with units"
         ) from None
     bad = ~(np.isfinite(speed) & (speed > 0))
     if bad.any():
         first = float(speed[bad].flat[0])
         raise InputError(f"speed {first!r}: every value must be a finite number greater than zero")
     return float(speed) if speed.ndim == 0 else speed
+
+
+def _scalar(name: str, value: object, dimension: str, *, positive: bool = True) -> float:
+    """One value of ``dimension`` in SI: a number, or text with units (``"0.1 s"``)."""
+    from kartcli.inputs.values import checked_values
+
+    if isinstance(value, str):
+        parsed, warning = checked_values(value, dimension, name, positive=positive)
+        _warn_user([warning] if warning else [])
+        if len(parsed) != 1:
+            raise InputError(f"{name}={value!r}: give one {dimension}")
+        number = float(parsed[0])
+    else:
+        try:
+            number = float(value)  # type: ignore[arg-type]
+        except (TypeError, ValueError):
+            raise InputError(
+                f"{name}={printable(repr(value))}: expected a number in SI or text with units"
+            ) from None
+    if not (np.isfinite(number) and (number > 0 or not positive)):
+        raise InputError(f"{name}={number!r}: must be a finite number greater than zero")
+    return number
+
+
+def _speeds(value: object) -> npt.NDArray[np.float64]:
+    """One or more speeds, m/s, as a flat array (a number, a sequence, or text with units)."""
+    return np.atleast_1d(np.asarray(_speed(value), dtype=float)).ravel()
+
+
+def _warn_user(messages: list[str]) -> None:
+    """Each message as a :class:`ModelWarning`, pointing at the first frame outside kartcli
+    (however deep inside it the message was found)."""
+    import sys
+
+    root = os.path.dirname(os.path.abspath(__file__)) + os.sep
+    frame, level = sys._getframe(0), 1
+    while frame.f_back is not None and os.path.abspath(frame.f_code.co_filename).startswith(root):
+        frame, level = frame.f_back, level + 1
+    for message in messages:
+        warnings.warn(message, ModelWarning, stacklevel=level)
+
+
+def _frame(result: Result) -> pl.DataFrame:
+    """A command's rows as a polars DataFrame: its columns in order, the values of its JSON
+    output (SI; null where a quantity does not exist)."""
+    import polars as pl
+
+    series = []
+    for name in result.columns:
+        values = [row[name] for row in result.rows]
+        series.append(pl.Series(name, values, dtype=_dtype(name, values), strict=False))
+    return pl.DataFrame(series)
+
+
+def _dtype(name: str, values: list[Any]) -> Any:
+    """The column's polars type: text, yes/no, whole numbers, or floats; a column of yes/no
+    and numbers (``check``'s ``value`` over several requirements) holds Python objects."""
+    import polars as pl
+
+    given = [v for v in values if v is not None]
+    if not given:
+        return pl.Utf8 if name in _TEXT_COLUMNS else pl.Float64
+    if all(isinstance(v, str) for v in given):
+        return pl.Utf8
+    if all(isinstance(v, bool) for v in given):
+        return pl.Boolean
+    if any(isinstance(v, bool) for v in given):
+        return pl.Object
+    if name in _WHOLE_COLUMNS:
+        return pl.Int64
+    return pl.Float64
+
+
+#: Columns of text, typed so even when every row has none (``check``'s ``note``).
+_TEXT_COLUMNS = (
+    *("config", "model", "figure", "parameter", "method", "requirement", "manoeuvre"),
+    *("unit", "note"),
+)
+#: Columns of whole numbers (every other numeric column holds floats, as in JSON).
+_WHOLE_COLUMNS = ("solution",)
 
 
 def _placed_speed(at: Mapping[str, ArrayLike]) -> ArrayLike:
