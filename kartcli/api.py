@@ -21,7 +21,7 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any, NamedTuple, cast
+from typing import TYPE_CHECKING, Any, NamedTuple, TypeAlias, cast
 
 import numpy as np
 
@@ -37,6 +37,10 @@ if TYPE_CHECKING:
 
     from kartcli.analysis.result import Result
     from kartcli.inputs.values import Values
+
+#: A speed, radius, steer angle or lateral acceleration as the library takes it: numbers in
+#: SI (one, a sequence or an array) or text with units (``"60 km/h"``, ``"40,80km/h"``).
+Given: TypeAlias = "float | Sequence[float] | npt.NDArray[np.float64] | str"
 
 __all__ = [
     "Kart",
@@ -141,11 +145,11 @@ class Kart:
     def understeer_gradient(
         self,
         manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED,
-        speed: ArrayLike | None = None,
+        speed: Given | None = None,
         *,
-        radius: ArrayLike | None = None,
-        steer_angle: ArrayLike | None = None,
-        lateral_acceleration: ArrayLike | None = None,
+        radius: Given | None = None,
+        steer_angle: Given | None = None,
+        lateral_acceleration: Given | None = None,
     ) -> ArrayLike:
         """K = d(α1 − α2)/d a_y of a manoeuvre, rad/(m/s²).
 
@@ -188,10 +192,10 @@ class Kart:
     def turn(
         self,
         *,
-        speed: ArrayLike | None = None,
-        radius: ArrayLike | None = None,
-        steer_angle: ArrayLike | None = None,
-        lateral_acceleration: ArrayLike | None = None,
+        speed: Given | None = None,
+        radius: Given | None = None,
+        steer_angle: Given | None = None,
+        lateral_acceleration: Given | None = None,
     ) -> dynamics.Turn:
         """The steady turn placed by two of speed (m/s), radius (m), steer angle (rad) and
         lateral acceleration (m/s²), each a number in SI or text with units
@@ -217,8 +221,8 @@ class Kart:
     def intercept(
         self,
         manoeuvre: Manoeuvre | str,
-        radius: ArrayLike | None = None,
-        steer_angle: ArrayLike | None = None,
+        radius: Given | None = None,
+        steer_angle: Given | None = None,
     ) -> ArrayLike:
         """α1 − α2 of the manoeuvre's handling line at zero lateral acceleration, rad.
 
@@ -231,7 +235,7 @@ class Kart:
         )
         return _array_like(found)
 
-    def yaw_rate_gain(self, speed: ArrayLike) -> ArrayLike:
+    def yaw_rate_gain(self, speed: Given) -> ArrayLike:
         """Steady-state r/δ at ``speed`` (m/s, or text with units), 1/s; nan at the critical
         speed."""
         speed = _speed(speed)
@@ -239,7 +243,7 @@ class Kart:
         self._warn_beyond("yaw-rate gains", speed)
         return _array_like(gain)
 
-    def lateral_acceleration_gain(self, speed: ArrayLike) -> ArrayLike:
+    def lateral_acceleration_gain(self, speed: Given) -> ArrayLike:
         """Steady-state a_y/δ at ``speed`` (m/s, or text with units), m/s² per rad; nan at the
         critical speed."""
         speed = _speed(speed)
@@ -247,7 +251,7 @@ class Kart:
         self._warn_beyond("lateral-acceleration gains", speed)
         return _array_like(gain)
 
-    def stability(self, speed: ArrayLike) -> Stability:
+    def stability(self, speed: Given) -> Stability:
         """Eigenvalues, natural frequency, damping ratio and stability at ``speed`` (m/s, or
         text with units)."""
         modes = dynamics.modes(self.model, _speed(speed))
@@ -260,7 +264,7 @@ class Kart:
         )
 
     def figure(
-        self, name: str, manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED, **at: ArrayLike
+        self, name: str, manoeuvre: Manoeuvre | str = Manoeuvre.CONSTANT_SPEED, **at: Given
     ) -> Any:
         """Any figure of the sweep registry by name, at an operating point (``speed=15``,
         ``radius="25 m"``: numbers in SI or text with units).
@@ -279,18 +283,18 @@ class Kart:
         missing = [n for n in FIGURES[name].needs(held) if n not in at]
         if missing:
             raise ValueError(f"figure {name!r} needs {', '.join(missing)}")
-        at = {name: _operating_value(name, value) for name, value in at.items()}
-        found = _figure(evaluate(name, self.model, held, **at))
+        point: dict[str, Any] = {key: _operating_value(key, v) for key, v in at.items()}
+        found = _figure(evaluate(name, self.model, held, **point))
         if FIGURES[name].of_steady_turn(held):
-            self._warn_beyond(values_of([name]), at["speed"], at.get("radius"))
-        elif FIGURES[name].steady and {"radius", "lateral_acceleration"} <= at.keys():
-            self._warn_beyond(values_of([name]), _placed_speed(at), at["radius"])
-        self._warn_nonlinear(at.get("steer_angle"), at.get("lateral_acceleration"))
+            self._warn_beyond(values_of([name]), point["speed"], point.get("radius"))
+        elif FIGURES[name].steady and {"radius", "lateral_acceleration"} <= point.keys():
+            self._warn_beyond(values_of([name]), _placed_speed(point), point["radius"])
+        self._warn_nonlinear(point.get("steer_angle"), point.get("lateral_acceleration"))
         return found
 
     def step_steer(
         self,
-        speed: ArrayLike | str,
+        speed: Given,
         *,
         steer_angle: float | str | None = None,
         lateral_acceleration: float | str | None = None,
@@ -359,10 +363,10 @@ class Kart:
 
     def frequency_response(
         self,
-        speed: ArrayLike | str,
+        speed: Given,
         *,
         history: bool = False,
-        frequency: ArrayLike | str | None = None,
+        frequency: Given | None = None,
     ) -> pl.DataFrame:
         """Yaw rate and lateral acceleration per unit of sinusoidal steer, as
         ``kartcli frequency-response`` gives them (docs/model.md, "Transient response").
@@ -599,7 +603,7 @@ def montecarlo(
     *,
     samples: int = 100_000,
     seed: int | None = None,
-    speed: ArrayLike | str = 15.0,
+    speed: Given = 15.0,
     distribution: str = "uniform",
     figures: str | Sequence[str] | None = None,
     model: str = "both",

@@ -201,10 +201,24 @@ def test_a_speed_that_is_not_positive_is_refused_as_on_the_command_line(call, sp
         call(kartcli.load("reference"), speed)
 
 
-@pytest.mark.parametrize("speed", ["20", "20 km/h", b"20"])
+@pytest.mark.parametrize("speed", [b"20", ["a"], {"u": 20}])
 def test_a_speed_that_is_not_a_number_is_refused_in_one_line(speed) -> None:
     with pytest.raises(kartcli.InputError, match=r"^speed .*: expected a number or an array"):
         kartcli.load("reference").yaw_rate_gain(speed)
+
+
+@pytest.mark.parametrize(
+    ("speed", "message"),
+    [
+        ("fast", "speed: expected a speed (m/s, km/h, mph; a bare number is m/s), got 'fast'"),
+        ("20 kg", "speed: 'kg' is a unit of mass, not of speed"),
+        ("0 km/h", "speed '0 km/h': every value must be greater than zero"),
+    ],
+)
+def test_a_speed_in_text_is_read_as_the_command_line_reads_it(speed, message) -> None:
+    with pytest.raises(kartcli.InputError) as raised:
+        kartcli.load("reference").yaw_rate_gain(speed)
+    assert str(raised.value).startswith(message)
 
 
 def test_a_long_array_of_speeds_is_named_by_its_first_bad_value() -> None:
