@@ -270,6 +270,11 @@ def test_a_bare_number_in_text_is_si_and_warned_of_when_implausible_at_the_calle
             "uses it",
         ),
         (
+            lambda: kartcli.montecarlo("reference", {"steering_ratio": "±5%"}),
+            "tolerances['steering_ratio']: reference gives no steering_ratio; give it there or "
+            "with overrides={'steering_ratio': 'VALUE'}",
+        ),
+        (
             lambda: kartcli.sensitivity("formula-clutch", 20.0),
             "; give lateral_acceleration",
         ),

@@ -222,7 +222,7 @@ class Draws:
     def __init__(self, config: KartConfig, study: Study) -> None:
         self.config = config
         self.study = study
-        self.base, self.tyres = freed(config, study.keys, study.spelling("tolerances"))
+        self.base, self.tyres = freed(config, study.keys, "tolerances", study.spelling)
         by_key = {t.key: t for t in study.tolerances}
         self.nominal: dict[str, float] = {}
         self.spread: dict[str, float] = {}

@@ -119,7 +119,7 @@ class Setup:
     def __init__(self, config: KartConfig, keys: list[str], spelling: Spelling = PYTHON) -> None:
         check_alternatives(keys, spelling("adjust"), "adjust")
         self.config = config
-        self.base, self.tyres = freed(config, keys, spelling("adjust"))
+        self.base, self.tyres = freed(config, keys, "adjust", spelling)
 
     def current(self, key: str) -> float:
         """The key's value in the config, SI (:func:`kartcli.inputs.karts.given_directly`)."""

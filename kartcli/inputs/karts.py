@@ -38,7 +38,7 @@ __all__ = [
     "load_kart",
     "shipped_configs",
 ]
-from kartcli.errors import InputError, printable, suggest
+from kartcli.errors import PYTHON, InputError, Spelling, printable, suggest
 from kartcli.inputs.keys import (
     CG_PLACEMENTS,
     KEY_OF_SYMBOL,
@@ -352,7 +352,7 @@ def given_directly(
 
 
 def freed(
-    config: KartConfig, keys: Iterable[str], option: str
+    config: KartConfig, keys: Iterable[str], argument: str, spelling: Spelling = PYTHON
 ) -> tuple[dict[str, float], dict[str, TyreBlock]]:
     """What a sampler or a solver changes ``keys`` in: the values the model uses, each of
     ``keys`` among them (:func:`given_directly`), and the tyre blocks.
@@ -360,15 +360,16 @@ def freed(
     Raises
     ------
     InputError
-        Naming ``option`` (``--tolerance``) for a key the config does not give.
+        Naming ``argument`` (``tolerances``) as ``spelling`` spells it for a key the config
+        does not give, and how to override it (``overrides``: ``--set`` on the command line).
     """
     values, tyres = given_directly(config, keys)
     used = {key: value for key, value in values.items() if KEYS[key].used}
     for key in keys:
         if key not in used:
             raise InputError(
-                f"{option} {key}: {config.source} gives no {key}; give it there or "
-                f"with --set {key}=VALUE"
+                f"{spelling(argument, key=key)}: {config.source} gives no {key}; give it there "
+                f"or with {spelling.entry('overrides', key, 'VALUE')}"
             )
     return used, tyres
 

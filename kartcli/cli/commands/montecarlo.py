@@ -59,6 +59,7 @@ SPELLING = Spelling(
         "figures": "--figures",
         "model": "--model",
         "manoeuvre": "--manoeuvre",
+        "overrides": "--set",
     }
 )
 

@@ -43,6 +43,7 @@ SPELLING = Spelling(
         "radius": "--radius",
         "steer_angle": "--steer",
         "manoeuvre": "--manoeuvre",
+        "overrides": "--set",
     }
 )
 
