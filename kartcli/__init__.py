@@ -6,6 +6,7 @@ As a library::
     kart = kartcli.load("reference")      # a shipped config, or a kart file
     kart.critical_speed()                 # m/s; nan when stable at every speed
     kartcli.sweep(["reference"], vary={"speed": "5:40:1"})   # a polars DataFrame
+    kart.step_steer("60 km/h")            # kartcli step-steer's rows, a DataFrame too
 
 The names below are imported on first use, so ``import kartcli`` loads
 neither numpy nor yaml, rich, polars or typer. The numeric core is

@@ -1,15 +1,21 @@
-"""kartcli as a Python library: karts from files or mappings, their figures in SI, sweeps.
+"""kartcli as a Python library: karts from files or mappings, their figures in SI, and the
+rows of the commands as polars DataFrames.
 
 Reached through the top-level package (``kartcli.load``, ``kartcli.Kart``,
-``kartcli.sweep``), which imports this module only when one of them is used.
-The numbers are those of the command line, computed by the same code:
-``kart.critical_speed()`` equals the ``critical_speed`` of
-``kartcli critical-speed --format json`` exactly. The equations are in
-docs/model.md.
+``kartcli.sweep``, ``kartcli.target``, ``kartcli.montecarlo``, ``kartcli.sensitivity``,
+``kartcli.check``), which imports this module only when one of them is used.
+The numbers are those of the command line, computed by the same code
+(:mod:`kartcli.analysis`): ``kart.critical_speed()`` equals the ``critical_speed`` of
+``kartcli critical-speed --format json`` exactly, ``kart.step_steer(...)`` the rows of
+``kartcli step-steer --format json``. Speeds, radii, steer angles and lateral
+accelerations are numbers in SI or text with units (``"60 km/h"``). The equations
+are in docs/model.md.
 
 Warnings the command line prints on stderr are issued here as
 :class:`kartcli.errors.ModelWarning`: implausible values by :func:`load`,
-everything ``kartcli sweep`` warns of by :func:`sweep`, and by the figure
+everything the commands warn of by :func:`sweep`, :func:`target`,
+:func:`montecarlo`, :func:`sensitivity`, :func:`check` and the methods that give
+rows, and by the figure
 methods of :class:`Kart` (``turn`` aside) a speed given, or placed by a radius
 and a lateral acceleration, at or above the critical speed, and steer angles or
 lateral accelerations given beyond the linear range. Errors are
