@@ -899,20 +899,21 @@ def _warn_user(messages: list[str]) -> None:
 def _frame(result: Result) -> pl.DataFrame:
     """A command's rows as a polars DataFrame: its columns in order, the values of its JSON
     output (SI; null where a quantity does not exist)."""
-    import polars as pl
+    from kartcli.interrupts import stops_deferred
+
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     series = []
     for name in result.columns:
         values = [row[name] for row in result.rows]
-        series.append(pl.Series(name, values, dtype=_dtype(name, values), strict=False))
+        series.append(pl.Series(name, values, dtype=_dtype(pl, name, values), strict=False))
     return pl.DataFrame(series)
 
 
-def _dtype(name: str, values: list[Any]) -> Any:
+def _dtype(pl: Any, name: str, values: list[Any]) -> Any:
     """The column's polars type: text, yes/no, whole numbers, or floats; a column of yes/no
     and numbers (``check``'s ``value`` over several requirements) holds Python objects."""
-    import polars as pl
-
     given = [v for v in values if v is not None]
     if not given:
         return pl.Utf8 if name in _TEXT_COLUMNS else pl.Float64
