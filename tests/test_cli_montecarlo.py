@@ -144,22 +144,22 @@ def test_speeds_events_and_registry_figures(cli) -> None:
     records = json.loads(run.stdout)
     names = list(dict.fromkeys(r["figure"] for r in records))
     assert names == [
-        "natural_frequency@u=25",
-        "natural_frequency@u=33.3333",
-        "stable@u=25",
-        "stable@u=33.3333",
-        "unstable@u=25",
-        "unstable@u=33.3333",
+        "natural_frequency@u=90km/h",
+        "natural_frequency@u=120km/h",
+        "stable@u=90km/h",
+        "stable@u=120km/h",
+        "unstable@u=90km/h",
+        "unstable@u=120km/h",
     ]
     by = {(r["model"], r["figure"]): r for r in records}
     # straight running is stable exactly when the critical speed is above the speed
     for model in ("kart", "ordinary"):
-        for u in ("25", "33.3333"):
+        for u in ("90km/h", "120km/h"):
             stable, unstable = by[model, f"stable@u={u}"], by[model, f"unstable@u={u}"]
             assert stable["mean"] + unstable["mean"] == pytest.approx(1, abs=1e-12)
     # ωn exists where straight running is stable, so its undefined share is the unstable one
-    high = by["kart", "natural_frequency@u=33.3333"]
-    assert high["undefined_fraction"] == pytest.approx(by["kart", "unstable@u=33.3333"]["mean"])
+    high = by["kart", "natural_frequency@u=120km/h"]
+    assert high["undefined_fraction"] == pytest.approx(by["kart", "unstable@u=120km/h"]["mean"])
     # the warning counts the samples whose steady turn at 120 km/h cannot be held: none here,
     # as no figure of a steady turn was asked for
     assert "critical speed" not in run.stderr

@@ -12,11 +12,12 @@ acceleration given.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from kartcli import dynamics
-from kartcli.analysis.figures import DEFAULT_TEST, FIGURES, evaluate_at
+from kartcli.analysis.figures import DEFAULT_TEST, FIGURES, Units, evaluate_at
 from kartcli.analysis.result import Value, clean
 from kartcli.inputs.units import KMH, STANDARD_GRAVITY
 from kartcli.manoeuvre import Manoeuvre
@@ -105,10 +106,12 @@ def _of(
     lateral_acceleration: float | None = None,
     ordinary: bool = False,
     ramp: float | None = None,
+    units: Units | None = None,
 ) -> KeyFigure:
     """A figure of the registry, for the kart or its ordinary counterpart, at one point
-    (SI); a figure on the handling line is also taken at ``lateral_acceleration`` (m/s²),
-    and ``ramp`` (s) sets the step-steer test of the step metrics."""
+    (SI, named in ``units``); a figure on the handling line is also taken at
+    ``lateral_acceleration`` (m/s²), and ``ramp`` (s) sets the step-steer test of the
+    step metrics."""
     figure = FIGURES[name]
     at = dict(point or {})
     if lateral_acceleration is not None and figure.on_line:
@@ -119,7 +122,7 @@ def _of(
         vehicle = kart.ordinary() if ordinary else kart
         return evaluate_at(name, vehicle, manoeuvre, at, test)
 
-    row = figure.label(manoeuvre, at) + ("_ordinary" if ordinary else "")
+    row = figure.label(manoeuvre, at, units) + ("_ordinary" if ordinary else "")
     return KeyFigure(row, name, label, compute, direction)
 
 
@@ -130,14 +133,17 @@ def key_figures(
     *,
     lateral_acceleration: float | None = None,
     at_speeds: bool = False,
+    units: Units | None = None,
 ) -> list[KeyFigure]:
     """The figures a race engineer compares, at the speeds (m/s) and radii (m) given, the
     step metrics for a steer ramp of ``ramp`` s.
 
     ``at_speeds`` gives the constant-steer gradient and the locked-axle
     coefficient at each speed (a viscous coupling's depend on it), and
-    ``lateral_acceleration`` (m/s²) takes every handling-line figure there.
+    ``lateral_acceleration`` (m/s²) takes every handling-line figure there. Row names
+    give the point in ``units`` (``understeer_gradient@u=60km/h``), else in SI.
     """
+    of = functools.partial(_of, units=units)
     steer, radius = Manoeuvre.CONSTANT_STEER, Manoeuvre.CONSTANT_RADIUS
     gradient = FIGURES["understeer_gradient"]
     at_speeds = at_speeds or lateral_acceleration is not None
@@ -152,7 +158,7 @@ def key_figures(
         )
     ]
     figures += [
-        _of(
+        of(
             gradient.name,
             f"K, constant speed {u * KMH:g} km/h{said}",
             UNDERSTEER,
@@ -163,7 +169,7 @@ def key_figures(
     ]
     if at_speeds:
         figures += [
-            _of(
+            of(
                 gradient.name,
                 f"K, constant steer, at {u * KMH:g} km/h{said}",
                 UNDERSTEER,
@@ -174,9 +180,9 @@ def key_figures(
             for u in speeds
         ]
     else:
-        figures.append(_of(gradient.name, "K, constant steer", UNDERSTEER, steer))
+        figures.append(of(gradient.name, "K, constant steer", UNDERSTEER, steer))
     figures += [
-        _of(
+        of(
             "intercept",
             f"α1 − α2 at a_y = 0, radius {R:g} m{said}",
             UNDERSTEER,
@@ -189,7 +195,7 @@ def key_figures(
     coefficient = "locked_axle_coefficient"
     if at_speeds:
         figures += [
-            _of(
+            of(
                 coefficient,
                 f"locked-axle coefficient KR at {u * KMH:g} km/h{said}",
                 None,
@@ -199,15 +205,15 @@ def key_figures(
             for u in speeds
         ]
     else:
-        figures.append(_of(coefficient, "locked-axle coefficient KR", None))
-    figures += [_of(name, words, direction) for name, words, direction in OF_THE_KART]
+        figures.append(of(coefficient, "locked-axle coefficient KR", None))
+    figures += [of(name, words, direction) for name, words, direction in OF_THE_KART]
     name, words, direction = OF_THE_ORDINARY
-    figures.append(_of(name, words, direction, ordinary=True))
-    figures.append(_of(*CHARACTERISTIC))
+    figures.append(of(name, words, direction, ordinary=True))
+    figures.append(of(*CHARACTERISTIC))
     for u in speeds:
         at = f"{u * KMH:g} km/h"
         figures += [
-            _of(name, words.format(at=at), direction, point={"speed": u}, ramp=ramp)
+            of(name, words.format(at=at), direction, point={"speed": u}, ramp=ramp)
             for name, words, direction in AT_EACH_SPEED
         ]
     return figures

@@ -23,6 +23,7 @@ from kartcli.analysis.figures import (
     SUFFIXES,
     Evaluation,
     Figure,
+    Units,
     at_text,
     column_of,
     label,
@@ -72,6 +73,12 @@ class FigureAt:
     taken: tuple[str, ...] = ()
 
     @property
+    def identity(self) -> tuple[str, tuple[tuple[str, float], ...]]:
+        """What it is, whatever unit its label names its point in: the row name before the
+        point, and the point (SI)."""
+        return self.label.split("@")[0], self.point
+
+    @property
     def figure(self) -> Figure:
         """Its figure of the registry."""
         return FIGURES[self.name]
@@ -105,9 +112,11 @@ class FigureAt:
         return self.figure.compute(Evaluation(kart, grid, self.manoeuvre))
 
 
-def distinct(values: Sequence[float], variable: str, option: str, text: str) -> list[float]:
-    """``values`` of an operating variable (SI) as given by ``option`` (``text``), refused
-    when two of them would give their rows one name (:func:`label`).
+def distinct(
+    values: Sequence[float], variable: str, option: str, text: str, unit: str = ""
+) -> list[float]:
+    """``values`` of an operating variable (SI) as given by ``option`` (``text``, in
+    ``unit``), refused when two of them would give their rows one name (:func:`label`).
 
     Raises
     ------
@@ -119,7 +128,7 @@ def distinct(values: Sequence[float], variable: str, option: str, text: str) -> 
     unit = DIMENSIONS[OPERATING_DIMENSIONS[variable]].si_unit
     seen: dict[str, float] = {}
     for value in values:
-        shown = at_text(variable, value)
+        shown = at_text(variable, value, unit)
         if shown not in seen:
             seen[shown] = value
             continue
@@ -140,6 +149,7 @@ def figure_at(
     manoeuvre: Manoeuvre,
     given: dict[str, float | None],
     option: str,
+    units: Units | None = None,
 ) -> FigureAt:
     """One figure by name, at the operating point it needs.
 
@@ -148,7 +158,8 @@ def figure_at(
     (``understeer_gradient_constant_steer``, overriding ``manoeuvre``), or any
     of them with its operating point written in
     (``understeer_gradient@u=54km/h``); otherwise the point comes from
-    ``given`` (``--speed``, ``--radius``, ``--steer``).
+    ``given`` (``--speed``, ``--radius``, ``--steer``, SI), written in ``units``. The
+    label names each value in the unit it was written in (``@u=54km/h``).
 
     Raises
     ------
@@ -190,7 +201,9 @@ def figure_at(
                 at[n] = float(v)
     ordered = {n: at[n] for n in SUFFIXES if n in at}
     taken = tuple(n for n in ordered if n not in extra)
-    return FigureAt(name, manoeuvre, tuple(ordered.items()), figure.label(manoeuvre, at), taken)
+    shown = {**(units or {}), **_written_units(written)}
+    row = figure.label(manoeuvre, at, shown)
+    return FigureAt(name, manoeuvre, tuple(ordered.items()), row, taken)
 
 
 def resolved(text: str, manoeuvre: Manoeuvre) -> Figure | None:
@@ -214,6 +227,21 @@ def registry_name(text: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
 def written_variables(text: str, option: str) -> set[str]:
     """The operating variables written into a figure's name (``speed`` of ``K@u=15``)."""
     return set(_written_point([p.strip() for p in text.split("@")[1:]], text, option))
+
+
+def _written_units(parts: list[str]) -> dict[str, str]:
+    """The unit each operating value written into a name is in (``km/h`` of ``@u=54km/h``),
+    for parts :func:`_written_point` has read."""
+    from kartcli.inputs.units import split_number
+
+    by_suffix = {v: k for k, v in SUFFIXES.items()}
+    units = {}
+    for part in parts:
+        suffix, _, value = part.partition("=")
+        quantity = split_number(value.strip())
+        if quantity is not None:
+            units[by_suffix[suffix.strip()]] = quantity[1]
+    return units
 
 
 def _written_point(parts: list[str], text: str, option: str) -> dict[str, float]:

@@ -31,7 +31,9 @@ from kartcli import dynamics
 from kartcli.dynamics import transient
 from kartcli.dynamics.turn import OPERATING
 from kartcli.inputs.columns import COLUMNS, Column
-from kartcli.manoeuvre import Manoeuvre
+from kartcli.inputs.units import DIMENSIONS, FACTORS, Factor, factor
+from kartcli.inputs.values import in_unit
+from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
     import numpy.typing as npt
@@ -238,9 +240,12 @@ class Figure:
         """Its alias under ``manoeuvre``, if it has one."""
         return next((a for a in self.aliases if a.manoeuvre is manoeuvre), None)
 
-    def label(self, manoeuvre: Manoeuvre, point: Mapping[str, float]) -> str:
-        """The row name at an operating point (SI): ``understeer_gradient_constant_steer@u=15``."""
-        return label(self.shown(manoeuvre), point)
+    def label(
+        self, manoeuvre: Manoeuvre, point: Mapping[str, float], units: Units | None = None
+    ) -> str:
+        """The row name at an operating point (SI), its values in ``units`` where given
+        (:func:`label`): ``understeer_gradient_constant_steer@u=15``."""
+        return label(self.shown(manoeuvre), point, units)
 
     def explained(self, evaluation: Evaluation, missing: Array) -> Iterator[tuple[Array, Absence]]:
         """Each absence rule with the points of ``missing`` (a boolean array, NaN values of
@@ -528,24 +533,45 @@ ALIASES: dict[str, tuple[str, Alias]] = {
 
 # ---- the label grammar: how rows name a figure at a point ---------------------------------
 
-#: Row names of the operating variables (SI values): ``damping_ratio@u=15``, ``intercept@R=20``,
+#: Row names of the operating variables: ``damping_ratio@u=15``, ``intercept@R=20``,
 #: ``intercept@delta=0.02``; the lateral acceleration places a point along a line that a
-#: differential bends (``understeer_gradient@u=15@ay=4``).
+#: differential bends (``understeer_gradient@u=15@ay=4``). A value is SI when bare, or in
+#: the unit it was given in (``understeer_gradient@u=60km/h``), which reads back the same.
 SUFFIXES = {"speed": "u", "radius": "R", "steer_angle": "delta", "lateral_acceleration": "ay"}
 #: Significant digits of an operating value in a row name.
 DIGITS = 6
+#: The units the operating values of a row name are given in, by variable (``speed``:
+#: ``km/h``), as written; a variable without one is named in SI.
+Units: TypeAlias = Mapping[str, str]
 
 
-def label(name: str, point: Mapping[str, float]) -> str:
+def label(name: str, point: Mapping[str, float], units: Units | None = None) -> str:
     """``damping_ratio@u=15``: the row name of a figure at an operating point (SI), the
-    variables in the order of :data:`SUFFIXES` (``@u=15@ay=4``), each to
-    :data:`DIGITS` significant digits."""
-    return name + "".join(at_text(k, point[k]) for k in SUFFIXES if k in point)
+    variables in the order of :data:`SUFFIXES` (``@u=15@ay=4``), each to :data:`DIGITS`
+    significant digits in its unit of ``units`` (``@u=60km/h``), else in SI."""
+    units = units or {}
+    return name + "".join(at_text(k, point[k], units.get(k, "")) for k in SUFFIXES if k in point)
 
 
-def at_text(variable: str, value: float) -> str:
-    """``@u=15``: an operating variable's part of a row name (SI value)."""
-    return f"@{SUFFIXES[variable]}={value:.{DIGITS}g}"
+def at_text(variable: str, value: float, unit: str = "") -> str:
+    """``@u=15``, ``@u=60km/h``: an operating variable's part of a row name, its SI
+    ``value`` shown in ``unit`` (:func:`spelled`)."""
+    spelling, to_si = spelled(variable, unit)
+    shown = in_unit(value, to_si)
+    return f"@{SUFFIXES[variable]}={shown:.{DIGITS}g}{spelling}"
+
+
+def spelled(variable: str, unit: str) -> tuple[str, Factor]:
+    """How a row name spells ``unit`` (any accepted spelling: ``kph``, ``km/h``) of an
+    operating variable, with its factor to SI: the unit's own spelling (``km/h``), and
+    nothing for the SI unit, an empty one or one that is no unit of the variable, whose
+    values are bare numbers, SI."""
+    dimension = OPERATING_DIMENSIONS[variable]
+    to_si = factor(unit, dimension) if unit else None
+    own = [u for u, f in FACTORS[dimension].items() if to_si is not None and f == to_si]
+    if not own or own[0] == DIMENSIONS[dimension].si_unit:
+        return "", (1, 1)
+    return own[0], FACTORS[dimension][own[0]]
 
 
 def named(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
@@ -562,14 +588,16 @@ def named(name: str, manoeuvre: Manoeuvre) -> tuple[str, Manoeuvre]:
     return name, manoeuvre
 
 
-def row_name(name: str, manoeuvre: Manoeuvre, point: Mapping[str, float]) -> str:
+def row_name(
+    name: str, manoeuvre: Manoeuvre, point: Mapping[str, float], units: Units | None = None
+) -> str:
     """The row name of a figure or alias (``understeer_gradient_ordinary``) under
-    ``manoeuvre``, at the variables of ``point`` (SI) it needs: ``damping_ratio@u=15``,
-    ``critical_speed``."""
+    ``manoeuvre``, at the variables of ``point`` (SI) it needs, in their ``units``:
+    ``damping_ratio@u=15``, ``damping_ratio@u=54km/h``, ``critical_speed``."""
     figure_name, manoeuvre = named(name, manoeuvre)
     figure = FIGURES[figure_name]
     needed = figure.needs(manoeuvre)
-    return figure.label(manoeuvre, {k: v for k, v in point.items() if k in needed})
+    return figure.label(manoeuvre, {k: v for k, v in point.items() if k in needed}, units)
 
 
 def column_of(row_name: str) -> str:

@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     from rich.text import Text
 
     from kartcli.analysis.compare import Direction, KeyFigure
+    from kartcli.analysis.figures import Units
     from kartcli.inputs.karts import KartConfig
 
 COMPARE_COLUMNS = ("setup", "figure", "value", "delta", "unit")
@@ -100,26 +101,37 @@ def command(
     """Setups side by side: differing parameters and key figures, with deltas from BASE."""
     from kartcli.analysis.figure_points import distinct
     from kartcli.cli.writers import emit
+    from kartcli.inputs.values import written_unit
 
     out = destination("compare", fmt, output, columns, strict)
     warn = out.warn
+    # row names give each point in the unit its option was written in (@u=60km/h)
+    units = {"speed": written_unit(speed, "speed")[0]}
     speeds = distinct(
-        [float(u) for u in values(speed, "speed", "--speed", warn=warn)], "speed", "--speed", speed
+        [float(u) for u in values(speed, "speed", "--speed", warn=warn)],
+        "speed",
+        "--speed",
+        speed,
+        units["speed"],
     )
     radii = []
     if radius:
+        units["radius"] = written_unit(radius, "length")[0]
         given = [float(r) for r in values(radius, "length", "--radius", warn=warn)]
-        radii = distinct(given, "radius", "--radius", radius)
+        radii = distinct(given, "radius", "--radius", radius, units["radius"])
     T = ramp_time(ramp, warn=warn)
     at = None
     if lateral_acceleration is not None:
         at = one_value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=warn)
+        units["lateral_acceleration"] = written_unit(lateral_acceleration, "acceleration")[0]
     loaded = load(others, sets, warn=warn, base=base)
     configs = list(loaded)
     if sets:
         changed = ", ".join(sets)
         configs[1:] = [replace(c, label=f"{c.label} ({changed})") for c in configs[1:]]
-    found = rows(configs, speeds, radii, show_all=show_all, ramp=T, lateral_acceleration=at)
+    found = rows(
+        configs, speeds, radii, show_all=show_all, ramp=T, lateral_acceleration=at, units=units
+    )
     emit(found, out, configs=loaded)
 
 
@@ -156,10 +168,11 @@ def rows(
     show_all: bool = False,
     ramp: float = DEFAULT_RAMP_TIME,
     lateral_acceleration: float | None = None,
+    units: Units | None = None,
 ) -> Result:
     """Rows for every setup: parameters that differ from BASE (all with ``show_all``), then
-    the key figures; ``delta`` is the setup's value minus BASE's. Its table is the pivot
-    of :func:`to_table`.
+    the key figures, named at their points in ``units`` (``@u=60km/h``), else in SI;
+    ``delta`` is the setup's value minus BASE's. Its table is the pivot of :func:`to_table`.
 
     Raises
     ------
@@ -181,7 +194,12 @@ def rows(
 
     curved = any(compare.bends_lines(c.kart) for c in configs)
     figures = compare.key_figures(
-        speeds, radii, ramp, lateral_acceleration=lateral_acceleration, at_speeds=curved
+        speeds,
+        radii,
+        ramp,
+        lateral_acceleration=lateral_acceleration,
+        at_speeds=curved,
+        units=units,
     )
     found: list[dict[str, Value]] = []
     for setup, config, p in zip(setups, configs, params, strict=True):

@@ -238,6 +238,7 @@ def plan(
         resolved,
         written_variables,
     )
+    from kartcli.inputs.values import written_unit
     from kartcli.manoeuvre import Manoeuvre
 
     if not tolerances:
@@ -251,8 +252,14 @@ def plan(
         seed = secrets.randbelow(10**12)
     elif not 0 <= seed <= MAX_SEED:
         raise InputError(f"--seed {seed}: expected a whole number from 0 to 2^128 - 1")
+    # labels name the speeds in the unit --speed was written in (oversteer@u=60km/h)
+    units = {"speed": written_unit(speed, "speed")[0]}
     speeds = distinct(
-        [float(u) for u in values(speed, "speed", "--speed", warn=warn)], "speed", "--speed", speed
+        [float(u) for u in values(speed, "speed", "--speed", warn=warn)],
+        "speed",
+        "--speed",
+        speed,
+        units["speed"],
     )
     names = DEFAULT_FIGURES if figures is None else _names(figures)
     chosen: list[FigureAt] = []
@@ -262,10 +269,9 @@ def plan(
         if name in EVENTS:
             rule = montecarlo.EVENT_RULES[name]
             for u in speeds:
-                at = figure_at(rule.figure, constant_speed, {"speed": u}, "--figures")
-                events.append(
-                    montecarlo.Event(label(name, {"speed": u}), at, rule.kind, rule.threshold(u))
-                )
+                at = figure_at(rule.figure, constant_speed, {"speed": u}, "--figures", units)
+                named = label(name, {"speed": u}, units)
+                events.append(montecarlo.Event(named, at, rule.kind, rule.threshold(u)))
             continue
         figure = resolved(name, constant_speed)
         held = registry_name(name, constant_speed)[1]
@@ -278,13 +284,15 @@ def plan(
         if needs_speed and "speed" not in written and not placed:
             each = list(speeds)
         for at_speed in each:
-            at = figure_at(name, constant_speed, {"speed": at_speed}, "--figures")
+            at = figure_at(name, constant_speed, {"speed": at_speed}, "--figures", units)
             if at.boolean:
                 events.append(montecarlo.Event(at.label, at, "true"))
             else:
                 chosen.append(at)
-    labels = [f.label for f in chosen] + [e.label for e in events]
-    if len(set(labels)) != len(labels):
+    # the same figure at the same point, whatever units name it
+    same: list[object] = [f.identity for f in chosen]
+    same += [(*e.figure.identity, e.label.split("@")[0], e.threshold) for e in events]
+    if len(set(same)) != len(same):
         raise InputError("--figures: a figure is listed twice")
     return montecarlo.Study(
         parsed,

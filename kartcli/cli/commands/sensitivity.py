@@ -38,6 +38,7 @@ from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
+    from kartcli.analysis.figures import Units
     from kartcli.inputs.karts import KartConfig
 
 SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
@@ -89,6 +90,7 @@ def command(
 ) -> None:
     """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
     from kartcli.cli.writers import emit
+    from kartcli.inputs.values import written_unit
 
     out = destination("sensitivity", fmt, output, columns, strict)
     at = value(speed, "speed", "--speed", warn=out.warn)
@@ -97,7 +99,9 @@ def command(
     if lateral_acceleration is not None:
         along = value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=out.warn)
     (kart,) = load([config], sets, warn=out.warn)
-    emit(rows(kart, at, T, along), out, configs=[kart])
+    # row names give the speed in the unit --speed was written in (@u=60km/h)
+    units = {"speed": written_unit(speed, "speed")[0]}
+    emit(rows(kart, at, T, along, units=units), out, configs=[kart])
 
 
 def rows(
@@ -105,8 +109,11 @@ def rows(
     speed: float,
     ramp: float = 0.1,
     lateral_acceleration: float | None = None,
+    *,
+    units: Units | None = None,
 ) -> Result:
-    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|.
+    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|;
+    a figure at the speed names it in ``units`` (``@u=60km/h``), else in SI.
 
     A figure that does not exist (the critical speed of an understeering kart)
     has neither; a parameter at zero (no locked axle) has elasticity zero.
@@ -148,7 +155,7 @@ def rows(
         partials = computed[figure]
         F = float(partials.value)
         # those at the speed U (as the registry says) carry it in their row name
-        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed})
+        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed}, units)
         block: list[dict[str, Value]] = []
         for parameter in parameters:
             derivative = clean(partials[parameter]) if math.isfinite(F) else None

@@ -26,7 +26,7 @@ from kartcli.cli.options import (
     load,
 )
 from kartcli.errors import InputError, printable
-from kartcli.manoeuvre import Manoeuvre
+from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
     from kartcli.analysis.figure_points import FigureAt
@@ -122,6 +122,7 @@ def plan(
     from kartcli.analysis.figure_points import figure_at, resolved
     from kartcli.analysis.target import Goal
     from kartcli.cli.options import value as one_value
+    from kartcli.inputs.values import written_unit
 
     given: dict[str, float | None] = {
         "speed": one_value(speed, "speed", "--speed", warn=warn) if speed is not None else None,
@@ -129,6 +130,12 @@ def plan(
         if radius is not None
         else None,
         "steer_angle": _steer(steer, warn) if steer is not None else None,
+    }
+    # a label names a point in the unit its option was written in (@u=60km/h)
+    units = {
+        variable: written_unit(text, OPERATING_DIMENSIONS[variable])[0]
+        for variable, text in (("speed", speed), ("radius", radius), ("steer_angle", steer))
+        if text is not None
     }
     goals = []
     for text, wanted in zip(figures, values, strict=True):
@@ -140,10 +147,10 @@ def plan(
                 f"--figure {printable(name)}: is yes or no, not a number; target a number such "
                 "as the critical_speed instead"
             )
-        at = figure_at(text, manoeuvre, given, "--figure")
+        at = figure_at(text, manoeuvre, given, "--figure", units)
         goals.append(Goal(at, target_value(wanted, at)))
-    labels = [g.figure.label for g in goals]
-    if len(set(labels)) != len(labels):
+    same = [g.figure.identity for g in goals]
+    if len(set(same)) != len(same):
         raise InputError("--figure: a figure is given twice")
     options: dict[str, tuple[str, str | None]] = {
         "speed": ("--speed", speed),
