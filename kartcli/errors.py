@@ -8,7 +8,7 @@ are also :class:`ValueError`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from enum import IntEnum
 
 
@@ -87,6 +87,21 @@ def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
 
     close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+#: A list of choices a one-line message shows whole; a longer one is cut to its first
+#: :data:`SHOWN_CHOICES`, with where the whole list is.
+MAX_CHOICES = 12
+SHOWN_CHOICES = 10
+
+
+def choices(names: Sequence[str], see: str) -> str:
+    """``a, b, c`` for a short list of valid choices; for a long one (more than
+    :data:`MAX_CHOICES`), its first :data:`SHOWN_CHOICES` and ``…; see `kartcli figures```,
+    ``see`` saying where the whole list is, so that a one-line error stays readable."""
+    if len(names) <= MAX_CHOICES:
+        return ", ".join(names)
+    return f"{', '.join(names[:SHOWN_CHOICES])}, … ({len(names)} in all); see {see}"
 
 
 class Spelling:

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from kartcli.analysis.figures import (
     ALIASES,
     DIGITS,
+    FIGURE_LIST,
     FIGURES,
     SUFFIXES,
     Evaluation,
@@ -29,7 +30,7 @@ from kartcli.analysis.figures import (
     label,
     named,
 )
-from kartcli.errors import InputError, NotComputableError, printable, suggest
+from kartcli.errors import InputError, NotComputableError, choices, printable, suggest
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 
 if TYPE_CHECKING:
@@ -175,7 +176,7 @@ def figure_at(
         names = [*FIGURES, *ALIASES]
         raise InputError(
             f"{option} {printable(name)}: unknown figure{suggest(name, names)}; "
-            f"expected one of {', '.join(names)}"
+            f"expected one of {choices(names, FIGURE_LIST)}"
         )
     figure = FIGURES[name]
     point = {**given, **_written_point(written, text, option)}
@@ -201,8 +202,7 @@ def figure_at(
                 at[n] = float(v)
     ordered = {n: at[n] for n in SUFFIXES if n in at}
     taken = tuple(n for n in ordered if n not in extra)
-    shown = {**(units or {}), **_written_units(written)}
-    row = figure.label(manoeuvre, at, shown)
+    row = figure.label(manoeuvre, at, {**(units or {}), **_written_units(written)})
     return FigureAt(name, manoeuvre, tuple(ordered.items()), row, taken)
 
 

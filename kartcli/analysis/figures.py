@@ -523,6 +523,8 @@ _REGISTRY = (
     ),
     *(_of_frequency(output, metric) for output in _OUTPUTS for metric in _FREQUENCY_METRICS),
 )
+#: Where a message that cuts the list of figures sends the reader for all of them.
+FIGURE_LIST = "`kartcli figures`"
 #: Every figure by name, in the order sweeps give them.
 FIGURES: dict[str, Figure] = {figure.name: figure for figure in _REGISTRY}
 #: The aliases by name, each with the name of its figure.

@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from kartcli.analysis.figures import FIGURES
-from kartcli.errors import InputError, ModelWarning, printable, suggest
+from kartcli.analysis.figures import FIGURE_LIST, FIGURES
+from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
     NOT_KARTS,
@@ -359,13 +359,14 @@ class _Reader:
         }
         figure = text.get("figure")
         if "figure" not in fields:
-            self.problem(node, f"{where}: no 'figure'; expected one of {', '.join(FIGURES)}")
+            listed = choices(list(FIGURES), FIGURE_LIST)
+            self.problem(node, f"{where}: no 'figure'; expected one of {listed}")
         elif figure is not None and figure not in FIGURES:
             hint = suggest(figure, list(FIGURES))
             self.problem(
                 fields["figure"][1],
                 f"{where}: unknown figure '{printable(figure)}'{hint}; expected one of "
-                f"{', '.join(FIGURES)}",
+                f"{choices(list(FIGURES), FIGURE_LIST)}",
             )
             figure = None
         if figure is not None:

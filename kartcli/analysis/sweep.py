@@ -19,7 +19,14 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
 from kartcli import dynamics
-from kartcli.analysis.figures import DEFAULT_TEST, FIGURES, Evaluation, Transient
+from kartcli.analysis.figures import (
+    DEFAULT_TEST,
+    FIGURE_LIST,
+    FIGURES,
+    SUFFIXES,
+    Evaluation,
+    Transient,
+)
 from kartcli.analysis.result import Result, Value, clean
 from kartcli.analysis.validity import (
     NoSteadyState,
@@ -27,7 +34,7 @@ from kartcli.analysis.validity import (
     small_angle_warnings,
     values_of,
 )
-from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling, suggest
+from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling, choices, suggest
 from kartcli.inputs.karts import (
     KEYS,
     KartConfig,
@@ -207,10 +214,23 @@ def _figures(
     if not names:
         raise InputError(f"{spelling('figures')}: expected one or more figures")
     for name in names:
+        stem, *written = (part.strip() for part in name.split("@"))
+        if written and stem in FIGURES:
+            # a row name of another command (damping_ratio@u=60km/h): the grid gives points
+            variables = {suffix: variable for variable, suffix in SUFFIXES.items()}
+            vary = " and ".join(
+                spelling.entry("vary", variables.get(suffix.strip(), suffix.strip()), value.strip())
+                for suffix, _, value in (part.partition("=") for part in written)
+            )
+            raise InputError(
+                f"{spelling('figures', key=name)}: a sweep takes its points from its grid; "
+                f"give {stem} with {vary}"
+            )
         if name not in FIGURES:
             raise InputError(
                 f"{spelling('figures', key=name)}: unknown figure"
-                f"{suggest(name, list(FIGURES))}; expected some of {', '.join(FIGURES)}"
+                f"{suggest(name, list(FIGURES))}; expected some of "
+                f"{choices(list(FIGURES), FIGURE_LIST)}"
             )
         missing = [n for n in FIGURES[name].needs(manoeuvre) if n not in varied]
         if missing:

@@ -44,6 +44,7 @@ COMMANDS = (
     "check",
     "montecarlo",
     "target",
+    "figures",
 )
 
 SETTINGS: dict[str, Any] = {

@@ -284,11 +284,12 @@ class Destination(NamedTuple):
             return list(available)
         for name in self.columns:
             if name not in available:
-                from kartcli.errors import suggest
+                from kartcli.errors import choices, suggest
 
+                listed = choices(available, "the header of --format csv without --columns")
                 raise InputError(
                     f"--columns {printable(name)}: not a column of this output"
-                    f"{suggest(name, list(available))}; its columns are {', '.join(available)}"
+                    f"{suggest(name, list(available))}; its columns are {listed}"
                 )
         return list(self.columns)
 

@@ -256,6 +256,16 @@ COLUMNS: dict[str, Column] = {
     ),
     "tractive_force": Column("N", "N", 1.0, "Fx2 = Fy1 δ − m v r, to hold the speed"),
     "axle_scrub_power": Column("W", "W", 1.0, "−Mz2 r: lost in rear longitudinal slip"),
+    "si_unit": _text("a figure's unit in CSV, JSON and Parquet", header="SI unit", rank=SECONDARY),
+    "table_unit": _text("a figure's unit in tables", header="table unit"),
+    "needs": _text("the operating variables a figure needs, per manoeuvre"),
+    "on_line": _text(
+        "true for a figure of the handling line, which needs a lateral acceleration too "
+        "where a viscous or clutch differential bends the line",
+        header="on line",
+        rank=SECONDARY,
+    ),
+    "description": _text("what a figure is, in one line"),
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),

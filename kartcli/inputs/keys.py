@@ -306,6 +306,8 @@ KEYS: dict[str, KeySpec] = {
 
 #: Keys that take a number, i.e. that `--set` and `sweep --vary` can give a value.
 NUMERIC_KEYS = tuple(key for key, spec in KEYS.items() if spec.dimension is not None)
+#: Where a message that cuts a list of keys sends the reader for all of them.
+KEY_LIST = "the keys of docs/kart-file.md"
 
 #: The key of each model symbol, so that the model's errors speak the user's language.
 KEY_OF_SYMBOL = {spec.symbol: key for key, spec in KEYS.items() if spec.symbol is not None}

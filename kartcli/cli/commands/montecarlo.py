@@ -568,8 +568,8 @@ def parse_tolerance(item: str) -> Tolerance:
     import math
 
     from kartcli.analysis.montecarlo import Tolerance
-    from kartcli.errors import printable, suggest
-    from kartcli.inputs.keys import KEYS
+    from kartcli.errors import choices, printable, suggest
+    from kartcli.inputs.keys import KEY_LIST, KEYS
     from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
 
     key, sep, spec = item.partition("=")
@@ -584,7 +584,7 @@ def parse_tolerance(item: str) -> Tolerance:
     if key not in KEYS or KEYS[key].dimension is None:
         raise InputError(
             f"{option}: not a numeric kart-file key{suggest(key, numeric)}; "
-            f"expected one of {', '.join(numeric)}"
+            f"expected one of {choices(numeric, KEY_LIST)}"
         )
     if not KEYS[key].used:
         raise InputError(f"{option}: the model does not use {key}; varying it changes nothing")

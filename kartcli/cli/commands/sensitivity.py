@@ -182,11 +182,65 @@ def rows(
     missing.add(config.label, config.kart, speed)
     title = f"Sensitivity at {speed * KMH:g} km/h"
     notes = [
-        "elasticity: % change of the figure per % change of the parameter; derivative in "
-        "SI units of the figure per SI unit of the parameter, analytic (exact to rounding)."
+        "elasticity: % change of the figure per % change of the parameter; derivative, "
+        "analytic (exact to rounding), in the table in the figure's unit per the "
+        "parameter's (deg/g per mm), in CSV and JSON in SI units of the figure per SI unit "
+        "of the parameter (rad/(m/s²) per m)."
     ]
-    return Result(
+    result = Result(
         title, SENSITIVITY_COLUMNS, found, notes, warnings=beyond.warnings() + missing.warnings()
+    )
+    result.layout = lambda colour: to_table(result, colour=colour)
+    return result
+
+
+def derivative_unit(figure: str, parameter: str) -> tuple[str, float]:
+    """The table unit of dF/dp, ``deg/g per mm``, and its scale from SI: the figure's
+    table unit per the parameter's (docs/commands/sensitivity.md, "Columns")."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.inputs.columns import COLUMNS
+
+    of, per = COLUMNS[column_of(figure)], COLUMNS[parameter]
+    unit = " per ".join(u for u in (of.table_unit, per.table_unit) if u)
+    if per.table_unit and not of.table_unit:
+        unit = f"per {per.table_unit}"
+    return unit, of.scale / per.scale
+
+
+def to_table(result: Result, *, colour: bool) -> str:
+    """The rows with each value in its figure's engineering unit and each derivative in
+    that unit per the parameter's (:func:`derivative_unit`); fitted to a terminal
+    (kartcli.cli.render.fitted_text)."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.cli.render import WIDTH, fitted_text
+    from kartcli.inputs.columns import KEY, SECONDARY, engineering, scaled
+
+    headers = ["parameter", "figure", "value", "derivative", "unit", "elasticity", "method"]
+    lines = []
+    for row in result.rows:
+        figure, parameter = str(row["figure"]), str(row["parameter"])
+        unit, scale = derivative_unit(figure, parameter)
+        lines.append(
+            [
+                parameter,
+                figure,
+                engineering(column_of(figure), row["value"]),
+                scaled(row["derivative"], scale),
+                unit,
+                scaled(row["elasticity"]),
+                str(row["method"]),
+            ]
+        )
+    return fitted_text(
+        result.title,
+        headers,
+        lines,
+        names=headers,
+        ranks=[KEY, KEY, 1, 2, 2, 2, SECONDARY],
+        right=[False, False, True, True, False, True, False],
+        notes=result.notes,
+        colour=colour,
+        width=WIDTH.get(),
     )
 
 

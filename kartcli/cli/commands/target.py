@@ -191,8 +191,9 @@ def target_value(text: str, figure: FigureAt) -> float:
 
 
 def _check_keys(keys: list[str]) -> None:
-    from kartcli.errors import suggest
+    from kartcli.errors import choices, suggest
     from kartcli.inputs.karts import KEYS
+    from kartcli.inputs.keys import KEY_LIST
 
     numeric = [k for k, s in KEYS.items() if s.dimension is not None and s.used]
     for key in keys:
@@ -201,7 +202,7 @@ def _check_keys(keys: list[str]) -> None:
             unused = key in KEYS and KEYS[key].dimension is not None
             reason = "the model does not use it" if unused else f"not a numeric key{hint}"
             raise InputError(
-                f"--adjust {printable(key)}: {reason}; expected one of {', '.join(numeric)}"
+                f"--adjust {printable(key)}: {reason}; expected one of {choices(numeric, KEY_LIST)}"
             )
     if len(set(keys)) != len(keys):
         raise InputError("--adjust: a key is given twice")
