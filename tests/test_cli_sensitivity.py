@@ -201,3 +201,63 @@ def test_a_differential_adds_its_own_parameters(cli) -> None:
     run = cli("sensitivity", "formula-clutch", "--lateral-acceleration", "3", "-f", "csv")
     assert run.exit_code == 0
     assert "differential_preload" in {r["parameter"] for r in read_csv(run.stdout)[1]}
+
+
+# ---- the table in engineering units (issue 24) -----------------------------------------------
+
+
+def _table_rows(text: str) -> dict[tuple[str, str], list[str]]:
+    """The table's cells by (parameter, figure)."""
+    rows = {}
+    for line in text.splitlines():
+        if line.startswith("│"):
+            cells = [c.strip() for c in line.strip("│").split("│")]
+            rows[cells[0], cells[1]] = cells[2:]
+    return rows
+
+
+#: The table unit of each (figure, parameter) pair checked, and its factor from SI, written
+#: out here from the units' definitions: deg/g is (π/180) / 9.80665 rad/(m/s²), 1 mm is
+#: 0.001 m, 1 % is 0.01, 1 N/deg is 180/π N/rad, 1 km/h is 1/3.6 m/s.
+DEG_PER_G = 9.80665 / (math.pi / 180)
+ENGINEERING = {
+    ("understeer_gradient@u=60km/h", "rear_track"): ("deg/g per mm", DEG_PER_G / 1000),
+    ("understeer_gradient@u=60km/h", "rear_weight_fraction"): ("deg/g per %", DEG_PER_G / 100),
+    ("understeer_gradient@u=60km/h", "mass"): ("deg/g per kg", DEG_PER_G),
+    ("critical_speed", "front_cornering_stiffness"): ("km/h per N/deg", 3.6 * 180 / math.pi),
+    ("neutral_steer_speed", "rear_track"): ("km/h per mm", 3.6 / 1000),
+    ("damping_ratio@u=60km/h", "wheelbase"): ("per mm", 1 / 1000),
+    ("yaw_rate_bandwidth@u=60km/h", "front_cornering_stiffness"): ("Hz per N/deg", 180 / math.pi),
+    ("yaw_rate_phase_1hz@u=60km/h", "rear_slip_stiffness"): ("deg per N", 180 / math.pi),
+}
+
+
+def test_the_table_shows_derivatives_in_engineering_units_and_csv_in_si(cli) -> None:
+    args = ("sensitivity", "oversteer", "--speed", "60km/h")
+    table = _table_rows(cli(*args).stdout)
+    csv = {(r["parameter"], r["figure"]): r for r in read_csv(cli(*args, "-f", "csv").stdout)[1]}
+    for (figure, parameter), (unit, factor) in ENGINEERING.items():
+        value, derivative, shown_unit, elasticity, _ = table[parameter, figure]
+        assert shown_unit == unit
+        si = number(csv[parameter, figure]["derivative"])
+        assert float(derivative) == pytest.approx(si * factor, rel=5e-4)  # 4 digits shown
+        assert float(elasticity) == pytest.approx(
+            number(csv[parameter, figure]["elasticity"]), 5e-4
+        )
+        assert si != 0  # a pair whose conversion shows
+    # the values in the figure's table unit: K of oversteer at 60 km/h in deg/g, u_cr in km/h
+    k_row = csv["rear_track", "understeer_gradient@u=60km/h"]
+    value = table["rear_track", "understeer_gradient@u=60km/h"][0]
+    assert value.endswith(" deg/g")
+    assert float(value.split()[0]) == pytest.approx(number(k_row["value"]) * DEG_PER_G, rel=5e-4)
+    critical = table["mass", "critical_speed"][0]
+    assert critical.endswith(" km/h")
+    expected = number(csv["mass", "critical_speed"]["value"]) * 3.6
+    assert float(critical.split()[0]) == pytest.approx(expected, rel=5e-4)
+
+
+def test_the_csv_derivative_is_si_whatever_the_speed_unit(cli) -> None:
+    in_kmh = read_csv(cli("sensitivity", "oversteer", "--speed", "54km/h", "-f", "csv").stdout)[1]
+    in_si = read_csv(cli("sensitivity", "oversteer", "--speed", "15", "-f", "csv").stdout)[1]
+    assert [r["derivative"] for r in in_kmh] == [r["derivative"] for r in in_si]
+    assert [r["value"] for r in in_kmh] == [r["value"] for r in in_si]

@@ -148,6 +148,7 @@ def command_columns() -> list[tuple[str, str]]:
         compare,
         critical_speed,
         diagram,
+        figures,
         frequency_response,
         montecarlo,
         sensitivity,
@@ -184,6 +185,7 @@ def command_columns() -> list[tuple[str, str]]:
             "model`, the toleranced keys, the figures and events",
         ),
         ("`target`", listed(target.TARGET_COLUMNS)),
+        ("`figures`", listed(figures.FIGURES_COLUMNS)),
     ]
 
 
@@ -202,6 +204,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         compare,
         critical_speed,
         diagram,
+        figures,
         frequency_response,
         montecarlo,
         sensitivity,
@@ -234,6 +237,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         "check": [("", check.CHECK_COLUMNS)],
         "montecarlo": [("", montecarlo.MONTECARLO_COLUMNS)],
         "target": [("", target.TARGET_COLUMNS)],
+        "figures": [("", figures.FIGURES_COLUMNS)],
     }
 
 

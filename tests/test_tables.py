@@ -50,6 +50,7 @@ TABLES = {
         "--adjust",
         "rear_weight_fraction",
     ],
+    "figures": ["figures"],
     "diagram": ["diagram", "reference", "-f", "csv"],  # no table: CSV whatever the terminal
 }
 #: What a terminal shows a table at most.

@@ -199,7 +199,9 @@ COLUMNS: dict[str, Column] = {
     "source": _text("where the value came from: the file, --set, or derived"),
     "setup": _text("as `config`, made unique (#2) when a file is compared with itself", rank=KEY),
     "figure": _text(
-        "parameter key or figure name; @u= and @R= give the speed (m/s) or radius (m)", rank=KEY
+        "parameter key or figure name; @u=, @R=, @delta=, @ay= give the point (speed, radius, "
+        "steer angle, lateral acceleration), SI when bare, else in the unit given (@u=60km/h)",
+        rank=KEY,
     ),
     "delta": Column("", "", 1.0, "value minus the base setup's, in the row's unit", digits=6),
     "derivative": Column("", "", 1.0, "dF/dp in SI units of the figure per SI unit of p", digits=6),
@@ -265,7 +267,7 @@ COLUMNS: dict[str, Column] = {
         header="on line",
         rank=SECONDARY,
     ),
-    "description": _text("what a figure is, in one line"),
+    "meaning": _text("what a figure is, in one line"),
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),

@@ -15,7 +15,7 @@ from kartcli.cli.options import Columns, FormatOption, Output, Strict, destinati
 if TYPE_CHECKING:
     from kartcli.analysis.figures import Figure, Needs
 
-FIGURES_COLUMNS = ("figure", "si_unit", "table_unit", "needs", "on_line", "description")
+FIGURES_COLUMNS = ("figure", "si_unit", "table_unit", "needs", "on_line", "meaning")
 
 
 def command(
@@ -59,7 +59,7 @@ def _row(
         "table_unit": figure.table_unit,
         "needs": needed,
         "on_line": on_line,
-        "description": description or figure.description,
+        "meaning": description or figure.description,
     }
 
 
