@@ -152,3 +152,26 @@ def test_one_figure_at_one_point_is_listed_once_whatever_its_units(cli) -> None:
         "--adjust", "rear_track", "--adjust", "mass",
     )  # fmt: skip
     assert run.exit_code == 2 and "given twice" in run.stderr
+
+
+def test_a_requirement_of_a_figure_named_at_its_point_says_how_to_write_it(cli, tmp_path) -> None:
+    """A row name copied from another command into a spec is read as what it names: the
+    figure, and its point as the requirement's fields."""
+    spec = tmp_path / "spec.yaml"
+    spec.write_text(
+        "configs: [reference]\nrequirements:\n  - figure: understeer_gradient@u=60km/h@ay=0.4g\n"
+        "    min: 0.2 deg/g\n"
+    )
+    run = cli("check", str(spec))
+    assert run.exit_code == 2 and run.stdout == ""
+    assert run.stderr == (
+        f"kartcli: error: {spec}:3: requirement 1: figure 'understeer_gradient@u=60km/h@ay=0.4g' "
+        "names its point; write figure: understeer_gradient with the point as fields "
+        "(speed: 60km/h, lateral_acceleration: 0.4g)\n"
+    )
+    # as it says: the same requirement, written so, is met
+    spec.write_text(
+        "configs: [reference]\nrequirements:\n  - figure: understeer_gradient\n"
+        "    speed: 60km/h\n    lateral_acceleration: 0.4g\n    min: 0.2 deg/g\n"
+    )
+    assert cli("check", str(spec)).exit_code == 0

@@ -399,9 +399,10 @@ def test_every_problem_of_a_file_on_its_line(tmp_path, case) -> None:
     path = tmp_path / "spec.yaml"
     path.write_text(text)
     directory = "the current directory" if path.parent == Path() else f"'{tmp_path}'"
+    # the first ten figures, and where the rest are: a line stays readable
+    listed = f"{', '.join(list(FIGURES)[:10])}, … ({len(FIGURES)} in all); see `kartcli figures`"
     wanted = [
-        (line, m.replace("DIR", directory).replace("FIGURES", ", ".join(FIGURES)))
-        for line, m in expected
+        (line, m.replace("DIR", directory).replace("FIGURES", listed)) for line, m in expected
     ]
     assert problems(str(path)) == wanted
 

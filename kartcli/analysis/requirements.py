@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from kartcli.analysis.figures import FIGURE_LIST, FIGURES
+from kartcli.analysis.figures import FIGURE_LIST, FIGURES, SUFFIXES
 from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
@@ -361,6 +361,10 @@ class _Reader:
         if "figure" not in fields:
             listed = choices(list(FIGURES), FIGURE_LIST)
             self.problem(node, f"{where}: no 'figure'; expected one of {listed}")
+        elif figure is not None and "@" in figure and at_a_point(figure) is not None:
+            # a row name of another command (damping_ratio@u=60km/h): fields give the point
+            self.problem(fields["figure"][1], f"{where}: {at_a_point(figure)}")
+            figure = None
         elif figure is not None and figure not in FIGURES:
             hint = suggest(figure, list(FIGURES))
             self.problem(
@@ -631,3 +635,21 @@ def shown(name: str, value: object) -> str | None:
     column = COLUMNS[name]
     text = scaled(value, column.scale, column.digits)
     return f"{text} {column.table_unit}" if column.table_unit else text
+
+
+def at_a_point(figure: str) -> str | None:
+    """What to write instead of a figure named at its point (``damping_ratio@u=60km/h``):
+    the figure, and the point as the requirement's fields (``speed: 60km/h``); None when
+    the name before the point is no figure."""
+    name, *written = (part.strip() for part in figure.split("@"))
+    if name not in FIGURES:
+        return None
+    variables = {suffix: variable for variable, suffix in SUFFIXES.items()}
+    point = ", ".join(
+        f"{variables.get(suffix.strip(), suffix.strip())}: {value.strip()}"
+        for suffix, _, value in (part.partition("=") for part in written)
+    )
+    return (
+        f"figure '{printable(figure)}' names its point; write figure: {name} with the "
+        f"point as fields ({point})"
+    )
