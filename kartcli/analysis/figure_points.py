@@ -4,9 +4,10 @@
 :data:`kartcli.analysis.figures.FIGURES` at given speeds, radii or steer angles, for
 the kart or its ordinary counterpart. A :class:`FigureAt` is one of them,
 named as ``compare`` names its rows (the registry's label grammar,
-:data:`kartcli.analysis.figures.SUFFIXES`): the speed (m/s) after ``@u=``,
-the radius (m) after ``@R=``, the steer angle (rad) after ``@delta=``; an
-alias of the registry (``understeer_gradient_ordinary``, K0) is a name too.
+:data:`kartcli.analysis.figures.SUFFIXES`): the speed after ``@u=``, the
+radius after ``@R=``, the steer angle after ``@delta=``, each SI when bare or in
+the unit it was given in (``@u=60km/h``); an alias of the registry
+(``understeer_gradient_ordinary``, K0) is a name too.
 This module reads such names as the options give them (:func:`figure_at`).
 """
 
