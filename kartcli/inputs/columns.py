@@ -199,7 +199,9 @@ COLUMNS: dict[str, Column] = {
     "source": _text("where the value came from: the file, --set, or derived"),
     "setup": _text("as `config`, made unique (#2) when a file is compared with itself", rank=KEY),
     "figure": _text(
-        "parameter key or figure name; @u= and @R= give the speed (m/s) or radius (m)", rank=KEY
+        "parameter key or figure name; @u=, @R=, @delta=, @ay= give the point (speed, radius, "
+        "steer angle, lateral acceleration), SI when bare, else in the unit given (@u=60km/h)",
+        rank=KEY,
     ),
     "delta": Column("", "", 1.0, "value minus the base setup's, in the row's unit", digits=6),
     "derivative": Column("", "", 1.0, "dF/dp in SI units of the figure per SI unit of p", digits=6),
@@ -256,6 +258,16 @@ COLUMNS: dict[str, Column] = {
     ),
     "tractive_force": Column("N", "N", 1.0, "Fx2 = Fy1 δ − m v r, to hold the speed"),
     "axle_scrub_power": Column("W", "W", 1.0, "−Mz2 r: lost in rear longitudinal slip"),
+    "si_unit": _text("a figure's unit in CSV, JSON and Parquet", header="SI unit", rank=SECONDARY),
+    "table_unit": _text("a figure's unit in tables", header="table unit"),
+    "needs": _text("the operating variables a figure needs, per manoeuvre"),
+    "on_line": _text(
+        "true for a figure of the handling line, which needs a lateral acceleration too "
+        "where a viscous or clutch differential bends the line",
+        header="on line",
+        rank=SECONDARY,
+    ),
+    "meaning": _text("what a figure is, in one line"),
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),

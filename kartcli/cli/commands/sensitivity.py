@@ -38,6 +38,7 @@ from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
+    from kartcli.analysis.figures import Units
     from kartcli.inputs.karts import KartConfig
 
 SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
@@ -89,6 +90,7 @@ def command(
 ) -> None:
     """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
     from kartcli.cli.writers import emit
+    from kartcli.inputs.values import written_unit
 
     out = destination("sensitivity", fmt, output, columns, strict)
     at = value(speed, "speed", "--speed", warn=out.warn)
@@ -97,7 +99,9 @@ def command(
     if lateral_acceleration is not None:
         along = value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=out.warn)
     (kart,) = load([config], sets, warn=out.warn)
-    emit(rows(kart, at, T, along), out, configs=[kart])
+    # row names give the speed in the unit --speed was written in (@u=60km/h)
+    units = {"speed": written_unit(speed, "speed")[0]}
+    emit(rows(kart, at, T, along, units=units), out, configs=[kart])
 
 
 def rows(
@@ -105,8 +109,11 @@ def rows(
     speed: float,
     ramp: float = 0.1,
     lateral_acceleration: float | None = None,
+    *,
+    units: Units | None = None,
 ) -> Result:
-    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|.
+    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|;
+    a figure at the speed names it in ``units`` (``@u=60km/h``), else in SI.
 
     A figure that does not exist (the critical speed of an understeering kart)
     has neither; a parameter at zero (no locked axle) has elasticity zero.
@@ -148,7 +155,7 @@ def rows(
         partials = computed[figure]
         F = float(partials.value)
         # those at the speed U (as the registry says) carry it in their row name
-        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed})
+        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed}, units)
         block: list[dict[str, Value]] = []
         for parameter in parameters:
             derivative = clean(partials[parameter]) if math.isfinite(F) else None
@@ -175,11 +182,65 @@ def rows(
     missing.add(config.label, config.kart, speed)
     title = f"Sensitivity at {speed * KMH:g} km/h"
     notes = [
-        "elasticity: % change of the figure per % change of the parameter; derivative in "
-        "SI units of the figure per SI unit of the parameter, analytic (exact to rounding)."
+        "elasticity: % change of the figure per % change of the parameter; derivative, "
+        "analytic (exact to rounding), in the table in the figure's unit per the "
+        "parameter's (deg/g per mm), in CSV and JSON in SI units of the figure per SI unit "
+        "of the parameter (rad/(m/s²) per m)."
     ]
-    return Result(
+    result = Result(
         title, SENSITIVITY_COLUMNS, found, notes, warnings=beyond.warnings() + missing.warnings()
+    )
+    result.layout = lambda colour: to_table(result, colour=colour)
+    return result
+
+
+def derivative_unit(figure: str, parameter: str) -> tuple[str, float]:
+    """The table unit of dF/dp, ``deg/g per mm``, and its scale from SI: the figure's
+    table unit per the parameter's (docs/commands/sensitivity.md, "Columns")."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.inputs.columns import COLUMNS
+
+    of, per = COLUMNS[column_of(figure)], COLUMNS[parameter]
+    unit = " per ".join(u for u in (of.table_unit, per.table_unit) if u)
+    if per.table_unit and not of.table_unit:
+        unit = f"per {per.table_unit}"
+    return unit, of.scale / per.scale
+
+
+def to_table(result: Result, *, colour: bool) -> str:
+    """The rows with each value in its figure's engineering unit and each derivative in
+    that unit per the parameter's (:func:`derivative_unit`); fitted to a terminal
+    (kartcli.cli.render.fitted_text)."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.cli.render import WIDTH, fitted_text
+    from kartcli.inputs.columns import KEY, SECONDARY, engineering, scaled
+
+    headers = ["parameter", "figure", "value", "derivative", "unit", "elasticity", "method"]
+    lines = []
+    for row in result.rows:
+        figure, parameter = str(row["figure"]), str(row["parameter"])
+        unit, scale = derivative_unit(figure, parameter)
+        lines.append(
+            [
+                parameter,
+                figure,
+                engineering(column_of(figure), row["value"]),
+                scaled(row["derivative"], scale),
+                unit,
+                scaled(row["elasticity"]),
+                str(row["method"]),
+            ]
+        )
+    return fitted_text(
+        result.title,
+        headers,
+        lines,
+        names=headers,
+        ranks=[KEY, KEY, 1, 2, 2, 2, SECONDARY],
+        right=[False, False, True, True, False, True, False],
+        notes=result.notes,
+        colour=colour,
+        width=WIDTH.get(),
     )
 
 
