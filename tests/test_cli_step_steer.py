@@ -437,3 +437,26 @@ def test_plot(cli, tmp_path, suffix: str) -> None:
 def test_bad_options_are_one_line_and_exit_2(cli, args, message: str) -> None:
     run = cli("step-steer", "reference", *args)
     assert (run.exit_code, run.stdout, run.stderr) == (2, "", f"kartcli: error: {message}\n")
+
+
+def test_an_overshoot_of_rounding_level_has_no_peak(cli) -> None:
+    """Near critical damping the reference kart's a_y overshoots by 1e-19 to 1e-10 (issue 24:
+    shown as 5.551e-12 % with a peak seconds later): below the documented threshold of 1e-9
+    of the steady value there is no peak time, no TB factor from it, and the overshoot is 0."""
+    run = cli("step-steer", "reference", "--speed", "60:75:1", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    rows = read_csv(run.stdout)[1]
+    assert len(rows) == 32
+    for row in rows:
+        for output in ("yaw_rate", "lateral_acceleration"):
+            overshoot = number(row[f"{output}_overshoot"])
+            peak = row[f"{output}_peak_time"]
+            assert overshoot == 0 or overshoot > transient.OVERSHOOT_THRESHOLD, row
+            assert (peak == "") is (overshoot == 0), row
+        assert (row["tb_factor"] == "") is (row["yaw_rate_peak_time"] == "")
+    kart = {number(r["speed"]): r for r in rows if r["model"] == "kart"}
+    for u in (61.0, 62.0, 63.0):  # 5.5e-19, 3.3e-13 and 8.7e-11 before
+        assert kart[u]["lateral_acceleration_peak_time"] == ""
+        assert kart[u]["lateral_acceleration_overshoot"] == "0.0"
+    table = cli("step-steer", "reference", "--speed", "60:75:1").stdout
+    assert "e-1" not in table and "e-2" not in table

@@ -342,7 +342,8 @@ def assert_metrics_match(model: Kart, u: float, T: float) -> None:
             assert abs(ours[3] - overshoot) < OVERSHOOT_TOLERANCE, (context, output)
         elif ours[3] == 0:
             assert math.isnan(ours[2])
-            assert overshoot < 1e-10, (context, output, overshoot)
+            # no peak at or below the threshold: the integration's excess is that small too
+            assert overshoot < tr.OVERSHOOT_THRESHOLD + 1e-10, (context, output, overshoot)
         else:  # a tiny overshoot: its time is ill-conditioned, its size is not
             assert abs(ours[3] - overshoot) < OVERSHOOT_TOLERANCE, (context, output)
     A, _ = numeric_A_B(model, u)
@@ -602,6 +603,28 @@ def test_critically_damped_response_is_smooth_and_matches_the_integration() -> N
     for u in (u_c * (1 - 1e-9), u_c, u_c * (1 + 1e-9), u_c * (1 + 1e-4)):
         assert_history_matches_lsim(ordinary, u, 0.1, 3.0)
         assert_metrics_match(ordinary, u, 0.1)
+
+
+@pytest.mark.parametrize(
+    ("excess", "has_peak"), [(1e-6, True), (1e-8, True), (1e-10, False), (1e-13, False)]
+)
+def test_an_overshoot_of_rounding_level_is_no_peak(excess: float, has_peak: bool) -> None:
+    """H = 1 / (s² + 2ζ s + 1), an ideal step: the textbook overshoot e^{−πζ/√(1−ζ²)} at
+    τ = π/√(1−ζ²). Above the documented threshold (1e-9 of the steady value) it is
+    reported; at or below it there is no peak time and the overshoot is 0."""
+    assert tr.OVERSHOOT_THRESHOLD == 1e-9  # docs/model.md, "Step-steer metrics"
+    log = math.log(1 / excess)
+    zeta = log / math.hypot(math.pi, log)
+    tf = tr.TransferFunction(0.0, 0.0, 1.0, -2 * zeta, 1.0)
+    metrics = tr.step_metrics(tf, 1.0, 0.0)
+    if has_peak:
+        assert metrics.overshoot == pytest.approx(excess, rel=1e-6)
+        assert metrics.peak_time == pytest.approx(math.pi / math.sqrt(1 - zeta**2), rel=1e-9)
+    else:
+        assert metrics.overshoot == 0.0 and math.isnan(metrics.peak_time)
+    partials = tr.step_metric_partials(tf, 0.0)
+    assert bool(partials["overshoot"].value[0] > 0) is has_peak
+    assert bool(np.isnan(partials["peak_time"].value[0])) is not has_peak
 
 
 def test_exact_repeated_eigenvalue_against_the_textbook_closed_form() -> None:

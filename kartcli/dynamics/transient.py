@@ -58,6 +58,10 @@ Array: TypeAlias = "npt.NDArray[np.float64]"
 
 #: Fraction of the steady value that defines the response time (ISO 7401).
 RESPONSE_LEVEL = 0.9
+#: Relative excess ``max(y/y_ss) − 1`` at or below which a response has no peak and no
+#: overshoot: rounding level, where the last overshoot before critical damping dies out
+#: (docs/model.md, "Step-steer metrics").
+OVERSHOOT_THRESHOLD = 1e-9
 #: Default duration of the steer ramp, s (ISO 7401 asks for 0.05 s to 0.15 s).
 DEFAULT_RAMP_TIME = 0.1
 #: Default steady lateral acceleration of a step-steer test, m/s² (ISO 7401's usual level).
@@ -584,8 +588,11 @@ class StepMetrics(NamedTuple):
 
     steady: ArrayLike  #: steady value after the step, output unit
     response_time: ArrayLike  #: t50 to the first reaching of 90 % of steady, s (may be < 0)
-    peak_time: ArrayLike  #: t50 to the global maximum, s; NaN when it never exceeds steady
-    overshoot: ArrayLike  #: (maximum − steady) / steady; 0 when it never exceeds steady
+    #: t50 to the global maximum, s; NaN when it never exceeds steady by more than
+    #: :data:`OVERSHOOT_THRESHOLD`
+    peak_time: ArrayLike
+    #: (maximum − steady) / steady; 0 when that is at most :data:`OVERSHOOT_THRESHOLD`
+    overshoot: ArrayLike
 
 
 class StepSteer(NamedTuple):
@@ -625,9 +632,10 @@ def step_metrics(
         The steady value ``δ0 H(0)`` and, from ``t50 = T/2``: the first time
         the response reaches 90 % of it; the time of its global maximum over
         ``t ≥ 0`` (the end of the ramp, or ``0+`` for an ideal step, when
-        that is the maximum) when the maximum exceeds the steady value; the
-        overshoot ``(max − steady)/steady``. NaN without a steady state or
-        with ``δ0 = 0``.
+        that is the maximum) when the maximum exceeds the steady value by
+        more than :data:`OVERSHOOT_THRESHOLD` of it; the overshoot
+        ``(max − steady)/steady``, 0 at or below that threshold. NaN without a
+        steady state or with ``δ0 = 0``.
     """
     delta_0 = np.asarray(steer_angle, dtype=float)
     T = np.asarray(ramp_time, dtype=float)
@@ -695,7 +703,8 @@ class _Instants(NamedTuple):
     #: analyse, already above 90 %), not a crossing: it does not move with the kart.
     t_90_pinned: npt.NDArray[np.bool_]
     peak_at: Array
-    peak_excess: Array  #: max of y − 1; the peak exists where it is > 0
+    #: max of y − 1; the peak exists where it is above :data:`OVERSHOOT_THRESHOLD`
+    peak_excess: Array
     #: The peak is a stationary point (ẏ = 0), not the start or the end of the ramp.
     peak_stationary: npt.NDArray[np.bool_]
 
@@ -704,7 +713,7 @@ def _normalised_metrics(rs: _FlatRampStep) -> tuple[Array, Array, Array]:
     """Response time, peak time and overshoot of a response whose steady value is 1."""
     instants = _instants(rs)
     t_50 = rs.ramp_time / 2
-    exceeds = instants.peak_excess > 0
+    exceeds = instants.peak_excess > OVERSHOOT_THRESHOLD
     return (
         instants.t_90 - t_50,
         np.where(exceeds, instants.peak_at - t_50, np.nan),
@@ -1319,7 +1328,7 @@ def step_metric_partials(
     results["response_time"].value[ok] = instants.t_90 - t_50
     for c in COEFFICIENTS:
         results["response_time"].d[c][ok] = np.where(moving, -d_y[c] / rate, 0.0)
-    exceeds = instants.peak_excess > 0
+    exceeds = instants.peak_excess > OVERSHOOT_THRESHOLD
     _, _, curvature, d_peak, d_peak_rate = _response_partials(p, T_ok, instants.peak_at)
     results["overshoot"].value[ok] = np.where(exceeds, instants.peak_excess, 0.0)
     results["peak_time"].value[ok] = np.where(exceeds, instants.peak_at - t_50, np.nan)
