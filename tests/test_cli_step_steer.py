@@ -383,10 +383,10 @@ def test_table_in_engineering_units(cli) -> None:
         "yaw rate steady deg/s",
         "yaw rate overshoot %",
         "tb factor s·deg",
-        "lateral acceleration steady g",
+        "a_y steady g",
     ):
         assert header in headers
-    assert "lateral acceleration peak time s" not in headers  # empty in every row
+    assert "a_y peak time s" not in headers  # empty in every row
 
 
 @pytest.mark.parametrize("suffix", ["png", "svg", "pdf"])

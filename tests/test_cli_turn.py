@@ -236,7 +236,7 @@ def test_the_table_is_in_engineering_units(cli) -> None:
         "a_y g",
         "yaw rate deg/s",
         "locked axle moment N m",
-        "axle scrub power W",
+        "scrub power W",
     ):
         assert shown in headers
     kart = load_kart("formula-viscous").kart

@@ -15,7 +15,7 @@ import pytest
 from kartcli.analysis.result import Result, Value
 from kartcli.cli import writers
 from kartcli.cli.render import render
-from kartcli.inputs.karts import SHIPPED_DIR
+from kartcli.inputs.karts import SHIPPED_DIR, load_kart
 from tests.conftest import table_headers
 
 TABLES = {
@@ -102,6 +102,48 @@ def test_stability_at_80_columns_leaves_out_the_least_needed_and_says_so(cli, mo
         "Left out to fit 80 columns: trace, determinant, eigenvalue_1_im, eigenvalue_2_re, "
         "eigenvalue_2_im (--columns or --format csv shows them)."
     )
+
+
+def test_step_steer_at_80_columns_keeps_its_response_metrics(cli, monkeypatch) -> None:
+    """The metrics are what a step-steer test is for; the steady values (a_y's is the level
+    asked for) go first (issue 24: every metric went, and only the steady values stayed)."""
+    run = _on_terminal(cli, monkeypatch, 80, *TABLES["step-steer"])
+    assert max(len(line) for line in run.stdout.splitlines()) <= 80
+    headers = table_headers(run.stdout)
+    assert headers[:3] == ["config", "model", "speed km/h"]
+    for kept in (
+        "yaw rate response time s",
+        "yaw rate peak time s",
+        "yaw rate overshoot %",
+    ):
+        assert kept in headers
+    assert not any("steady" in h for h in headers)
+    assert "0.06416" in run.stdout  # the reference kart's yaw-rate response time (doc page)
+
+
+def test_turn_at_80_columns_keeps_tractive_force_and_scrub_power(cli, monkeypatch) -> None:
+    run = _on_terminal(cli, monkeypatch, 80, *TABLES["turn"])
+    assert max(len(line) for line in run.stdout.splitlines()) <= 80
+    headers = table_headers(run.stdout)
+    assert headers[:5] == ["config", "model", "speed km/h", "radius m", "steer deg"]
+    assert "tractive force N" in headers and "scrub power W" in headers
+
+
+@pytest.mark.parametrize("configs", [["oversteer"], ["reference", "formula-clutch"]])
+def test_show_at_80_columns_keeps_value_and_unit_and_wraps_the_description(
+    cli, monkeypatch, configs
+) -> None:
+    run = _on_terminal(cli, monkeypatch, 80, "show", *configs)
+    assert max(len(line) for line in run.stdout.splitlines()) <= 80
+    assert table_headers(run.stdout) == ["config", "parameter", "value", "unit"]
+    assert "│ kg m² │" in run.stdout and "│ N/rad │" in run.stdout
+    description = load_kart(configs[0]).text["description"]
+    body = run.stdout.split("┡")[1]
+    cells = [line.split("│")[3] for line in body.splitlines() if line.startswith("│")]
+    words = [w for cell in cells for w in cell.split()]
+    # the description's words, in order, wrapped over several lines of its cell
+    assert " ".join(description.split()) in " ".join(words)
+    assert "Left out to fit 80 columns: engineering, source" in run.stdout.replace("\n", " ")
 
 
 def test_stability_at_120_columns_shows_every_column_with_wrapped_headers(cli, monkeypatch) -> None:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import contextlib
 import contextvars
 import io
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import cast
 
 from kartcli.analysis.result import Result, Value
@@ -170,13 +170,21 @@ def fitted_text(
 
 
 def to_table(
-    result: Result, *, colour: bool, width: int | None = None, every_column: bool = False
+    result: Result,
+    *,
+    colour: bool,
+    width: int | None = None,
+    every_column: bool = False,
+    ranks: Mapping[str, int] | None = None,
 ) -> str:
     """A rich table as text, fitted to ``width`` columns when given; colour for a terminal.
 
     A column with no value in any row is left out unless ``every_column``
-    (``--columns`` asked for it).
+    (``--columns`` asked for it). ``ranks`` overrides the declared
+    :attr:`~kartcli.inputs.columns.Column.rank` of some columns, for a command whose
+    question needs them more than others do (``show``: the SI value and its unit).
     """
+    ranks = ranks or {}
     shown = list(result.columns)
     if not every_column:
         # radius in a constant-speed table only takes width from people;
@@ -187,7 +195,7 @@ def to_table(
         [header(c) for c in shown],
         [[table_cell(c, row[c]) for c in shown] for row in result.rows],
         names=shown,
-        ranks=[column(c).rank for c in shown],
+        ranks=[ranks.get(c, column(c).rank) for c in shown],
         right=[numeric(c) for c in shown],
         notes=result.notes,
         colour=colour,

@@ -135,24 +135,45 @@ COLUMNS: dict[str, Column] = {
     "slip_angle_difference": Column("rad", "deg", 1 / DEGREE, "α1 − α2", header="α1−α2"),
     "ackermann_angle": Column("rad", "deg", 1 / DEGREE, "l / R", header="l/R"),
     # Transient response (step-steer, frequency-response; docs/model.md, "Transient response").
-    "yaw_rate_steady": Column("rad/s", "deg/s", 1 / DEGREE, "yaw rate r in the steady state"),
+    # A step-steer table keeps the response metrics, which answer its question, before the
+    # steady values (a_y's is the one asked for, and r's follows from it): speed and the
+    # yaw-rate metrics and a_y's response time fit 80 columns.
+    "yaw_rate_steady": Column(
+        "rad/s", "deg/s", 1 / DEGREE, "yaw rate r in the steady state", rank=SECONDARY
+    ),
     "lateral_acceleration_steady": Column(
-        "m/s²", "g", 1 / STANDARD_GRAVITY, "a_y in the steady state"
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "a_y in the steady state",
+        header="a_y steady",
+        rank=SECONDARY,
     ),
-    "sideslip_steady": Column("rad", "deg", 1 / DEGREE, "sideslip β = v/u at G, steady state"),
+    "sideslip_steady": Column(
+        "rad", "deg", 1 / DEGREE, "sideslip β = v/u at G, steady state", rank=SECONDARY
+    ),
     "yaw_rate_response_time": Column(
-        "s", "s", 1.0, "t50 (steer at 50 %) to r first at 90 % of steady"
+        "s", "s", 1.0, "t50 (steer at 50 %) to r first at 90 % of steady", rank=2
     ),
-    "yaw_rate_peak_time": Column("s", "s", 1.0, "t50 to the maximum of r, when it exceeds steady"),
-    "yaw_rate_overshoot": Column("", "%", 100.0, "(maximum r − steady) / steady; 0 if none"),
+    "yaw_rate_peak_time": Column(
+        "s", "s", 1.0, "t50 to the maximum of r, when it exceeds steady", rank=2
+    ),
+    "yaw_rate_overshoot": Column(
+        "", "%", 100.0, "(maximum r − steady) / steady; 0 if none", rank=2
+    ),
     "lateral_acceleration_response_time": Column(
-        "s", "s", 1.0, "t50 to a_y first at 90 % of steady; < 0 when it gets there first"
+        "s",
+        "s",
+        1.0,
+        "t50 to a_y first at 90 % of steady; < 0 when it gets there first",
+        header="a_y response time",
+        rank=2,
     ),
     "lateral_acceleration_peak_time": Column(
-        "s", "s", 1.0, "t50 to the maximum of a_y, when it exceeds steady"
+        "s", "s", 1.0, "t50 to the maximum of a_y, when it exceeds steady", header="a_y peak time"
     ),
     "lateral_acceleration_overshoot": Column(
-        "", "%", 100.0, "(maximum a_y − steady) / steady; 0 if none"
+        "", "%", 100.0, "(maximum a_y − steady) / steady; 0 if none", header="a_y overshoot"
     ),
     "tb_factor": Column("s·rad", "s·deg", 1 / DEGREE, "yaw_rate_peak_time × |sideslip_steady|"),
     "time": Column("s", "s", 1.0, "time from the start of the steer ramp", digits=6, rank=2),
@@ -254,8 +275,11 @@ COLUMNS: dict[str, Column] = {
     "outer_rear_longitudinal_force": Column(
         "N", "N", 1.0, "Fx2/2 − |Mz2|/t2: the outer rear tyre, negative when braking"
     ),
-    "tractive_force": Column("N", "N", 1.0, "Fx2 = Fy1 δ − m v r, to hold the speed"),
-    "axle_scrub_power": Column("W", "W", 1.0, "−Mz2 r: lost in rear longitudinal slip"),
+    # what the locked axle costs in a turn: a turn table keeps them at 80 columns
+    "tractive_force": Column("N", "N", 1.0, "Fx2 = Fy1 δ − m v r, to hold the speed", rank=2),
+    "axle_scrub_power": Column(
+        "W", "W", 1.0, "−Mz2 r: lost in rear longitudinal slip", header="scrub power", rank=2
+    ),
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),

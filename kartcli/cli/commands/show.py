@@ -21,6 +21,10 @@ if TYPE_CHECKING:
     from kartcli.inputs.karts import KartConfig
 
 SHOW_COLUMNS = ("config", "parameter", "value", "unit", "engineering", "source")
+#: What a narrow terminal keeps of a show table: the value read, in SI with its unit, before
+#: the same in engineering units and where it came from; a long text (the description)
+#: wraps in its column.
+SHOW_RANKS = {"value": 2, "unit": 2, "engineering": 1, "source": 0}
 
 
 def command(
@@ -68,7 +72,16 @@ def rows(configs: list[KartConfig]) -> Result:
         percent = COLUMNS["rear_weight_fraction"]
         found.append(_row(config, "front_weight_fraction", front, "", "derived", percent))
         found += _stiffness_rows(config)
-    return Result("Kart parameters", SHOW_COLUMNS, found)
+    result = Result("Kart parameters", SHOW_COLUMNS, found)
+    result.layout = lambda colour: _table(result, colour)
+    return result
+
+
+def _table(result: Result, colour: bool) -> str:
+    """The rows as a table fitted to the terminal with :data:`SHOW_RANKS`."""
+    from kartcli.cli.render import WIDTH, to_table
+
+    return to_table(result, colour=colour, width=WIDTH.get(), ranks=SHOW_RANKS)
 
 
 _NEWTON = Column("N", "N")
