@@ -4,12 +4,14 @@ the critical speed marked and in range, legends below the axes naming the config
 from __future__ import annotations
 
 import itertools
+import math
 import struct
 import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 from kartcli import dynamics
@@ -139,13 +141,14 @@ def test_marks_of_three_configs_are_labelled_apart_and_clear_of_the_curves(tmp_p
     boxes = _extents(figure, labels)
     for a, b in itertools.combinations(boxes, 2):
         assert not a.overlaps(b)
-    # inside the axes, above every curve
-    lowest = min(box.y0 for box in boxes)
+    # inside the axes, above every curve where it runs under a label (below 30 km/h the
+    # curves run off the top of the K axis, which fits racing speeds)
     for line in axes.lines:
-        ys = line.get_ydata()
-        if len(ys) > 2:  # a curve, not a mark or a legend key
-            top = axes.transData.transform((0, max(ys)))[1]
-            assert top < lowest
+        if len(line.get_ydata()) > 2:  # a curve, not a mark or a legend key
+            points = axes.transData.transform(line.get_xydata())
+            for box in boxes:
+                under = points[(points[:, 0] >= box.x0) & (points[:, 0] <= box.x1)]
+                assert under.size and (under[:, 1] < box.y0).all()
     for box in boxes:
         assert axes.bbox.x0 <= box.x0 and box.x1 <= axes.bbox.x1 and box.y1 <= axes.bbox.y1
 
@@ -242,3 +245,123 @@ def test_dpi_and_size_are_refused_for_data(cli, command: tuple[str, ...]) -> Non
     run = cli(*command, "-f", "csv", "--size", "6x4")
     assert (run.exit_code, run.stdout) == (2, "")
     assert run.stderr == "kartcli: error: --dpi and --size apply to a plot, not to --format csv\n"
+
+
+def _drawn(cli, monkeypatch, tmp_path: Path, *args: str) -> Any:
+    """The matplotlib figure a plotting command hands to be saved."""
+    from kartcli.cli import plotting
+
+    drawn: list[Any] = []
+    monkeypatch.setattr(plotting, "save", lambda figure, *_, **__: drawn.append(figure))
+    run = cli(*args, "-o", str(tmp_path / "plot.png"))
+    assert run.exit_code == 0, run.stderr
+    (figure,) = drawn
+    return figure
+
+
+FIVE = ["reference", "oversteer", "seat-forward", "narrow-rear", "formula-viscous"]
+
+
+def test_the_default_k_axis_fits_racing_speeds_not_the_low_speed_blow_up(
+    cli, monkeypatch, tmp_path
+) -> None:
+    """Issue 24: the default range starts at 18 km/h, where the reference kart's K is about
+    15 deg/g; the K axis fits K from 30 km/h up, and the curves run off its top below."""
+    figure = _drawn(cli, monkeypatch, tmp_path, "diagram", *FIVE[:2], "--kind", "gradient-vs-speed")
+    low, high = figure.axes[0].get_ylim()
+    per_deg_g = 9.80665 / math.radians(1)
+    slowest = None
+    for name in FIVE[:2]:
+        kart = load_kart(name).kart
+        racing = np.arange(30, 163) / 3.6
+        for model in (kart, kart.ordinary()):
+            K = np.asarray(
+                dynamics.understeer_gradient(model, Manoeuvre.CONSTANT_SPEED, speed=racing)
+            )
+            assert low <= K.min() * per_deg_g and K.max() * per_deg_g <= high
+        at_18 = float(dynamics.understeer_gradient(kart, Manoeuvre.CONSTANT_SPEED, speed=5.0))
+        slowest = max(slowest or -math.inf, at_18 * per_deg_g)
+    assert slowest is not None and slowest > 10 > high  # cut off, not fitted
+
+
+@pytest.mark.parametrize(
+    ("ylim", "expected"),
+    [
+        ("-1:3", (-1.0, 3.0)),
+        ("-1:3deg/g", (-1.0, 3.0)),
+        ("-0.5deg/g:2", (-0.5, 2.0)),
+        (
+            "-0.002:0.005rad/(m/s2)",
+            (-0.002 * 9.80665 / math.radians(1), 0.005 * 9.80665 / math.radians(1)),
+        ),
+    ],
+)
+def test_ylim_sets_the_k_axis(cli, monkeypatch, tmp_path, ylim, expected) -> None:
+    figure = _drawn(
+        cli,
+        monkeypatch,
+        tmp_path,
+        "diagram",
+        "reference",
+        "oversteer",
+        "--kind",
+        "gradient-vs-speed",
+        "--ylim",
+        ylim,
+    )
+    assert figure.axes[0].get_ylim() == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--ylim", "3:-1"], "--ylim '3:-1': LO must be below HI"),
+        (
+            ["--ylim", "1"],
+            "--ylim '1': expected LO:HI in deg/g, e.g. -1:3 or -0.002:0.005rad/(m/s2)",
+        ),
+        (["--ylim", "a:b"], "--ylim 'a:b': expected LO:HI in deg/g"),
+        (["--ylim", "0:2km/h"], "--ylim '0:2km/h': 'km/h' is not a unit of understeer_gradient"),
+        (["--ylim", "0:2", "-f", "csv"], "--ylim applies to a plot, not to --format csv"),
+    ],
+)
+def test_bad_ylim_is_one_line_and_exit_2(cli, tmp_path, args, message) -> None:
+    target = tmp_path / "k.png"
+    run = cli("diagram", "reference", "--kind", "gradient-vs-speed", "-o", str(target), *args)
+    if "-f" in args:
+        run = cli("diagram", "reference", "--kind", "gradient-vs-speed", *args)
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert message in run.stderr and len(run.stderr.splitlines()) == 1
+    assert not target.exists()
+
+
+def test_ylim_is_refused_for_a_handling_diagram(cli, tmp_path) -> None:
+    run = cli("diagram", "reference", "--ylim", "0:1", "-o", str(tmp_path / "h.png"))
+    assert run.exit_code == 2
+    assert run.stderr == "kartcli: error: --ylim is for --kind gradient-vs-speed (the K axis)\n"
+
+
+def test_a_small_plot_of_five_configs_cuts_no_legend(cli, monkeypatch, tmp_path) -> None:
+    """Issue 24: --size 16x10cm with five configs cut the legend at both edges."""
+    figure = _drawn(
+        cli,
+        monkeypatch,
+        tmp_path,
+        "diagram",
+        *FIVE,
+        "--kind",
+        "gradient-vs-speed",
+        "--size",
+        "16x10cm",
+    )
+    assert tuple(figure.get_size_inches()) == pytest.approx((16 / 2.54, 10 / 2.54))
+    _clear_of_the_axes(figure)
+    texts = [t.get_text().replace("\n", " ") for t in figure.legends[0].get_texts()]
+    names = [load_kart(name).text["name"] for name in FIVE]
+    assert texts[:5] == names
+    assert texts[5:] == [
+        "kart",
+        "ordinary vehicle (K0)",
+        "neutral-steer speed u*",
+        "critical speed",
+    ]

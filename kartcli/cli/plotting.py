@@ -136,6 +136,57 @@ def figure(size: tuple[float, float] | None, default: tuple[float, float], **sub
     return plt.subplots(figsize=size or default, layout="constrained", **subplots)
 
 
+#: Font sizes a legend below the axes tries, points, before its texts wrap.
+LEGEND_FONTS = (8.0, 7.0, 6.0)
+
+
+def fitted_legend(figure: Any, entries: list[tuple[Any, str]]) -> Any:
+    """A legend of ``(handle, text)`` below the axes of ``figure``, never wider than it.
+
+    The most columns (of at most four) whose legend fits the figure's width,
+    at the largest font of :data:`LEGEND_FONTS` where one column does; at the
+    smallest the texts wrap at spaces until one column fits. Measured, drawn
+    in the figure's own renderer, so a small ``--size`` cuts nothing off.
+    """
+    import textwrap
+
+    renderer = figure.canvas.get_renderer()
+    room = figure.bbox.width * 0.98
+    handles = [handle for handle, _ in entries]
+    texts = [text for _, text in entries]
+    legend = None
+    for size in LEGEND_FONTS:
+        for columns in range(min(4, len(entries)), 0, -1):
+            if legend is not None:
+                legend.remove()
+            legend = figure.legend(
+                handles,
+                texts,
+                loc="outside lower center",
+                ncol=columns,
+                fontsize=size,
+                frameon=False,
+            )
+            if legend.get_window_extent(renderer).width <= room:
+                return legend
+    longest = max(len(text) for text in texts)
+    for width in range(longest - 1, 8, -1):
+        assert legend is not None
+        legend.remove()
+        wrapped = [textwrap.fill(text, width) for text in texts]
+        legend = figure.legend(
+            handles,
+            wrapped,
+            loc="outside lower center",
+            ncol=1,
+            fontsize=LEGEND_FONTS[-1],
+            frameon=False,
+        )
+        if legend.get_window_extent(renderer).width <= room:
+            break
+    return legend
+
+
 def save(figure: Any, path: Path, fmt: str, *, dpi: int | None = None) -> None:
     """Write the plot whole or not at all, at ``dpi`` pixels per inch for a PNG.
 

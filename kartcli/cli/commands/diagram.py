@@ -66,6 +66,10 @@ GRADIENT_SPEEDS = (5.0, 40.0, 0.25)
 #: Figure sizes, inches, when --size is not given.
 HANDLING_SIZE = (9.0, 5.2)
 GRADIENT_SIZE = (7.5, 5.2)
+#: Slowest speed the default K range of a K-against-u plot is fitted to, m/s (30 km/h):
+#: below it K of a kart grows as 1/u² (KR/u² of docs/model.md), to 15 deg/g at the 18 km/h
+#: the curves start at, and would flatten every curve at racing speeds.
+RACING_SPEED = 30 / KMH
 
 
 class DiagramKind(StrEnum):
@@ -112,6 +116,15 @@ def command(
             "0.3g; needed for a clutch differential, whose constant-speed line kinks."
         ),
     ] = None,
+    ylim: Annotated[
+        str | None,
+        typer.Option(
+            "--ylim",
+            metavar="LO:HI",
+            help="For gradient-vs-speed: the K axis, deg/g unless a unit is given "
+            "(-1:3, -1:3deg/g, -0.002:0.005rad/(m/s2)); by default K from 30 km/h up.",
+        ),
+    ] = None,
     sets: Sets = None,
     fmt: Annotated[
         DiagramFormat | None,
@@ -152,6 +165,13 @@ def command(
         plot_size=GRADIENT_SIZE if kind is DiagramKind.gradient_vs_speed else HANDLING_SIZE,
     )
     warn = out.warn
+    limits = None
+    if ylim is not None:
+        if kind is not DiagramKind.gradient_vs_speed:
+            raise InputError("--ylim is for --kind gradient-vs-speed (the K axis)")
+        if out.plot is None:
+            raise InputError(f"--ylim applies to a plot, not to --format {out.format}")
+        limits = y_limits(ylim)
     if kind is DiagramKind.gradient_vs_speed:
         if manoeuvre is not Manoeuvre.CONSTANT_SPEED:
             raise InputError(
@@ -192,7 +212,7 @@ def command(
         marks = marked_speeds(karts, at)
 
         def draw() -> Any:
-            return gradient_diagram(result, marks, names, figure_size)
+            return gradient_diagram(result, marks, names, figure_size, limits)
     else:
         kinks = [row for row in result.rows if row.get("_kink")]
 
@@ -201,6 +221,34 @@ def command(
 
     result.drawing = draw
     emit(result, out, configs=karts)
+
+
+def y_limits(text: str) -> tuple[float, float]:
+    """``--ylim LO:HI``: the K axis in deg/g. A bare number is deg/g; a unit after HI is
+    LO's too when LO has none (``-1:3deg/g``); each may have its own (``-1deg/g:0.005rad/g``).
+    """
+    from kartcli.inputs.columns import parse_value
+    from kartcli.inputs.units import UnitError, split_number
+
+    expected = "expected LO:HI in deg/g, e.g. -1:3 or -0.002:0.005rad/(m/s2)"
+    parts = text.split(":")
+    split = [split_number(part) for part in parts]
+    if len(parts) != 2 or None in split:
+        raise InputError(f"--ylim {text!r}: {expected}")
+    (low, low_unit), (high, high_unit) = split  # type: ignore[misc]
+    per_deg_g = STANDARD_GRAVITY / DEGREE  # deg/g per rad/(m/s²)
+    ends = []
+    for number, unit in ((low, low_unit or high_unit), (high, high_unit)):
+        if not unit:  # a bare number is deg/g here, the plot's unit
+            ends.append(float(number))
+            continue
+        try:
+            ends.append(parse_value("understeer_gradient", f"{number} {unit}") * per_deg_g)
+        except UnitError as error:
+            raise InputError(f"--ylim {text!r}: {error}") from None
+    if not ends[0] < ends[1]:
+        raise InputError(f"--ylim {text!r}: LO must be below HI")
+    return ends[0], ends[1]
 
 
 def display_names(configs: list[KartConfig]) -> dict[str, str]:
@@ -561,17 +609,22 @@ def gradient_diagram(
     marks: dict[str, dict[str, float]],
     names: dict[str, str],
     size: tuple[float, float] | None,
+    limits: tuple[float, float] | None = None,
 ) -> Any:
     """K against u, kart and ordinary vehicle, with each kart's neutral-steer (dotted) and
     critical (dash-dot) speed marked and labelled.
 
-    The labels stand at the top of the axes, each in the first row where it
-    overlaps no other, with the axes made taller by the rows used, so that no
-    label covers another or a curve. The legend is below the axes.
+    The K axis is ``limits`` (deg/g) when given; else it fits every curve from
+    :data:`RACING_SPEED` up (all of them when no speed is that high), so that the
+    low-speed blow-up of a kart's K does not flatten the rest. The labels
+    stand at the top of the axes, each in the first row where it overlaps no
+    other, with the axes made taller by the rows used, so that no label covers
+    another or a curve. The legend below the axes names each config by colour
+    and each line style once, in as many columns as the figure's width holds.
     """
     from matplotlib.transforms import blended_transform_factory
 
-    from kartcli.cli.plotting import figure, pyplot
+    from kartcli.cli.plotting import figure, fitted_legend, pyplot
 
     plt = pyplot()
     fig, axes = figure(size, GRADIENT_SIZE)
@@ -579,20 +632,27 @@ def gradient_diagram(
     configs = list(dict.fromkeys(str(r["config"]) for r in result.rows))
     scale = STANDARD_GRAVITY / DEGREE
     gradients: list[float] = []
+    racing = [r for r in result.rows if float(r["speed"]) >= RACING_SPEED]  # type: ignore[arg-type]
+    fitted = racing or result.rows
+    legend: list[tuple[Any, str]] = []
     for i, config in enumerate(configs):
         colour = colours[i % len(colours)]
         for model, style in (("kart", "-"), ("ordinary", "--")):
             rows = [r for r in result.rows if r["config"] == config and r["model"] == model]
             K = [r["understeer_gradient"] * scale for r in rows]  # type: ignore[operator]
-            gradients += K
-            axes.plot(
+            gradients += [
+                r["understeer_gradient"] * scale  # type: ignore[operator]
+                for r in fitted
+                if r["config"] == config and r["model"] == model
+            ]
+            (line,) = axes.plot(
                 [r["speed"] * KMH for r in rows],  # type: ignore[operator]
                 K,
                 color=colour,
                 linestyle=style,
-                label=f"{names.get(config, config)}: "
-                + ("kart" if model == "kart" else "ordinary vehicle (K0)"),
             )
+            if model == "kart":
+                legend.append((line, names.get(config, config)))
     fastest = max((float(r["speed"]) for r in result.rows), default=0.0) * KMH  # type: ignore[arg-type]
     labels = []
     on_axes = blended_transform_factory(axes.transData, axes.transAxes)
@@ -619,30 +679,36 @@ def gradient_diagram(
     axes.set_xlabel("speed u (km/h)")
     axes.set_ylabel("understeer gradient K (deg/g)")
     axes.grid(True, linewidth=0.4, alpha=0.5)
-    axes.plot([], [], color="grey", linestyle=":", label="neutral-steer speed u*")
-    axes.plot([], [], color="grey", linestyle="-.", label="critical speed")
-    # kart | ordinary vehicle, a row per config (matplotlib fills a legend column by column)
-    handles, texts = axes.get_legend_handles_labels()
-    order = [*range(0, len(configs) * 2, 2), len(handles) - 2, *range(1, len(configs) * 2, 2)]
-    order.append(len(handles) - 1)
-    fig.legend(
-        [handles[i] for i in order],
-        [texts[i] for i in order],
-        loc="outside lower center",
-        ncol=2,
-        fontsize=8,
-        frameon=False,
-    )
+    for style, text in (
+        ("-", "kart"),
+        ("--", "ordinary vehicle (K0)"),
+        (":", "neutral-steer speed u*"),
+        ("-.", "critical speed"),
+    ):
+        (key,) = axes.plot([], [], color="grey", linestyle=style)
+        legend.append((key, text))
+    fitted_legend(fig, legend)
     subject = f"{names.get(configs[0], configs[0])}: " if len(configs) == 1 else ""
     fig.suptitle(f"{subject}understeer gradient against speed")
-    _stack(fig, axes, labels, [g for g in gradients if math.isfinite(g)])
+    _stack(fig, axes, labels, [g for g in gradients if math.isfinite(g)], limits)
     return fig
 
 
-def _stack(fig: Any, axes: Any, labels: list[Any], heights: list[float]) -> None:
+def _stack(
+    fig: Any,
+    axes: Any,
+    labels: list[Any],
+    heights: list[float],
+    limits: tuple[float, float] | None = None,
+) -> None:
     """Put each label in the first row from the top of ``axes`` where it overlaps no label
-    already placed, and raise the top of the axes above ``heights`` by the rows used."""
+    already placed, and raise the top of the axes above ``heights`` by the rows used; or
+    set the axis to ``limits``, as asked, exactly."""
+    if limits is not None:
+        axes.set_ylim(*limits)
     if not labels:
+        if limits is None and heights:
+            axes.set_ylim(*_padded(heights))
         return
     fig.canvas.draw()  # the final layout, in which the labels are measured
     renderer = fig.canvas.get_renderer()
@@ -663,9 +729,13 @@ def _stack(fig: Any, axes: Any, labels: list[Any], heights: list[float]) -> None
         rows[row].append((x0 - 4, x1 + 4))
         label.set_y(1.0 - row * row_height / axes.bbox.height - 0.01)
     band = min(0.6, (len(rows) * row_height + 6) / axes.bbox.height)
-    if heights:
-        low, high = min(heights), max(heights)
-        span = (high - low) or abs(high) or 1.0
-        low -= 0.05 * span
-        high += 0.05 * span
+    if limits is None and heights:
+        low, high = _padded(heights)
         axes.set_ylim(low, high + (high - low) * band / (1 - band))
+
+
+def _padded(heights: list[float]) -> tuple[float, float]:
+    """The range of ``heights`` with 5 % of it either side."""
+    low, high = min(heights), max(heights)
+    span = (high - low) or abs(high) or 1.0
+    return low - 0.05 * span, high + 0.05 * span
