@@ -365,3 +365,71 @@ def test_a_small_plot_of_five_configs_cuts_no_legend(cli, monkeypatch, tmp_path)
         "neutral-steer speed u*",
         "critical speed",
     ]
+
+
+NAMES = {"reference": "Lot & Dal Bianco 2016 kart", "oversteer": "Rear-biased oversteer setup"}
+
+
+@pytest.mark.parametrize("command", ["step-steer", "frequency-response"])
+def test_transient_plots_name_the_configs_by_their_name(cli, monkeypatch, tmp_path, command):
+    """Issue 24: the legends showed the file stems (docs/step-steer.png too)."""
+    figure = _drawn(
+        cli, monkeypatch, tmp_path, command, "reference", "oversteer", "--speed", "80km/h"
+    )
+    (legend,) = [a.get_legend() for a in figure.axes if a.get_legend() is not None]
+    assert [t.get_text() for t in legend.get_texts()] == [
+        f"{NAMES['reference']}, 80 km/h",
+        f"{NAMES['oversteer']}, 80 km/h",
+        "ordinary vehicle (dashed)",
+    ]
+
+
+def test_montecarlo_histograms_in_engineering_units_over_the_inner_quantiles(
+    cli, monkeypatch, tmp_path
+) -> None:
+    """Each histogram's x axis is its figure's table unit over the 0.5-99.5 % quantiles of
+    every series drawn in it (5 % wider either side), the samples outside counted in the
+    legend, and the configs named by their name: all checked against the samples file."""
+    samples = tmp_path / "samples.csv"
+    figure = _drawn(
+        cli, monkeypatch, tmp_path,
+        "montecarlo", "reference", "oversteer",
+        "--tolerance", "rear_cornering_stiffness=15%", "--distribution", "normal",
+        "--figures", "understeer_gradient,critical_speed", "--speed", "60km/h",
+        "--samples", "4000", "--seed", "3", "--samples-out", str(samples),
+    )  # fmt: skip
+    _, rows = read_csv(samples.read_text())
+    assert figure._suptitle.get_text().startswith(f"{NAMES['reference']}; {NAMES['oversteer']}:")
+    panels = {a.get_title(): a for a in figure.axes if a.get_visible()}
+    counted = 0
+    for column, unit, scale in (
+        (
+            next(c for c in rows[0] if c.startswith("understeer_gradient@")),
+            "deg/g",
+            9.80665 / math.radians(1),
+        ),
+        ("critical_speed", "km/h", 3.6),
+    ):
+        axes = panels[column]
+        assert axes.get_xlabel() == unit
+        series: dict[tuple[str, str], list[float]] = {}
+        for row in rows:
+            if row[column] != "":
+                series.setdefault((row["config"], row["model"]), []).append(number(row[column]))
+        low = min(np.quantile(v, 0.005) for v in series.values())
+        high = max(np.quantile(v, 0.995) for v in series.values())
+        margin = 0.05 * (high - low)
+        left, right = axes.get_xlim()
+        assert left == pytest.approx((low - margin) * scale, rel=1e-9)
+        assert right == pytest.approx((high + margin) * scale, rel=1e-9)
+        texts = [t.get_text() for t in axes.get_legend().get_texts()]
+        for (config, model), values in series.items():
+            v = np.asarray(values)
+            outside = np.count_nonzero((v < low - margin) | (v > high + margin))
+            entry = next(t for t in texts if t.startswith(f"{NAMES[config]}, {model}"))
+            if outside:
+                assert f"{100 * outside / 4000:.2g} % outside" in entry
+                counted += 1
+            else:
+                assert "outside" not in entry
+    assert counted  # a normal distribution has samples beyond the range

@@ -136,6 +136,11 @@ def figure(size: tuple[float, float] | None, default: tuple[float, float], **sub
     return plt.subplots(figsize=size or default, layout="constrained", **subplots)
 
 
+def config_names(configs: Any) -> dict[str, str]:
+    """What a plot calls each config: the file's ``name``, else its label (the file stem)."""
+    return {c.label: c.text.get("name", "").strip() or c.label for c in configs}
+
+
 #: Font sizes a legend below the axes tries, points, before its texts wrap.
 LEGEND_FONTS = (8.0, 7.0, 6.0)
 

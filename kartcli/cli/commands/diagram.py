@@ -253,7 +253,9 @@ def y_limits(text: str) -> tuple[float, float]:
 
 def display_names(configs: list[KartConfig]) -> dict[str, str]:
     """What a plot calls each config: the file's ``name``, else its label."""
-    return {c.label: c.text.get("name", "").strip() or c.label for c in configs}
+    from kartcli.cli.plotting import config_names
+
+    return config_names(configs)
 
 
 def gradient_speeds(

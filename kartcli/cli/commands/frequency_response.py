@@ -30,6 +30,8 @@ from kartcli.errors import InputError
 from kartcli.inputs.units import KMH
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     import numpy as np
     import numpy.typing as npt
 
@@ -128,7 +130,7 @@ def command(
     if out.plot is not None:
         points = bode(karts, speeds, frequencies)
         inches = out.plot.size
-        points.drawing = lambda: plot(rows(karts, speeds), points, inches)
+        points.drawing = lambda: plot(rows(karts, speeds), points, inches, karts)
         emit(points, out, configs=karts)
         return
     if history:
@@ -230,15 +232,22 @@ def bode(
     )
 
 
-def plot(metrics: Result, points: Result, size: tuple[float, float] = PLOT_SIZE) -> Any:
+def plot(
+    metrics: Result,
+    points: Result,
+    size: tuple[float, float] = PLOT_SIZE,
+    configs: Sequence[KartConfig] = (),
+) -> Any:
     """Gain over |H(0)| in dB and phase in degrees against frequency (log), for r/δ and
-    a_y/δ: a colour per config and speed, the kart solid, the ordinary vehicle dashed."""
+    a_y/δ: a colour per config and speed, the kart solid, the ordinary vehicle dashed; the
+    legend names each of ``configs`` by its ``name`` (its file stem without one)."""
     import math
 
+    from kartcli.cli.plotting import config_names, pyplot
     from kartcli.cli.plotting import figure as new_figure
-    from kartcli.cli.plotting import pyplot
     from kartcli.inputs.units import DEGREE
 
+    names = config_names(configs)
     plt = pyplot()
     figure, axes = new_figure(size, PLOT_SIZE, nrows=2, ncols=2, sharex=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -261,7 +270,8 @@ def plot(metrics: Result, points: Result, size: tuple[float, float] = PLOT_SIZE)
             gain_0 = steady[key][f"{output}_gain_steady"]
             assert isinstance(gain_0, float)
             decibels = [20 * math.log10(r[f"{output}_gain"] / gain_0) for r in rows_]  # type: ignore[operator]
-            label = f"{config}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
+            named = names.get(str(config), config)
+            label = f"{named}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
             axes[0, column].plot(f, decibels, **style, label=label)
             degrees = [r[f"{output}_phase"] / DEGREE for r in rows_]  # type: ignore[operator]
             axes[1, column].plot(f, degrees, **style)

@@ -449,12 +449,18 @@ def draw(
     size: tuple[float, float] | None = None,
 ) -> Any:
     """Histograms of every figure, kart solid and ordinary dashed, and the events' odds,
-    as a matplotlib figure ``size`` inches (default two panels to a row)."""
+    as a matplotlib figure ``size`` inches (default two panels to a row).
+
+    Each histogram is in its figure's engineering unit (its column's table unit) over
+    the range of the 0.5 % to 99.5 % quantiles of every series in it, widened by 5 %
+    either side; the share of a series' samples outside that range is said in its
+    legend entry, which names the config by its ``name``.
+    """
     import numpy as np
 
     from kartcli.analysis import montecarlo
+    from kartcli.cli.plotting import config_names, pyplot
     from kartcli.cli.plotting import figure as new_figure
-    from kartcli.cli.plotting import pyplot
 
     edges: dict[str, Any] = {}
     for figure in study.figures:
@@ -482,9 +488,10 @@ def draw(
     )
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     styles = {"kart": "-", "ordinary": "--"}
+    names = config_names(configs)
     for ax, label in zip(axes.flat, panels, strict=False):
         if label == "events":
-            _events_panel(ax, summaries, colours)
+            _events_panel(ax, summaries, colours, names)
             continue
         unit, scale = unit_of(label)
         bins = edges[label]
@@ -495,7 +502,7 @@ def draw(
                 if found is None or not found[0].sum():
                     continue
                 share, below, above = found
-                name = f"{config.label} {model}" if len(configs) > 1 else model
+                name = f"{names[config.label]}, {model}" if len(configs) > 1 else model
                 missing = [
                     f"{100 * (study.samples - s.moments.count) / study.samples:.2g} % undefined"
                     for s in summary.series
@@ -514,22 +521,25 @@ def draw(
                     linestyle=styles[model],
                     label=name,
                 )
+        ax.set_xlim(bins[0] * scale, bins[-1] * scale)
         ax.set_title(label, fontsize=9)
         ax.set_xlabel(unit)
         ax.set_ylabel("% of samples")
         ax.legend(fontsize=7)
     for ax in list(axes.flat)[len(panels) :]:
         ax.set_visible(False)
-    names = ", ".join(c.label for c in configs)
-    figure.suptitle(f"{names}: {study.samples:,} samples, {study.distribution}, seed {study.seed}")
+    named = "; ".join(names[c.label] for c in configs)
+    figure.suptitle(f"{named}: {study.samples:,} samples, {study.distribution}, seed {study.seed}")
     return figure
 
 
-def _events_panel(ax: Any, summaries: list[Summary], colours: list[str]) -> None:
+def _events_panel(
+    ax: Any, summaries: list[Summary], colours: list[str], names: dict[str, str]
+) -> None:
     labels, odds, colour, hatch = [], [], [], []
     for c, summary in enumerate(summaries):
         for tally in summary.tallies:
-            prefix = f"{summary.config.label} " if len(summaries) > 1 else ""
+            prefix = f"{names[summary.config.label]}, " if len(summaries) > 1 else ""
             labels.append(f"{prefix}{tally.model} {tally.event.label}")
             odds.append(100 * tally.happened / tally.count)
             colour.append(colours[c % len(colours)])

@@ -35,6 +35,8 @@ from kartcli.errors import InputError
 from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
     import numpy as np
     import numpy.typing as npt
 
@@ -186,7 +188,7 @@ def command(
         curves = histories(karts, speeds, level, T, length, step)
         metrics.warnings = list(dict.fromkeys(metrics.warnings + curves.warnings))
         inches = out.plot.size
-        metrics.drawing = lambda: plot(metrics, curves, level, T, inches)
+        metrics.drawing = lambda: plot(metrics, curves, level, T, inches, karts)
         emit(metrics, out, configs=karts)
         return
     if history:
@@ -408,16 +410,19 @@ def plot(
     level: Level,
     ramp_time: float,
     size: tuple[float, float] = PLOT_SIZE,
+    configs: Sequence[KartConfig] = (),
 ) -> Any:
     """r/r_ss and a_y/a_y,ss against time: a colour per config and speed, the kart solid and
     the ordinary vehicle dashed, the 90 % line and each response time marked.
 
     ``metrics`` (from :func:`rows`) gives the steady values and response times;
-    a curve without a steady value (at or above the critical speed) is left out.
+    a curve without a steady value (at or above the critical speed) is left out. The
+    legend names each of ``configs`` by its ``name`` (its file stem without one).
     """
+    from kartcli.cli.plotting import config_names, pyplot
     from kartcli.cli.plotting import figure as new_figure
-    from kartcli.cli.plotting import pyplot
 
+    names = config_names(configs)
     plt = pyplot()
     figure, (yaw_axes, lateral_axes) = new_figure(size, PLOT_SIZE, nrows=1, ncols=2, sharex=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -446,7 +451,8 @@ def plot(
             steady = test[f"{name}_steady"]
             if not isinstance(steady, float):
                 continue
-            label = f"{config}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
+            named = names.get(str(config), config)
+            label = f"{named}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
             axes.plot(times, [r[name] / steady for r in rows_], **style, label=label)  # type: ignore[operator]
             response_time = test[f"{name}_response_time"]
             if isinstance(response_time, float):
