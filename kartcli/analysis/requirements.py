@@ -34,9 +34,9 @@ from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
     NOT_KARTS,
+    no_shipped_config,
     read_text,
     shipped_config,
-    shipped_configs,
     yaml_node,
 )
 from kartcli.inputs.shipped import shipped_file
@@ -306,11 +306,7 @@ class _Reader:
             yield text, f"shipped:{text}"
         else:
             named = Path(text).name == text and not Path(text).suffix
-            hint = (
-                f", and no shipped config is called that (shipped: {', '.join(shipped_configs())})"
-                if named and text not in NOT_KARTS
-                else ""
-            )
+            hint = no_shipped_config(text) if named and text not in NOT_KARTS else ""
             self.problem(node, f"configs: '{printable(text)}': no such file in {_dir(base)}{hint}")
 
     def _is_spec(self, path: Path) -> bool:

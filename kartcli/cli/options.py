@@ -127,7 +127,9 @@ Sets = Annotated[
     typer.Option(
         "--set",
         metavar="KEY=VALUE",
-        help="Override a kart-file key for this run, units allowed (repeatable).",
+        help="Override a kart-file key for this run, units allowed (repeatable, in order); "
+        "KEY+=VALUE, KEY-=VALUE and KEY*=FACTOR change the file's value (+=2% on a fraction "
+        "is 2 percentage points).",
         autocompletion=_complete_set,
     ),
 ]
@@ -136,6 +138,7 @@ FormatOption = Annotated[
     typer.Option(
         "--format",
         "-f",
+        case_sensitive=False,  # --format CSV as --format csv
         help="table (engineering units) or csv/json (SI); by default the -o suffix's "
         "(.csv, .json), else table.",
         # None when not given, so that the -o suffix can decide; the help says "else table"
@@ -181,6 +184,29 @@ def _complete_columns(incomplete: str) -> list[str]:
     done, _, start = incomplete.rpartition(",")
     prefix = f"{done}," if done else ""
     return [f"{prefix}{name}" for name in DECLARED if name.startswith(start)]
+
+
+def whole_number(text: str) -> int:
+    """An integer option's value: ``100000``, ``100_000`` or a whole number written as a
+    float, ``1e5`` or ``1.0e5``.
+
+    Raises
+    ------
+    typer.BadParameter
+        For text that is no number, or a number with a fraction (``1.5e0``).
+    """
+    written = text.strip()
+    try:
+        return int(written)
+    except ValueError:
+        pass
+    try:
+        number = float(written)
+    except ValueError:
+        raise typer.BadParameter(f"{printable(text)!r} is not a whole number") from None
+    if not number.is_integer():  # False for inf and nan too
+        raise typer.BadParameter(f"{printable(text)!r} is not a whole number") from None
+    return int(number)
 
 
 #: ``--columns``, last but one option of every command with a ``--format``.
@@ -436,8 +462,8 @@ def load(
         read_stdin,
     )
 
-    overrides = dict(parse_assignment(item) for item in sets or [])
-    named: list[tuple[str, dict[str, str]]] = [(base, {})] if base is not None else []
+    overrides = [parse_assignment(item) for item in sets or []]  # in order: relative ones
+    named: list[tuple[str, list[tuple[str, str]]]] = [(base, [])] if base is not None else []
     named += [(spec, overrides) for spec in configs]
     stdin = read_stdin() if any(spec == STDIN for spec, _ in named) else None
     loaded: list[KartConfig] = []

@@ -16,9 +16,11 @@ from kartcli.inputs.units import (
     DEGREE,
     DIMENSIONS,
     KMH,
+    SEPARATORS,
     STANDARD_GRAVITY,
     UnitError,
     parse_quantity,
+    separated,
     split_quantity,
 )
 
@@ -309,6 +311,8 @@ def parse_value(name: str, value: object) -> float:
         raise UnitError(f"expected {_units_of(name)}, got {printable(text)!r}")
     number, unit = quantity
     factor = _factor(unit, column) if unit else 1.0
+    if factor is None and separated(unit):
+        raise UnitError(f"expected {_units_of(name)}, got {printable(text)!r}: {SEPARATORS}")
     if factor is None:
         raise UnitError(f"'{printable(unit)}' is not a unit of {name}; expected {_units_of(name)}")
     si = number * factor

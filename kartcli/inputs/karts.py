@@ -12,7 +12,7 @@ import dataclasses
 import functools
 import math
 import sys
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -67,7 +67,14 @@ from kartcli.inputs.tyre_keys import (
     parse_block,
     without_other_ways,
 )
-from kartcli.inputs.units import DIMENSIONS, UnitError, describe, parse_quantity, split_quantity
+from kartcli.inputs.units import (
+    DIMENSIONS,
+    UnitError,
+    describe,
+    parse_quantity,
+    split_number,
+    split_quantity,
+)
 from kartcli.limits import MAX_FILE_BYTES
 
 #: Keys of which a kart gives exactly one of a group: G's placement and each stiffness.
@@ -495,9 +502,21 @@ def resolve(spec: str) -> Path:
     shipped_path = shipped_config(spec)
     if shipped_path is not None:
         return shipped_path
-    shipped = ", ".join(shipped_configs())
-    hint = f", and no shipped config is called that (shipped: {shipped})" if looks_like_name else ""
+    hint = no_shipped_config(spec) if looks_like_name else ""
     raise InputError(f"{spec}: no such file{hint}")
+
+
+def no_shipped_config(name: str) -> str:
+    """``, and no shipped config is called that; did you mean 'reference'? (shipped: …)``:
+    what a message adds for a config named like a shipped one that is none. Names are
+    compared in lower case, so that ``Reference`` finds ``reference``."""
+    import difflib  # only a misspelt name needs it
+
+    names = shipped_configs()
+    lower = {shipped.lower(): shipped for shipped in names}
+    close = difflib.get_close_matches(name.lower(), list(lower), n=1, cutoff=0.6)
+    meant = f"; did you mean '{lower[close[0]]}'?" if close else ""
+    return f", and no shipped config is called that{meant} (shipped: {', '.join(names)})"
 
 
 def read_stdin() -> bytes:
@@ -722,9 +741,14 @@ def parse_value(key: str, value: object, where: str) -> float:
     return si
 
 
+#: Overrides: values by key (``--set``, a library's keywords), or (key, value) pairs applied
+#: in order, so that ``--set mass=170kg --set mass*=1.05`` changes the mass set before.
+Overrides = Mapping[str, object] | Sequence[tuple[str, object]]
+
+
 def load_kart(
     spec: str,
-    overrides: Mapping[str, object] | None = None,
+    overrides: Overrides | None = None,
     *,
     via: str = "--set",
     data: bytes | None = None,
@@ -735,9 +759,11 @@ def load_kart(
     ----------
     spec : str
         A path to a YAML file, or the name of a shipped config.
-    overrides : mapping, optional
-        Values by key (``--set``), numbers in SI or text with units. Setting one
-        way of placing G replaces the way the file uses.
+    overrides : mapping or sequence of pairs, optional
+        Values by key (``--set``), numbers in SI or text with units, applied in
+        order; text starting ``+=``, ``-=`` or ``*=`` changes the value given so
+        far (:func:`relative`). Setting one way of placing G replaces the way the
+        file uses.
     via : str
         How messages name an override: ``--set`` names ``--set mass``.
     data : bytes, optional
@@ -749,7 +775,7 @@ def load_kart(
     return from_mapping(document, spec, path.stem, overrides, via=via)
 
 
-def _load_vehicle(spec: str, overrides: Mapping[str, object] | None, via: str) -> KartConfig:
+def _load_vehicle(spec: str, overrides: Overrides | None, via: str) -> KartConfig:
     """A fastest-lap vehicle file as the kart file ``kartcli import`` writes from it."""
     from kartcli.inputs.fastest_lap import read_vehicle
 
@@ -776,7 +802,7 @@ def from_mapping(
     document: Mapping[Any, object],
     spec: str,
     label: str,
-    overrides: Mapping[str, object] | None = None,
+    overrides: Overrides | None = None,
     *,
     via: str = "--set",
 ) -> KartConfig:
@@ -792,16 +818,26 @@ def from_mapping(
     text: dict[str, str] = {}
     origins: dict[str, Origin] = {}
     tyres: dict[str, TyreBlock] = {}
+    problems: list[str] = []  # every one of the file's, a line each
+    failed: list[str] = []
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
             hint = suggest(str(key), list(KEYS))
-            raise InputError(f"{spec}: unknown key '{printable(key)}'{hint}")
-        _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
-    values, tyres = _override(overrides or {}, via, values, text, origins, tyres)
-    return build(spec, label, values, text, origins, tyres)
+            problems.append(f"{spec}: unknown key '{printable(key)}'{hint}")
+            continue
+        try:
+            _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
+        except InputError as error:
+            problems.append(str(error))
+            failed.append(key)
+    try:
+        values, tyres = _override(overrides or {}, via, values, text, origins, tyres, source=spec)
+    except InputError as error:
+        problems.append(str(error))
+    return build(spec, label, values, text, origins, tyres, problems=problems, failed=failed)
 
 
-def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str) -> KartConfig:
+def overridden(config: KartConfig, overrides: Overrides, *, via: str) -> KartConfig:
     """``config`` with ``overrides`` given as :func:`load_kart` gives them (``--set``): each
     replaces the other ways of giving its key, and the kart is checked again.
 
@@ -809,7 +845,9 @@ def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str)
     it still gives.
     """
     values, text, origins = dict(config.values), dict(config.text), dict(config.origins)
-    values, tyres = _override(overrides, via, values, text, origins, dict(config.tyres))
+    values, tyres = _override(
+        overrides, via, values, text, origins, dict(config.tyres), source=config.source
+    )
     built = build(config.source, config.label, values, text, origins, tyres)
 
     def kept(key: str) -> bool:
@@ -823,24 +861,144 @@ def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str)
 
 
 def _override(
-    overrides: Mapping[str, object],
+    overrides: Overrides,
     via: str,
     values: dict[str, float],
     text: dict[str, str],
     origins: dict[str, Origin],
     tyres: dict[str, TyreBlock],
+    *,
+    source: str,
 ) -> tuple[dict[str, float], dict[str, TyreBlock]]:
     """The keys with ``overrides`` stored in ``text`` and ``origins`` and returned in
-    ``values`` and ``tyres``: a way of placing G or giving a stiffness replaces the
-    file's."""
-    for key, value in overrides.items():
+    ``values`` and ``tyres``, in order: a way of placing G or giving a stiffness replaces
+    the file's; a relative one (:func:`relative`) changes the value ``source`` and the
+    overrides before it give."""
+    pairs = overrides.items() if isinstance(overrides, Mapping) else overrides
+    for key, value in pairs:
         if key not in KEYS:
             raise InputError(f"{via} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
         if key in BLOCKS:
             raise InputError(_no_block_override(via, key))
+        origin = Origin(f"{via} {key}", value, override=True)
+        change = relative(value)
+        if change is None:
+            _refuse_plus(key, value, via)
+            values, tyres = without_alternatives(key, values, tyres)
+            _store(key, origin, values, text, origins, tyres)
+            continue
+        changed = _changed(key, *change, via, source, values, tyres, text)
         values, tyres = without_alternatives(key, values, tyres)
-        _store(key, Origin(f"{via} {key}", value, override=True), values, text, origins, tyres)
+        values[key], origins[key] = changed, origin
     return values, tyres
+
+
+#: The operators of a relative override: ``--set rear_track+=20mm``, the library's
+#: ``rear_track="+=20mm"``.
+RELATIVE = ("+=", "-=", "*=")
+
+
+def relative(value: object) -> tuple[str, str] | None:
+    """``"+=20 mm"`` → ``("+=", "20 mm")``: a relative override's operator and operand;
+    None for an absolute value."""
+    if not isinstance(value, str):
+        return None
+    written = value.strip()
+    return (written[:2], written[2:].strip()) if written[:2] in RELATIVE else None
+
+
+def _refuse_plus(key: str, value: object, via: str) -> None:
+    """Refuse ``+20mm`` as a value: written as a change, it would set the key to 20 mm."""
+    if not isinstance(value, str) or not value.strip().startswith("+"):
+        return
+    operand = value.strip()[1:].strip()
+    wanted = f"--set {key}+={operand}" if via == "--set" else f"{key}='+={operand}'"
+    raise InputError(
+        f"{via} {key}: a leading + sets {key} to {operand}, it does not add it; "
+        f"write {wanted} to add {operand}, or drop the + to set it"
+    )
+
+
+def _changed(
+    key: str,
+    operator: str,
+    operand: str,
+    via: str,
+    source: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    text: Mapping[str, str],
+) -> float:
+    """The value of ``key`` after a relative override, SI: what ``values`` give (or the kart
+    gives, for a key the file gives another way) plus, less or times the operand."""
+    where = f"{via} {key}{operator}{printable(operand)}"
+    dimension = KEYS[key].dimension
+    if dimension is None:
+        raise InputError(f"{where}: {key} is text; {operator} changes a number")
+    current = _current(key, values, tyres, text)
+    if current is None:
+        raise InputError(
+            f"{where}: {source} gives no {key} to change; set it with "
+            f"{'--set ' + key + '=VALUE' if via == '--set' else key + '=VALUE'}"
+        )
+    if operator == "*=":
+        factor = split_quantity(operand)
+        if factor is None or factor[1] or not math.isfinite(factor[0]):
+            raise InputError(f"{where}: expected a factor such as 1.05, got {operand!r}")
+        return current * factor[0]
+    try:
+        change = parse_quantity(operand, dimension)
+    except UnitError as error:
+        raise InputError(f"{where}: {error}") from None
+    bare = split_quantity(operand)
+    if dimension == "fraction" and bare is not None and not bare[1] and abs(change) >= 1:
+        raise InputError(
+            f"{where}: a bare number is a fraction ({operand} is {change:.0%}); did you "
+            f"mean {operator}{operand}% (percentage points)?"
+        )
+    return current + change if operator == "+=" else current - change
+
+
+def _current(
+    key: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    text: Mapping[str, str],
+) -> float | None:
+    """The value of ``key`` so far, SI: given, or the kart's for a key the file gives
+    another way (G placed by another key, a stiffness per tyre, per axle or by a tyre
+    block); None when neither."""
+    if key in values:
+        return values[key]
+    if key not in ALTERNATIVES:
+        return None
+    try:
+        kart, _linearised = kart_of(values, tyres, text.get("differential", "locked"))
+    except (ParameterError, KeyError):
+        return None  # the file is incomplete or wrong; build() says how
+    derived = geometry(kart) | stiffnesses(kart)
+    derived |= {tyre: derived[axle] / 2 for tyre, axle in PER_TYRE.items()}
+    return derived.get(key)
+
+
+def assignment_label(key: str, value: str) -> str:
+    """How a label shows an override: ``rear_track=1150mm``, or the change of a relative
+    one, ``rear_track +20 mm``, ``rear_track -10 mm``, ``mass ×1.05``."""
+    change = relative(value)
+    if change is None:
+        return f"{key}={value}"
+    operator, operand = change
+    if operator == "*=":
+        return f"{key} ×{operand}"
+    parts = split_number(operand)
+    if parts is None:
+        return f"{key} {operator[0]}{operand}"
+    number, unit = parts
+    negative = (operator == "-=") != number.startswith("-")
+    shown = f"{'-' if negative else '+'}{number.lstrip('+-')} {unit}".rstrip()
+    if KEYS[key].dimension == "fraction" and unit == "%":
+        shown += " points"
+    return f"{key} {shown}"
 
 
 def _no_block_override(via: str, key: str) -> str:
@@ -880,9 +1038,24 @@ def build(
     text: dict[str, str],
     origins: dict[str, Origin],
     tyres: dict[str, TyreBlock] | None = None,
+    *,
+    problems: Iterable[str] = (),
+    failed: Iterable[str] = (),
 ) -> KartConfig:
-    """Check completeness and physical ranges, and make the :class:`KartConfig`."""
+    """Check completeness and physical ranges, and make the :class:`KartConfig`.
+
+    ``problems`` are those found reading the file, a line each; ``failed`` the keys whose
+    values could not be read, which are then neither missing nor checked.
+
+    Raises
+    ------
+    InputError
+        With every problem, a line each: ``problems``, the keys missing, G placed or a
+        stiffness given more or less than once, and every value out of range.
+    """
     tyres = tyres or {}
+    found = list(problems)
+    unread = set(failed)
     given = {
         axle: [way for way in WAYS[axle] if way in values or axle in _gives(tyres, way)]
         for axle in STIFFNESS_KEYS
@@ -890,50 +1063,113 @@ def build(
     missing = [
         f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))})"
         for k, s in KEYS.items()
-        if s.required and k not in values
+        if s.required and k not in values and k not in unread
     ]
     missing += [
         f"'{axle}' ({KEYS[axle].meaning}, {describe(_dim(axle))}; or '{TYRE_KEY[axle]}' for "
         f"one tyre, or a '{WAYS[axle][2]}' block)"
         for axle, ways in given.items()
-        if not ways
+        if not ways and not unread & set(WAYS[axle])
     ]
     differential = text.get("differential", Differential.LOCKED.value)
     missing += [
         f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))}; needed for differential: {differential})"
         for k, s in KEYS.items()
-        if differential in s.required_for and k not in values
+        if differential in s.required_for and k not in values and k not in unread
     ]
     if missing:
-        raise InputError(
-            f"{spec}: missing key{'s' if len(missing) > 1 else ''} {', '.join(missing)}"
-        )
+        found.append(f"{spec}: missing key{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
     placements = [k for k in CG_PLACEMENTS if k in values]
-    if len(placements) != 1:
-        found = " and ".join(placements) if placements else "none of them"
-        raise InputError(
+    if len(placements) != 1 and not unread & set(CG_PLACEMENTS):
+        placed = " and ".join(placements) if placements else "none of them"
+        found.append(
             f"{spec}: G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}; "
-            f"the file gives {found}"
+            f"the file gives {placed}"
         )
     for axle, ways in given.items():
         if len(ways) > 1:
-            raise InputError(
+            found.append(
                 f"{spec}: {NAMES[axle]} must be given by exactly one of "
                 f"{', '.join(WAYS[axle])}; the file gives {' and '.join(ways)}"
             )
+    if found:
+        # the values that were read are still checked, on stand-ins for the rest
+        stood_in = _stand_ins(values, differential, placements)
+        found += _out_of_range(spec, stood_in, {}, differential, origins, set(values))
+        raise InputError("\n".join(dict.fromkeys(found)))
+    broken = _out_of_range(spec, values, tyres, differential, origins, set(values) | set(tyres))
+    if broken:
+        raise InputError("\n".join(broken))
+    kart, linearised = kart_of(values, tyres, differential)
+    config = KartConfig(label, spec, values, text, origins, tyres, linearised)
+    config.__dict__["kart"] = kart  # the cached_property's value: this kart, just checked
+    return config
+
+
+def _stand_ins(
+    values: Mapping[str, float],
+    differential: str,
+    placements: list[str],
+) -> dict[str, float]:
+    """``values`` completed, so that the model's rules can be checked on the values a file
+    gives while others are missing or given twice: the first of the ways given, else 1 for
+    each key missing (half, for G's placement, as a weight fraction) and for a stiffness from
+    a tyre block, whose loads come from values that may be missing. A stand-in breaks no
+    rule of its own."""
+    completed = {k: v for k, v in values.items() if k not in CG_PLACEMENTS}
+    fraction = next(k for k in CG_PLACEMENTS if KEYS[k].dimension == "fraction")
+    completed |= {placements[0]: values[placements[0]]} if placements else {fraction: 0.5}
+    for axle, (per_axle, per_tyre, _block) in WAYS.items():
+        if per_axle in values:
+            completed.pop(per_tyre, None)
+        elif per_tyre not in values:
+            completed[per_axle] = 1.0
+    for key, spec in KEYS.items():
+        needed = spec.required or differential in spec.required_for
+        if needed and spec.dimension is not None:
+            completed.setdefault(key, 1.0)
+    return completed
+
+
+def _out_of_range(
+    spec: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    differential: str,
+    origins: Mapping[str, Origin],
+    given: set[str],
+) -> list[str]:
+    """A line for each key of ``given`` whose value breaks a rule of the model (the first
+    rule it breaks), in the order :func:`kart_of` checks them."""
+    placements = [k for k in CG_PLACEMENTS if k in values]
     try:
-        kart, linearised = kart_of(values, tyres, differential)
+        built = assembled(values, tyres, differential)
     except ParameterError as error:
+        return [f"{spec}: {error.key}: {error.rule}"]
+    found: dict[str, str] = {}
+    for violation in built.violations:
+        if not np.any(violation.where):
+            continue
+        error = (
+            _block_error(built, violation)
+            if violation.key in tyres
+            else ParameterError(violation.key, violation.rule)
+        )
         # A rule on a derived symbol (b from a, say) is reported on the key given.
         key = error.key
         if key not in origins:
             key = TYRE_KEY.get(key, key) if TYRE_KEY.get(key) in values else placements[0]
+        if key not in given or key in found:
+            continue
+        if error.rule.startswith("puts G outside") and not {WHEELBASE, key} <= given:
+            continue
         where, raw, _override = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
         got = "" if key in tyres else f", got {str(raw)[:40]!r}"
-        raise InputError(f"{where}: {error.rule}{got}") from None
-    config = KartConfig(label, spec, values, text, origins, tyres, linearised)
-    config.__dict__["kart"] = kart  # the cached_property's value: this kart, just checked
-    return config
+        if relative(raw) is not None and key in values:
+            unit = DIMENSIONS[_dim(key)].si_unit
+            got = f", got {f'{_number(values[key])} {unit}'.rstrip()} from {key}{raw}"
+        found[key] = f"{where}: {error.rule}{got}"
+    return list(found.values())
 
 
 def _gives(tyres: Mapping[str, TyreBlock], name: str) -> tuple[str, ...]:
@@ -1049,15 +1285,27 @@ def _dim(key: str) -> str:
 
 
 def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
-    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key."""
+    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key; a relative
+    one keeps its operator with the value, as the library writes it: ``"rear_track+=20mm"``
+    → ``("rear_track", "+=20mm")`` (:func:`relative`)."""
     key, sep, value = item.partition("=")
     key = key.strip()
+    operator = ""
+    if key[-1:] in ("+", "-", "*"):
+        operator, key = key[-1] + "=", key[:-1].strip()
     if not sep or not key:
-        raise InputError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} mass=170kg")
+        raise InputError(
+            f"{option} {item!r}: expected KEY=VALUE (or KEY+=VALUE, KEY-=VALUE, KEY*=FACTOR), "
+            f"e.g. {option} mass=170kg"
+        )
     if key not in KEYS:
         raise InputError(f"{option} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
     if key in BLOCKS:
         raise InputError(_no_block_override(option, key))
-    if KEYS[key].dimension is not None and split_quantity(value) is None:
+    if operator and KEYS[key].dimension is None:
+        raise InputError(f"{option} {key}{operator}: {key} is text; {operator} changes a number")
+    if operator == "*=" and split_quantity(value) is None:
+        raise InputError(f"{option} {key}*=: expected a factor such as 1.05, got {value!r}")
+    if not operator and KEYS[key].dimension is not None and split_quantity(value) is None:
         raise InputError(f"{option} {key}: expected {describe(_dim(key))}, got {value!r}")
-    return key, value.strip()
+    return key, operator + value.strip()

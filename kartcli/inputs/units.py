@@ -115,6 +115,9 @@ class UnitError(ValueError):
 
 _NUMBER = r"[-+]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?"
 _QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>.*?)\s*")
+#: What a unit starts with when the number goes on past a decimal comma or a thousands
+#: separator (``1,04``, ``11,000 N``, ``11 000 N``, ``11_000``, ``11'000``): no unit does.
+_SEPARATED = re.compile(r"[,_'\u00a0\u202f]?\d")
 
 
 def _normal(unit: str) -> str:
@@ -153,6 +156,16 @@ def split_number(text: str) -> tuple[str, str] | None:
     if match is None:
         return None
     return match["number"], match["unit"]
+
+
+#: The hint for a number written with a decimal comma or a thousands separator.
+SEPARATORS = "use a decimal point and no separators"
+
+
+def separated(unit: str) -> bool:
+    """Whether what :func:`split_number` took for the unit is the rest of a number written
+    with a decimal comma or thousands separators (``1,04``, ``11,000 N``, ``11 000 N``)."""
+    return _SEPARATED.match(unit) is not None
 
 
 def factor(unit: str, dimension: str) -> Factor | None:
@@ -209,6 +222,8 @@ def parse_quantity(value: object, dimension: str) -> float:
             raise UnitError(f"expected {expected}, got {printable(value)!r}")
         number, unit = parsed
         to_si = factor(unit, dimension)
+        if to_si is None and separated(unit):
+            raise UnitError(f"expected {expected}, got {printable(value)!r}: {SEPARATORS}")
         if to_si is None:
             raise UnitError(f"{_unit_problem(unit, dimension)}; expected {expected}")
         si = convert(number, to_si)

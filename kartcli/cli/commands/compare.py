@@ -90,7 +90,9 @@ def command(
             "--set",
             metavar="KEY=VALUE",
             help="Override a key in every OTHER (not BASE) for this run (repeatable), e.g. "
-            "kartcli compare reference reference --set rear_track=1.15.",
+            "kartcli compare reference reference --set rear_track=1.15; KEY+=VALUE, "
+            "KEY-=VALUE and KEY*=FACTOR change the file's value (+=2% on a fraction is 2 "
+            "percentage points).",
         ),
     ] = None,
     fmt: FormatOption = None,
@@ -127,7 +129,9 @@ def command(
     loaded = load(others, sets, warn=warn, base=base)
     configs = list(loaded)
     if sets:
-        changed = ", ".join(sets)
+        from kartcli.inputs.karts import assignment_label, parse_assignment
+
+        changed = ", ".join(assignment_label(*parse_assignment(item)) for item in sets)
         configs[1:] = [replace(c, label=f"{c.label} ({changed})") for c in configs[1:]]
     found = rows(
         configs, speeds, radii, show_all=show_all, ramp=T, lateral_acceleration=at, units=units

@@ -118,6 +118,7 @@ def command(
         typer.Option(
             "--format",
             "-f",
+            case_sensitive=False,
             help="csv/json: the points (SI) instead of a plot; png/svg/pdf: the plot. "
             "By default the -o suffix's.",
         ),

@@ -82,7 +82,12 @@ def command(
     sets: Sets = None,
     fmt: Annotated[
         Format | None,
-        typer.Option("--format", "-f", help="table (engineering units, default) or csv/json (SI)."),
+        typer.Option(
+            "--format",
+            "-f",
+            case_sensitive=False,
+            help="table (engineering units, default) or csv/json (SI).",
+        ),
     ] = None,
     output: Annotated[
         Path | None,

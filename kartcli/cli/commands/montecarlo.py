@@ -30,6 +30,7 @@ from kartcli.cli.options import (
     destination,
     load,
     values,
+    whole_number,
 )
 from kartcli.errors import InputError
 from kartcli.manoeuvre import ModelChoice
@@ -96,10 +97,19 @@ def command(
             "units (±500N/rad, ±15mm); repeatable, keys vary independently.",
         ),
     ] = None,
-    samples: Annotated[int, typer.Option(help="Samples per config.")] = 100_000,
+    samples: Annotated[
+        int,
+        typer.Option(
+            metavar="N",
+            parser=whole_number,
+            help="Samples per config (a whole number: 100000, 100_000 or 1e5).",
+        ),
+    ] = 100_000,
     seed: Annotated[
         int | None,
         typer.Option(
+            metavar="N",
+            parser=whole_number,
             help="Seed of the random streams: the same seed gives the same output, bit for "
             "bit, with the same numpy. Without it the seed used is printed on stderr.",
             show_default=False,

@@ -22,6 +22,7 @@ from kartcli.cli.options import (
     load,
     nonzero,
     ramp_time,
+    whole_number,
 )
 from kartcli.errors import InputError, Spelling, printable
 from kartcli.limits import MAX_POINTS
@@ -62,7 +63,12 @@ def command(
         ModelChoice.both
     ),
     max_points: Annotated[
-        int, typer.Option(help="Refuse grids with more points than this, per config.")
+        int,
+        typer.Option(
+            metavar="N",
+            parser=whole_number,
+            help="Refuse grids with more points than this, per config (1e6 allowed).",
+        ),
     ] = MAX_POINTS,
     ramp: Annotated[
         str | None,
@@ -81,6 +87,7 @@ def command(
         typer.Option(
             "--format",
             "-f",
+            case_sensitive=False,
             help="table, csv, json or parquet (SI); by default the -o suffix's, else table.",
             show_default=False,  # None when not given, so that the -o suffix can decide
         ),

@@ -149,6 +149,8 @@ def plan(
             )
         at = figure_at(text, manoeuvre, given, "--figure", units)
         goals.append(Goal(at, target_value(wanted, at)))
+        warning = bare_target(wanted, at.column, goals[-1].target)
+        warn([warning] if warning else [])
     same = [g.figure.identity for g in goals]
     if len(set(same)) != len(same):
         raise InputError("--figure: a figure is given twice")
@@ -188,6 +190,43 @@ def target_value(text: str, figure: FigureAt) -> float:
         return parse_value(figure.column, text)
     except UnitError as error:
         raise InputError(f"--value {printable(text)}: {error}") from None
+
+
+#: The magnitude, rad/(m/s²), that no vehicle's handling gradient (K, the sideslip and the
+#: steering-wheel angle gradients) reaches: 112 deg/g. A bare --value beyond it that deg/g
+#: would bring within is warned of, as a bare option value in the wrong unit is.
+PLAUSIBLE_GRADIENT = 0.2
+#: The dimension of values.PLAUSIBLE that a column's SI unit says a bare target is judged in.
+_PLAUSIBLE_BY_UNIT = {"m/s": "speed", "m/s²": "acceleration"}
+
+
+def bare_target(text: str, column: str, si: float) -> str | None:
+    """The warning for a bare ``--value`` implausible as SI but plausible in the column's
+    table unit (``0.5`` for K: 0.5 rad/(m/s²) = 280.9 deg/g, meant as ``0.5deg/g``); None
+    for a value with a unit, or one that no unit makes plausible."""
+    from kartcli.inputs.columns import COLUMNS
+    from kartcli.inputs.units import split_quantity
+
+    quantity = split_quantity(text)
+    if quantity is None or quantity[1]:
+        return None
+    spec = COLUMNS[column]
+    if spec.si_unit == "rad/(m/s²)":
+        if abs(si) <= PLAUSIBLE_GRADIENT or abs(si) / spec.scale > PLAUSIBLE_GRADIENT:
+            return None
+        written = text.strip()
+        return (
+            f"--value {written}: read as {si:g} {spec.si_unit} = {si * spec.scale:.1f} "
+            f"{spec.table_unit}, beyond any kart; did you mean '{written}{spec.table_unit}'?"
+        )
+    dimension = _PLAUSIBLE_BY_UNIT.get(spec.si_unit)
+    if dimension is None:
+        return None
+    import numpy as np
+
+    from kartcli.inputs.values import implausible
+
+    return implausible(text, np.array([si]), dimension, "--value")
 
 
 def _check_keys(keys: list[str]) -> None:
