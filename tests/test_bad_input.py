@@ -58,7 +58,8 @@ CASES: dict[str, Case] = {
         None,
         "critical-speed",
         "refrence",
-        says="refrence: no such file, and no shipped config is called that (shipped: "
+        says="refrence: no such file, and no shipped config is called that; did you mean "
+        "'reference'? (shipped: "
         "formula-clutch, formula-viscous, narrow-rear, oversteer, reference, seat-forward)",
     ),
     "directory": case(None, "critical-speed", "{dir}", says="is a directory"),
@@ -80,7 +81,9 @@ CASES: dict[str, Case] = {
     "top-level scalar": case("165\n", says="top level is a single value"),
     "10 MB file": case(_big, says="a kart file is at most 1,000,000 bytes"),
     "deep nesting": case(_nested, says="kart.yaml"),
-    "billion laughs": case(BILLION_LAUGHS, says="kart.yaml: unknown key 'l0'"),
+    "billion laughs": case(
+        BILLION_LAUGHS, says="kart.yaml: unknown keys 'l0', 'l1', 'l2', 'l3', 'l4', 'l5', 'l6', 'l7', 'l8'"
+    ),
     "python object tag": case(
         kart_yaml() + "name: !!python/object/apply:os.system [ls]\n",
         says="kart.yaml:9:7: YAML tag !!python/object/apply:os.system is "

@@ -186,15 +186,17 @@ def _complete_columns(incomplete: str) -> list[str]:
     return [f"{prefix}{name}" for name in DECLARED if name.startswith(start)]
 
 
-def whole_number(text: str) -> int:
+def whole_number(text: str | int) -> int:
     """An integer option's value: ``100000``, ``100_000`` or a whole number written as a
-    float, ``1e5`` or ``1.0e5``.
+    float, ``1e5`` or ``1.0e5`` (typer hands the default over as it is).
 
     Raises
     ------
     typer.BadParameter
         For text that is no number, or a number with a fraction (``1.5e0``).
     """
+    if isinstance(text, int):
+        return text
     written = text.strip()
     try:
         return int(written)

@@ -820,10 +820,15 @@ def from_mapping(
     tyres: dict[str, TyreBlock] = {}
     problems: list[str] = []  # every one of the file's, a line each
     failed: list[str] = []
+    unknown = [
+        f"'{printable(key)}'{suggest(str(key), list(KEYS))}"
+        for key in document
+        if not isinstance(key, str) or key not in KEYS
+    ]
+    if unknown:
+        problems.append(f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}")
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
-            hint = suggest(str(key), list(KEYS))
-            problems.append(f"{spec}: unknown key '{printable(key)}'{hint}")
             continue
         try:
             _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
@@ -1161,7 +1166,9 @@ def _out_of_range(
             key = TYRE_KEY.get(key, key) if TYRE_KEY.get(key) in values else placements[0]
         if key not in given or key in found:
             continue
-        if error.rule.startswith("puts G outside") and not {WHEELBASE, key} <= given:
+        # where G is follows from the wheelbase: a bad or missing one says it all
+        outside = error.rule.startswith("puts G outside")
+        if outside and (WHEELBASE in found or not {WHEELBASE, key} <= given):
             continue
         where, raw, _override = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
         got = "" if key in tyres else f", got {str(raw)[:40]!r}"
