@@ -82,7 +82,8 @@ CASES: dict[str, Case] = {
     "10 MB file": case(_big, says="a kart file is at most 1,000,000 bytes"),
     "deep nesting": case(_nested, says="kart.yaml"),
     "billion laughs": case(
-        BILLION_LAUGHS, says="kart.yaml: unknown keys 'l0', 'l1', 'l2', 'l3', 'l4', 'l5', 'l6', 'l7', 'l8'"
+        BILLION_LAUGHS,
+        says="kart.yaml: unknown keys 'l0', 'l1', 'l2', 'l3', 'l4', 'l5', 'l6', 'l7', 'l8'",
     ),
     "python object tag": case(
         kart_yaml() + "name: !!python/object/apply:os.system [ls]\n",

@@ -826,7 +826,9 @@ def from_mapping(
         if not isinstance(key, str) or key not in KEYS
     ]
     if unknown:
-        problems.append(f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}")
+        problems.append(
+            f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}"
+        )
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
             continue
@@ -1100,14 +1102,14 @@ def build(
     if found:
         # the values that were read are still checked, on stand-ins for the rest
         stood_in = _stand_ins(values, differential, placements)
-        found += _out_of_range(spec, stood_in, {}, differential, origins, set(values))
+        found += _out_of_range(spec, stood_in, {}, differential, origins, set(values))[0]
         raise InputError("\n".join(dict.fromkeys(found)))
-    broken = _out_of_range(spec, values, tyres, differential, origins, set(values) | set(tyres))
-    if broken:
+    given_keys = set(values) | set(tyres)
+    broken, built = _out_of_range(spec, values, tyres, differential, origins, given_keys)
+    if broken or built is None:
         raise InputError("\n".join(broken))
-    kart, linearised = kart_of(values, tyres, differential)
-    config = KartConfig(label, spec, values, text, origins, tyres, linearised)
-    config.__dict__["kart"] = kart  # the cached_property's value: this kart, just checked
+    config = KartConfig(label, spec, values, text, origins, tyres, built.linearised)
+    config.__dict__["kart"] = built.kart  # the cached_property's value: this kart, just checked
     return config
 
 
@@ -1124,7 +1126,7 @@ def _stand_ins(
     completed = {k: v for k, v in values.items() if k not in CG_PLACEMENTS}
     fraction = next(k for k in CG_PLACEMENTS if KEYS[k].dimension == "fraction")
     completed |= {placements[0]: values[placements[0]]} if placements else {fraction: 0.5}
-    for axle, (per_axle, per_tyre, _block) in WAYS.items():
+    for per_axle, per_tyre, _block in WAYS.values():
         if per_axle in values:
             completed.pop(per_tyre, None)
         elif per_tyre not in values:
@@ -1143,14 +1145,15 @@ def _out_of_range(
     differential: str,
     origins: Mapping[str, Origin],
     given: set[str],
-) -> list[str]:
+) -> tuple[list[str], Assembled | None]:
     """A line for each key of ``given`` whose value breaks a rule of the model (the first
-    rule it breaks), in the order :func:`kart_of` checks them."""
+    rule it breaks), in the order :func:`kart_of` checks them, and the kart assembled
+    (None when none could be)."""
     placements = [k for k in CG_PLACEMENTS if k in values]
     try:
         built = assembled(values, tyres, differential)
-    except ParameterError as error:
-        return [f"{spec}: {error.key}: {error.rule}"]
+    except ParameterError as refused:
+        return [f"{spec}: {refused.key}: {refused.rule}"], None
     found: dict[str, str] = {}
     for violation in built.violations:
         if not np.any(violation.where):
@@ -1176,7 +1179,7 @@ def _out_of_range(
             unit = DIMENSIONS[_dim(key)].si_unit
             got = f", got {f'{_number(values[key])} {unit}'.rstrip()} from {key}{raw}"
         found[key] = f"{where}: {error.rule}{got}"
-    return list(found.values())
+    return list(found.values()), built
 
 
 def _gives(tyres: Mapping[str, TyreBlock], name: str) -> tuple[str, ...]:
