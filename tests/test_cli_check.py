@@ -479,10 +479,15 @@ def test_every_bad_config_is_reported(cli, tmp_path) -> None:
     run = cli("check", path)
     assert run.exit_code == 2 and run.stdout == ""
     lines = run.stderr.splitlines()
-    assert len(lines) == 2
-    assert lines[0].startswith(f"kartcli: error: {tmp_path}/heavy.yaml: ")
+    # heavy.yaml's every problem: keys missing, G not placed, the mass out of range
+    assert len(lines) == 4
+    assert all(line.startswith(f"kartcli: error: {tmp_path}/heavy.yaml: ") for line in lines[:3])
     assert (
-        lines[1] == f"kartcli: error: {tmp_path}/typo.yaml: unknown key 'rear_trak' "
+        lines[2]
+        == f"kartcli: error: {tmp_path}/heavy.yaml: mass: must be greater than zero, got '-1'"
+    )
+    assert (
+        lines[3] == f"kartcli: error: {tmp_path}/typo.yaml: unknown key 'rear_trak' "
         "(did you mean 'rear_track'?)"
     )
     assert cli("check", path.replace("spec", "nope")).exit_code == 2

@@ -1106,6 +1106,8 @@ def build(
         raise InputError("\n".join(dict.fromkeys(found)))
     given_keys = set(values) | set(tyres)
     broken, built = _out_of_range(spec, values, tyres, differential, origins, given_keys)
+    if built is not None and not broken:  # a rule broken on no key given: still refused
+        broken = [f"{spec}: {v.key}: {v.rule}" for v in built.violations if np.any(v.where)][:1]
     if broken or built is None:
         raise InputError("\n".join(broken))
     config = KartConfig(label, spec, values, text, origins, tyres, built.linearised)
