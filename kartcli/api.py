@@ -312,7 +312,10 @@ def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
         A YAML kart file, or the name of a shipped config.
     **overrides
         Kart-file keys to replace, as ``--set`` does: numbers in SI or text
-        with units, e.g. ``rear_track="1150 mm"``.
+        with units, e.g. ``rear_track="1150 mm"``; text starting ``+=``, ``-=`` or
+        ``*=`` changes the file's value, as ``--set rear_track+=20mm`` does:
+        ``rear_track="+=20 mm"``, ``mass="*=1.05"`` (``+=`` on a fraction is
+        percentage points).
 
     Raises
     ------

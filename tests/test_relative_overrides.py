@@ -155,3 +155,13 @@ def test_the_library_takes_relative_overrides_as_text() -> None:
     assert kartcli.load("reference", mass="*=2").parameters["mass"] == 330.0
     with pytest.raises(ValueError, match=r"write rear_track='\+=20 mm' to add 20 mm"):
         kartcli.load("reference", rear_track="+20 mm")
+
+
+def test_a_bare_change_implausible_in_si_suggests_units(cli) -> None:
+    # reference's 1.2 m track plus 20 m is no kart's; 20 mm, 20 cm and 20 in would be
+    run = cli("understeer", "reference", "--speed", "15", "--set", "rear_track+=20", "-f", "csv")
+    assert run.exit_code == 0
+    assert run.stderr == (
+        "kartcli: warning: --set rear_track: 21.2 m is outside 0.3 to 4 m; did you mean "
+        "'+=20 mm' or '+=20 cm' or '+=20 in'?\n"
+    )

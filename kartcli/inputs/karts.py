@@ -434,9 +434,22 @@ def implausible(config: KartConfig) -> list[str]:
         quantity = f"{_number(si)} {unit}" if unit else _number(si)  # a ratio has no unit
         message = f"{where}: {quantity} is outside {plausible_range(key)}"
         number = _bare_number(raw)
+        units = DIMENSIONS[spec.dimension].units.items()
         if number is not None:
-            units = DIMENSIONS[spec.dimension].units.items()
             meant = [f"'{number:g} {u}'" for u, f in units if low <= number * f <= high]
+            if meant:
+                message += f"; did you mean {' or '.join(meant)}?"
+        change = relative(raw)
+        operand = _bare_number(change[1]) if change is not None and change[0] != "*=" else None
+        if change is not None and operand is not None:
+            # rear_track+=20 is 20 m more: which unit of the 20 would have been plausible
+            sign = 1 if change[0] == "+=" else -1
+            before = si - sign * operand
+            meant = [
+                f"'{change[0]}{operand:g} {u}'"
+                for u, f in units
+                if f != 1 and low <= before + sign * operand * f <= high
+            ]
             if meant:
                 message += f"; did you mean {' or '.join(meant)}?"
         found.append(message)
