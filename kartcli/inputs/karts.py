@@ -993,7 +993,8 @@ def _current(
     if key not in ALTERNATIVES:
         return None
     try:
-        kart, _linearised = kart_of(values, tyres, text.get("differential", "locked"))
+        differential = text.get("differential", Differential.LOCKED.value)
+        kart, _linearised = kart_of(values, tyres, differential)
     except (ParameterError, KeyError):
         return None  # the file is incomplete or wrong; build() says how
     derived = geometry(kart) | stiffnesses(kart)
