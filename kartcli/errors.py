@@ -18,7 +18,8 @@ class ExitStatus(IntEnum):
     OK = 0
     #: A figure was asked for that cannot be computed for this kart.
     NOT_COMPUTABLE = 1
-    #: Bad command line, bad kart file, bad value: nothing was computed.
+    #: Bad command line, bad kart file, bad value: nothing was computed (``check``
+    #: still writes its ``--junit`` report, of the problems).
     USAGE = 2
     #: The output could not be written (disk full, I/O error); no file was left.
     OUTPUT_FAILED = 3
@@ -46,7 +47,17 @@ class KartcliError(Exception):
 
 
 class InputError(KartcliError, ValueError):
-    """A kart file, option or value is not what kartcli expects."""
+    """A kart file, option or value is not what kartcli expects.
+
+    ``places`` holds, for each problem (a line of the message) whose place is known, its
+    line (1-based) in the file it names: the key of a kart file, the mark of a YAML
+    syntax error; ``line`` gives it for an error of one problem. CI annotations point at
+    them (``kartcli check``).
+    """
+
+    def __init__(self, *args: object, line: int | None = None) -> None:
+        super().__init__(*args)
+        self.places: dict[str, int] = {str(self): line} if line is not None else {}
 
 
 class NotComputableError(KartcliError, ValueError):

@@ -33,6 +33,7 @@ from kartcli.analysis.figures import FIGURE_LIST, FIGURES, SUFFIXES
 from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
+    KEYS,
     NOT_KARTS,
     no_shipped_config,
     read_text,
@@ -199,6 +200,8 @@ class _Reader:
         if node is None:
             self.problem(None, "file is empty; expected 'configs' and 'requirements'")
             return None
+        if self._kart_file(node):
+            return None
         self._plain(node)
         if node.tag != _MAP:
             kind = "a list" if node.tag == _SEQ else "a single value"
@@ -215,6 +218,26 @@ class _Reader:
             self._requirements(sections["requirements"][1]) if "requirements" in sections else []
         )
         return Spec(self.source, tuple(configs), tuple(requirements))
+
+    def _kart_file(self, node: Any) -> bool:
+        """Whether the file is a kart file given for a requirements file (keys of a kart,
+        no section), told in one problem that shows what a requirements file is."""
+        if node.tag != _MAP:
+            return False
+        keys = {key.value for key, _value in node.value if key.tag == f"{_TAG}str"}
+        if keys & set(SECTIONS) or not keys & KEYS.keys():
+            return False
+        shipped = shipped_config(self.path.stem)
+        config = (
+            self.path.stem if shipped is not None and shipped.samefile(self.path) else self.source
+        )
+        example = (
+            f"{{configs: [{config}], requirements: [{{figure: critical_speed, min: 100 km/h}}]}}"
+        )
+        self.problem(
+            None, f"a kart file, not a requirements file; check takes one such as {example}"
+        )
+        return True
 
     def _plain(self, root: Any) -> None:
         """Refuse explicit tags and repeated keys anywhere in the file."""

@@ -5,7 +5,8 @@ against (the xunit plugin's ``junit-10.xsd``), which GitLab's and the GitHub
 Actions reporters' readers also accept: ``testsuites`` of ``testsuite``
 (``name``, ``tests``, ``failures``, ``errors``, ``skipped``, ``time``,
 ``file``; ``properties``), of ``testcase`` (``name``, ``classname``,
-``time``), with a ``failure`` (``message``, ``type``, text) when it failed.
+``time``), with a ``failure`` (``message``, ``type``, text) when it failed, or an
+``error`` (the same) when it could not be run.
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ _NOT_XML = re.compile("[^\t\n\r\x20-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
 
 @dataclass(frozen=True)
 class Failure:
-    """Why a test case failed: a one-line ``message`` and the details."""
+    """Why a test case failed, or could not be run: a one-line ``message`` and the
+    details."""
 
     message: str
     details: str = ""
@@ -28,12 +30,14 @@ class Failure:
 
 @dataclass(frozen=True)
 class TestCase:
-    """One ``<testcase>``: a requirement on one config, failed when ``failure`` is given."""
+    """One ``<testcase>``: a requirement on one config, failed when ``failure`` is given;
+    a problem that stopped the run when ``error`` is."""
 
     name: str
     classname: str
     time: float = 0.0  #: s
     failure: Failure | None = None
+    error: Failure | None = None
 
 
 @dataclass(frozen=True)
@@ -51,6 +55,11 @@ class TestSuite:
         return sum(case.failure is not None for case in self.cases)
 
     @property
+    def errors(self) -> int:
+        """The number of cases that could not be run."""
+        return sum(case.error is not None for case in self.cases)
+
+    @property
     def time(self) -> float:
         """The cases' times added up, s."""
         return sum(case.time for case in self.cases)
@@ -65,7 +74,7 @@ def to_xml(name: str, suites: list[TestSuite]) -> str:
         name=_text(name),
         tests=str(sum(len(s.cases) for s in suites)),
         failures=str(sum(s.failures for s in suites)),
-        errors="0",
+        errors=str(sum(s.errors for s in suites)),
         time=_seconds(sum(s.time for s in suites)),
     )
     for suite in suites:
@@ -73,7 +82,7 @@ def to_xml(name: str, suites: list[TestSuite]) -> str:
             "name": _text(suite.name),
             "tests": str(len(suite.cases)),
             "failures": str(suite.failures),
-            "errors": "0",
+            "errors": str(suite.errors),
             "skipped": "0",
             "time": _seconds(suite.time),
         }
@@ -92,14 +101,12 @@ def to_xml(name: str, suites: list[TestSuite]) -> str:
                 classname=_text(case.classname),
                 time=_seconds(case.time),
             )
-            if case.failure is not None:
-                failure = ET.SubElement(
-                    testcase,
-                    "failure",
-                    message=_text(case.failure.message),
-                    type=_text(case.failure.kind),
-                )
-                failure.text = _text(case.failure.details)
+            for tag, problem in (("error", case.error), ("failure", case.failure)):
+                if problem is not None:
+                    said = ET.SubElement(
+                        testcase, tag, message=_text(problem.message), type=_text(problem.kind)
+                    )
+                    said.text = _text(problem.details)
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, "unicode") + "\n"
 

@@ -469,14 +469,17 @@ def load(
     named += [(spec, overrides) for spec in configs]
     stdin = read_stdin() if any(spec == STDIN for spec, _ in named) else None
     loaded: list[KartConfig] = []
-    problems: list[str] = []
+    problems: list[InputError] = []
     for spec, given in named:
         try:
             loaded.append(load_kart(spec, given, data=stdin if spec == STDIN else None))
         except InputError as error:
-            problems.append(str(error))
+            problems.append(error)
     if problems:
-        raise InputError("\n".join(dict.fromkeys(problems)))
+        joined = InputError("\n".join(dict.fromkeys(str(error) for error in problems)))
+        for error in problems:
+            joined.places |= error.places  # where each problem is, for CI annotations
+        raise joined
     warn(list(dict.fromkeys(w for config in loaded for w in implausible(config))))
     return distinct_labels(loaded)
 

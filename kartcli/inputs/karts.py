@@ -233,6 +233,7 @@ class Origin(NamedTuple):
     where: str  #: ``kart.yaml: mass`` or ``--set mass``: how messages name it
     raw: object  #: the value as written
     override: bool = False  #: given by ``--set`` (or a library override), not the file
+    line: int | None = None  #: the key's line in the file, where known
 
 
 @dataclass(frozen=True)
@@ -423,7 +424,7 @@ def implausible(config: KartConfig) -> list[str]:
     has refused it.
     """
     found = []
-    for key, (where, raw, _override) in config.origins.items():
+    for key, (where, raw, *_) in config.origins.items():
         spec, si = KEYS[key], config.values.get(key)
         if spec.plausible is None or spec.dimension is None or si is None:
             continue
@@ -593,11 +594,28 @@ def decoded(spec: str, raw: bytes, kind: str = "kart file") -> str:
         ) from None
 
 
-def _parse_yaml(spec: str, text: str) -> Any:
-    import yaml
+class Document(dict[Any, Any]):
+    """A kart file's top-level mapping, with the line (1-based) of each of its keys."""
 
+    lines: dict[Any, int]
+
+
+def _parse_yaml(spec: str, text: str) -> Any:
+    """The document of a kart file; a mapping as a :class:`Document`, with its keys' lines."""
     with yaml_errors(spec, text):
-        return yaml.load(text, Loader=_loader_class(core_schema=True))
+        loader = _loader_class(core_schema=True)(text)
+        try:
+            node = loader.get_single_node()
+            document = loader.construct_document(node) if node is not None else None
+            if isinstance(document, dict):
+                document = Document(document)
+                # each key as constructed (``010`` the integer 10), as the document holds it
+                document.lines = {
+                    loader.construct_object(key): key.start_mark.line + 1 for key, _ in node.value
+                }
+        finally:
+            loader.dispose()
+    return document
 
 
 def yaml_node(spec: str, text: str) -> Any:
@@ -621,26 +639,31 @@ def yaml_errors(spec: str, text: str) -> Iterator[None]:
     try:
         yield
     except _DuplicateKey as error:
-        raise InputError(f"{spec}:{error.line}: key {error.key!r} appears twice") from None
+        raise InputError(
+            f"{spec}:{error.line}: key {error.key!r} appears twice", line=error.line
+        ) from None
     except yaml.constructor.ConstructorError as error:
-        where = _mark(spec, error.problem_mark)
+        where, line = _mark(spec, error.problem_mark), _line(error.problem_mark)
         problem = str(error.problem or "")
         if "constructor for the tag" in problem:
             tag = problem.rpartition(" ")[2].strip("'").replace("tag:yaml.org,2002:", "!!")
             raise InputError(
-                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)"
+                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)",
+                line=line,
             ) from None
-        raise InputError(f"{where}: YAML error: {problem}") from None
+        raise InputError(f"{where}: YAML error: {problem}", line=line) from None
     except yaml.reader.ReaderError as error:
         line = text.count("\n", 0, error.position) + 1
         column = error.position - (text.rfind("\n", 0, error.position) + 1) + 1
         raise InputError(
             f"{spec}:{line}:{column}: YAML syntax error: character #x{error.character:04x} "
-            "is not allowed in YAML"
+            "is not allowed in YAML",
+            line=line,
         ) from None
     except yaml.MarkedYAMLError as error:
         raise InputError(
-            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}"
+            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}",
+            line=_line(error.problem_mark),
         ) from None
     except yaml.YAMLError as error:
         raise InputError(f"{spec}: YAML error: {_first_line(str(error))}") from None
@@ -650,6 +673,10 @@ def yaml_errors(spec: str, text: str) -> Iterator[None]:
 
 def _mark(spec: str, mark: Any) -> str:
     return f"{spec}:{mark.line + 1}:{mark.column + 1}" if mark is not None else spec
+
+
+def _line(mark: Any) -> int | None:
+    return mark.line + 1 if mark is not None else None
 
 
 def _first_line(text: str) -> str:
@@ -833,20 +860,17 @@ def from_mapping(
     tyres: dict[str, TyreBlock] = {}
     problems: list[str] = []  # every one of the file's, a line each
     failed: list[str] = []
-    unknown = [
-        f"'{printable(key)}'{suggest(str(key), list(KEYS))}"
-        for key in document
-        if not isinstance(key, str) or key not in KEYS
-    ]
+    lines = document.lines if isinstance(document, Document) else {}
+    unknown = [key for key in document if not isinstance(key, str) or key not in KEYS]
     if unknown:
-        problems.append(
-            f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(unknown)}"
-        )
+        listed = [f"'{printable(key)}'{suggest(str(key), list(KEYS))}" for key in unknown]
+        problems.append(f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(listed)}")
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
             continue
         try:
-            _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
+            origin = Origin(f"{spec}: {key}", value, line=lines.get(key))
+            _store(key, origin, values, text, origins, tyres)
         except InputError as error:
             problems.append(str(error))
             failed.append(key)
@@ -854,7 +878,26 @@ def from_mapping(
         values, tyres = _override(overrides or {}, via, values, text, origins, tyres, source=spec)
     except InputError as error:
         problems.append(str(error))
-    return build(spec, label, values, text, origins, tyres, problems=problems, failed=failed)
+    first_unknown = lines.get(unknown[0]) if unknown else None
+    with _on_lines(origins, {problems[0]: first_unknown} if first_unknown else {}):
+        return build(spec, label, values, text, origins, tyres, problems=problems, failed=failed)
+
+
+@contextlib.contextmanager
+def _on_lines(origins: Mapping[str, Origin], known: Mapping[str, int]) -> Iterator[None]:
+    """An input error raised inside, with the line in the file of each of its problems that
+    ``known`` gives or that names a key the file gives (``kart.yaml: mass: …``)."""
+    try:
+        yield
+    except InputError as error:
+        for problem in str(error).splitlines():
+            line = known.get(problem) or next(
+                (o.line for o in origins.values() if o.line and problem.startswith(f"{o.where}: ")),
+                None,
+            )
+            if line is not None:
+                error.places.setdefault(problem, line)
+        raise
 
 
 def overridden(config: KartConfig, overrides: Overrides, *, via: str) -> KartConfig:
@@ -1189,7 +1232,7 @@ def _out_of_range(
         outside = error.rule.startswith("puts G outside")
         if outside and (WHEELBASE in found or not {WHEELBASE, key} <= given):
             continue
-        where, raw, _override = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
+        where, raw, *_ = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
         got = "" if key in tyres else f", got {str(raw)[:40]!r}"
         if relative(raw) is not None and key in values:
             unit = DIMENSIONS[_dim(key)].si_unit

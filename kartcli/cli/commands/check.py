@@ -9,11 +9,10 @@ judged by what its absence means (:class:`kartcli.analysis.figures.Absence`).
 
 from __future__ import annotations
 
-import os
-import sys
+import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, NamedTuple
 
 import typer
 
@@ -73,7 +72,7 @@ def command(
             "--junit",
             metavar="FILE",
             help="Also write the results as JUnit XML, a test suite per config (complete or "
-            "not at all).",
+            "not at all); for a bad requirements file, config or option, an error per problem.",
             show_default=False,
         ),
     ] = None,
@@ -88,39 +87,40 @@ def command(
     One row per config, requirement, model and operating value (SI); the
     table shows a line per requirement and config with its worst value. With
     GITHUB_ACTIONS=true, each failure is also a workflow error annotation on
-    the requirement's line.
+    the requirement's line, and each problem of a bad requirements file or
+    config on its line. Exit 2 for a bad requirements file, config or option:
+    nothing was computed, and only the --junit report was written.
     """
+    from kartcli.analysis.requirements import read_spec
+    from kartcli.cli import github
+    from kartcli.cli.destination import check_distinct, check_output_path, write_text
     from kartcli.cli.writers import emit
-
-    out = destination("check", fmt, output, columns, strict)
-    from kartcli.cli.destination import check_distinct, check_output_path
 
     if junit is not None:
         check_output_path(junit, "--junit")
-
     check_distinct(("-o", output), ("--junit", junit))
-    from kartcli.analysis.requirements import SpecError, read_spec
-
-    github = os.environ.get("GITHUB_ACTIONS") == "true"
     try:
+        out = destination("check", fmt, output, columns, strict)
         parsed = read_spec(spec, warn=lambda message: out.warn([message]))
-    except SpecError as error:
-        if github:
-            for line, problem in error.problems:
-                _annotate(spec, line, "kartcli check: bad requirements file", problem)
+        loaded: list[KartConfig] = []
+        checked = judge(parsed, _configs(parsed, sets, out.warn, loaded))
+        emit(checked.result, out, configs=loaded)
+    except InputError as error:
+        # a CI job's report step always has a report to publish: the problems, as errors
+        problems = _problems(spec, error)
+        if github.active():
+            for problem in problems:
+                github.annotate(problem.file, problem.line, problem.title, problem.text)
+        if junit is not None:
+            write_text(problems_report(spec, problems), junit, "--junit")
         raise
-    loaded: list[KartConfig] = []
-    checked = judge(parsed, _configs(parsed, sets, github, out.warn, loaded))
-    emit(checked.result, out, configs=loaded)
     if junit is not None:
-        from kartcli.cli.destination import write_text
-
         write_text(junit_report(parsed, checked), junit, "--junit")
     failed = [v for v in checked.verdicts if not v.passed]
-    if github:
+    if github.active():
         for verdict in failed:
             title = f"{verdict.config}: {verdict.requirement.name}"
-            _annotate(spec, verdict.requirement.line, title, message(verdict))
+            github.annotate(spec, verdict.requirement.line, title, message(verdict))
     if failed:
         listed = "; ".join(f"{v.config}: {v.requirement.name}" for v in failed[:LISTED])
         more = f"; and {len(failed) - LISTED} more" if len(failed) > LISTED else ""
@@ -128,25 +128,92 @@ def command(
 
 
 def _configs(
-    spec: Spec, sets: list[str] | None, github: bool, warn: Warnings, loaded: list[KartConfig]
+    spec: Spec, sets: list[str] | None, warn: Warnings, loaded: list[KartConfig]
 ) -> list[KartConfig]:
     """Every config the file names, with ``--set``, each added to ``loaded`` as it is
-    loaded; the problems of all of them at once."""
+    loaded; the problems of all of them at once (:class:`BadConfigs`)."""
     from kartcli.inputs.karts import distinct_labels
 
-    problems = []
+    problems: dict[str, Problem] = {}  # by the line printed: a --set problem is one for all
     for name in spec.configs:
         try:
             loaded += load([name], sets, warn=warn)
         except InputError as error:
-            problems.append(str(error))
+            for problem in _located(error, name, _config_file(name), BAD_CONFIG):
+                of = problem._replace(config=name) if problem.file else problem
+                problems.setdefault(problem.printed, of)
     if problems:
-        problems = list(dict.fromkeys(problems))
-        if github:
-            for problem in problems:
-                _annotate(None, None, "kartcli check: bad config", problem)
-        raise InputError("\n".join(problems))
+        raise BadConfigs(list(problems.values()))
     return distinct_labels(loaded)
+
+
+def _config_file(name: str) -> str | None:
+    """The file of a config as the requirements file names it (a shipped one's too)."""
+    from kartcli.inputs.karts import resolve
+
+    try:
+        return str(resolve(name))
+    except InputError:
+        return None
+
+
+# -- what went wrong before anything was computed -------------------------------------------
+
+BAD_SPEC, BAD_CONFIG, BAD_INPUT = (
+    "kartcli check: bad requirements file",
+    "kartcli check: bad config",
+    "kartcli check: bad input",
+)
+
+
+class Problem(NamedTuple):
+    """One problem that stopped a check, with where it is, for CI."""
+
+    printed: str  #: the line kartcli prints for it (after ``kartcli: error:``)
+    text: str  #: what is wrong, without the file and line an annotation gives apart
+    file: str | None  #: the file it is in; None for an option
+    line: int | None  #: its line in ``file``, where known
+    title: str  #: what kind of problem: :data:`BAD_SPEC`, :data:`BAD_CONFIG` or :data:`BAD_INPUT`
+    config: str | None = None  #: the config it is in, as named; None for the requirements file
+
+
+class BadConfigs(InputError):
+    """Every problem of the configs a requirements file names, one line each."""
+
+    def __init__(self, problems: list[Problem]) -> None:
+        self.problems = problems
+        super().__init__("\n".join(problem.printed for problem in problems))
+
+
+def _problems(spec: str, error: InputError) -> list[Problem]:
+    """The problems of an error that stopped ``check`` before it computed anything."""
+    from kartcli.analysis.requirements import SpecError
+
+    if isinstance(error, BadConfigs):
+        return error.problems
+    if isinstance(error, SpecError):
+        return [
+            Problem(printed, message, spec, line, BAD_SPEC)
+            for printed, (line, message) in zip(error.lines(), error.problems, strict=True)
+        ]
+    return _located(error, spec, spec, BAD_SPEC)
+
+
+def _located(error: InputError, name: str, file: str | None, title: str) -> list[Problem]:
+    """The lines of an error, each a problem of ``file`` when it names it as ``name``
+    (``FILE: …``, ``FILE:LINE:COLUMN: …``), on its line where the error knows it; any
+    other (an option's) a problem of the command line, :data:`BAD_INPUT`."""
+    lines = str(error).splitlines() or [""]
+    place = re.compile(rf"{re.escape(name)}(?::\d+)*: ")
+    found = []
+    for printed in lines:
+        named = place.match(printed)
+        if named and file is not None:
+            line = error.places.get(printed)
+            found.append(Problem(printed, printed[named.end() :], file, line, title))
+        else:
+            found.append(Problem(printed, printed, None, None, BAD_INPUT))
+    return found
 
 
 @dataclass
@@ -594,27 +661,25 @@ def junit_report(spec: Spec, checked: Checked) -> str:
     return to_xml(f"kartcli check {spec.source}", list(suites.values()))
 
 
-def _annotate(spec: str | None, line: int | None, title: str, text: str) -> None:
-    """A GitHub Actions ``::error`` workflow command on stderr, at ``line`` of ``spec``."""
-    place = f"file={_property(_in_workspace(spec))}," if spec else ""
-    place += f"line={line}," if spec and line else ""
-    sys.stderr.write(f"::error {place}title={_property(title)}::{_data(text)}\n")
+def problems_report(spec: str, problems: list[Problem]) -> str:
+    """JUnit XML for a check that stopped before computing anything: a test case per
+    problem, with an ``error``, in a suite per config it stopped (the requirements
+    file's for the rest), each with its file and line."""
+    from kartcli.cli.junit import Failure, TestCase, TestSuite, to_xml
 
-
-def _in_workspace(spec: str) -> str:
-    """``spec`` relative to the checkout (``GITHUB_WORKSPACE``), where GitHub looks for an
-    annotation's file; as given when it lies outside it or the variable is unset."""
-    workspace = os.environ.get("GITHUB_WORKSPACE")
-    if not workspace:
-        return spec
-    path, top = Path(spec).resolve(), Path(workspace).resolve()
-    return path.relative_to(top).as_posix() if path.is_relative_to(top) else spec
-
-
-def _data(text: str) -> str:
-    """Text escaped as GitHub's workflow commands unescape it."""
-    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
-
-
-def _property(text: str) -> str:
-    return _data(text).replace(":", "%3A").replace(",", "%2C")
+    suites: dict[str, TestSuite] = {}
+    for problem in problems:
+        # a config's suite is named as a passing run names it, by the file's stem
+        name = Path(problem.config).stem if problem.config else spec
+        suite = suites.get(name)
+        if suite is None:
+            properties = {"config": problem.config} if problem.config else {}
+            file = problem.file if problem.config else spec
+            suite = TestSuite(name, [], file, properties | {"requirements": spec})
+            suites[name] = suite
+        place = f"{problem.file}:{problem.line}" if problem.line else problem.file
+        details = f"{place}: {problem.text}\n" if place else f"{problem.text}\n"
+        kind = problem.title.removeprefix("kartcli check: ")
+        error = Failure(problem.text, details, kind)
+        suite.cases.append(TestCase(problem.printed, name, 0.0, error=error))
+    return to_xml(f"kartcli check {spec}", list(suites.values()))

@@ -72,7 +72,23 @@ def command(
                 unstable.setdefault(str(r["config"]), []).append(float(r["speed"]))  # type: ignore[arg-type]
         if unstable:
             listed = "; ".join(f"{c} at {_speeds(u, speed)}" for c, u in unstable.items())
+            _annotate(karts, {c: _speeds(u, speed) for c, u in unstable.items()})
             raise CheckFailed(f"--check: the kart is unstable: {listed}")
+
+
+def _annotate(karts: list[KartConfig], unstable: dict[str, str]) -> None:
+    """Under GitHub Actions, an ``::error`` annotation on each unstable config's file."""
+    from kartcli.cli import github
+
+    if not github.active():
+        return
+    from kartcli.inputs.karts import STDIN, resolve
+
+    for config in karts:
+        if config.label in unstable:
+            file = str(resolve(config.source)) if config.source != STDIN else None
+            text = f"{config.label} is unstable at {unstable[config.label]}"
+            github.annotate(file, None, "kartcli stability --check", text)
 
 
 def _speeds(unstable: list[float], text: str) -> str:
