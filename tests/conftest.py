@@ -441,3 +441,11 @@ def table_headers(text: str) -> list[str]:
 def _strictness_of_the_tests_own(monkeypatch: pytest.MonkeyPatch) -> None:
     """A KARTCLI_STRICT of the shell running the tests must not make their warnings errors."""
     monkeypatch.delenv("KARTCLI_STRICT", raising=False)
+
+
+@pytest.fixture(autouse=True)
+def _not_on_github(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The tests say when they run as in GitHub Actions (``::error`` annotations on
+    stderr); the machine they run on does not."""
+    monkeypatch.delenv("GITHUB_ACTIONS", raising=False)
+    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)

@@ -42,13 +42,6 @@ COLUMNS = [
 ]
 
 
-@pytest.fixture(autouse=True)
-def _not_on_github(monkeypatch) -> None:
-    """The tests say when they run as in GitHub Actions; the machine they run on does not."""
-    monkeypatch.delenv("GITHUB_ACTIONS", raising=False)
-    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
-
-
 def spec(directory: Path, body: str, configs: str = "[reference, oversteer]") -> str:
     path = directory / "spec.yaml"
     path.write_text(f"configs: {configs}\nrequirements:\n{textwrap.dedent(body)}")
@@ -516,7 +509,21 @@ def test_more_rows_than_a_check_may_hold_are_refused_before_any_work(
         f"kartcli: error: {path}: 144 rows (configs × models × operating points); at most 143 "
         "allowed: use coarser ranges, or kartcli sweep for a sweep\n"
     )
-    assert not (tmp_path / "report.xml").exists()
+    # nothing was computed; the report says why
+    too_many = (
+        "144 rows (configs × models × operating points); at most 143 allowed: use coarser "
+        "ranges, or kartcli sweep for a sweep"
+    )
+    assert junit_errors(tmp_path / "report.xml") == [
+        (
+            path,
+            path,
+            f"{path}: {too_many}",
+            too_many,
+            "bad requirements file",
+            f"{path}: {too_many}\n",
+        )
+    ]
     monkeypatch.setattr(limits, "MAX_CHECK_ROWS", 2 * 2 * 36)
     assert cli("check", path).exit_code == 4  # computed: oversteer is unstable from 36.4 m/s
 
@@ -648,7 +655,10 @@ def test_junit_is_written_whole_or_not_at_all(cli, tmp_path) -> None:
     report.write_text("the last report")
     bad = spec(tmp_path, "  - figure: stabel\n    min: 1\n")
     assert cli("check", bad, "--junit", str(report)).exit_code == 2
-    assert report.read_text() == "the last report"
+    # the last report replaced whole by this one's, of the problem, and nothing else left
+    assert ET.parse(report).getroot().get("errors") == "1"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report.xml", "spec.yaml"]
+    report.write_text("the last report")
     missing = tmp_path / "no" / "report.xml"
     run = cli("check", TOP_SPEED, "--junit", str(missing))
     assert run.exit_code == 2 and run.stdout == ""
@@ -659,6 +669,228 @@ def test_junit_is_written_whole_or_not_at_all(cli, tmp_path) -> None:
     same = cli("check", TOP_SPEED, "--junit", str(report), "-o", str(report))
     assert same.exit_code == 2 and "is also the -o file; give two files" in same.stderr
     assert report.read_text() == "the last report"
+
+
+# -- a check that cannot run: the report and the annotations of its problems -----------------
+
+JUNIT_XSD = ROOT / "tests" / "data" / "junit.xsd"
+
+
+def junit_errors(report: Path) -> list[tuple[str, str, str, str, str, str]]:
+    """The errors of a report that is valid JUnit, in which every case is an error (nothing
+    was computed): (suite, its file, case, error message, type, text) of each case."""
+    import xmlschema
+
+    xmlschema.XMLSchema(JUNIT_XSD).validate(report)
+    root = ET.parse(report).getroot()
+    found = []
+    for suite in root.findall("testsuite"):
+        cases = suite.findall("testcase")
+        assert (suite.get("tests"), suite.get("errors"), suite.get("failures")) == (
+            str(len(cases)),
+            str(len(cases)),
+            "0",
+        )
+        for case in cases:
+            error = element(case.find("error"))
+            assert case.get("classname") == suite.get("name") and case.find("failure") is None
+            found.append(
+                (
+                    str(suite.get("name")),
+                    str(suite.get("file")),
+                    str(case.get("name")),
+                    str(error.get("message")),
+                    str(error.get("type")),
+                    str(error.text),
+                )
+            )
+    assert (root.get("tests"), root.get("errors"), root.get("failures")) == (
+        str(len(found)),
+        str(len(found)),
+        "0",
+    )
+    return found
+
+
+def line_of(path: Path | str, text: str, occurrence: int = 0) -> int:
+    """The line (1-based) of a file where ``text`` stands, its ``occurrence``-th time."""
+    lines = Path(path).read_text().splitlines()
+    return [i for i, line in enumerate(lines, start=1) if text in line][occurrence]
+
+
+def test_a_bad_requirements_file_still_writes_the_junit_report(cli, tmp_path) -> None:
+    path = spec(
+        tmp_path,
+        "  - figure: critical_speed\n    min: 1 knot\n  - figure: critical_speed\n",
+        "[reference]",
+    )
+    report = tmp_path / "report.xml"
+    run = cli("check", path, "--junit", str(report))
+    knot = (
+        "requirement 1 (critical_speed): min: 'knot' is not a unit of critical_speed; expected "
+        "critical_speed in m/s (a bare number), km/h or mph, or any length unit over any time unit"
+    )
+    condition = "requirement 2 (critical_speed): no condition; give min, max or equals"
+    lines = line_of(path, "1 knot"), line_of(path, "- figure: critical_speed", 1)
+    assert lines == (4, 5)
+    printed = [f"{path}:{lines[0]}: {knot}", f"{path}:{lines[1]}: {condition}"]
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert run.stderr == "".join(f"kartcli: error: {line}\n" for line in printed)
+    kind = "bad requirements file"
+    assert junit_errors(report) == [
+        (path, path, printed[0], knot, kind, f"{printed[0]}\n"),
+        (path, path, printed[1], condition, kind, f"{printed[1]}\n"),
+    ]
+    properties = {p.get("name"): p.get("value") for p in ET.parse(report).iter("property")}
+    assert properties == {"requirements": path}
+
+
+def _bad_configs(directory: Path) -> tuple[str, Path, Path]:
+    """A requirements file naming the shipped reference and two kart files with a problem
+    each: a negative mass (a rule of the model) and a misspelt key (an unknown one)."""
+    reference = (SHIPPED_DIR / "reference.yaml").read_text()
+    heavy, typo = directory / "heavy.yaml", directory / "typo.yaml"
+    heavy.write_text(re.sub(r"(?m)^mass: 165 kg", "mass: -165 kg", reference))
+    typo.write_text(reference + "rear_trak: 1\n")
+    path = spec(
+        directory, "  - {figure: critical_speed, min: 0}\n", "[reference, heavy.yaml, typo.yaml]"
+    )
+    return path, heavy, typo
+
+
+def test_bad_configs_still_write_the_junit_report_with_their_keys_lines(cli, tmp_path) -> None:
+    path, heavy, typo = _bad_configs(tmp_path)
+    report = tmp_path / "report.xml"
+    run = cli("check", path, "--junit", str(report))
+    negative, unknown = (
+        "mass: must be greater than zero, got '-165 kg'",
+        "unknown key 'rear_trak' (did you mean 'rear_track'?)",
+    )
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert run.stderr == (
+        f"kartcli: error: {heavy}: {negative}\nkartcli: error: {typo}: {unknown}\n"
+    )
+    mass, trak = line_of(heavy, "mass: -165 kg"), line_of(typo, "rear_trak")
+    assert (mass, trak) == (8, len(typo.read_text().splitlines()))
+    assert junit_errors(report) == [
+        (
+            "heavy",
+            str(heavy),
+            f"{heavy}: {negative}",
+            negative,
+            "bad config",
+            f"{heavy}:{mass}: {negative}\n",
+        ),
+        (
+            "typo",
+            str(typo),
+            f"{typo}: {unknown}",
+            unknown,
+            "bad config",
+            f"{typo}:{trak}: {unknown}\n",
+        ),
+    ]
+    suites = ET.parse(report).getroot().findall("testsuite")
+    assert [{p.get("name"): p.get("value") for p in s.iter("property")} for s in suites] == [
+        {"config": str(heavy), "requirements": path},
+        {"config": str(typo), "requirements": path},
+    ]
+
+
+def test_bad_configs_are_annotated_on_their_own_files_at_the_keys(
+    cli, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    path, heavy, typo = _bad_configs(tmp_path)
+    run = cli("check", path)
+    assert run.exit_code == 2
+    assert run.stderr.splitlines()[:2] == [
+        f"::error file={heavy},line=8,title=kartcli check%3A bad config::mass: must be greater "
+        "than zero, got '-165 kg'",
+        f"::error file={typo},line={line_of(typo, 'rear_trak')},title=kartcli check%3A bad "
+        "config::unknown key 'rear_trak' (did you mean 'rear_track'?)",
+    ]
+    monkeypatch.setenv("GITHUB_WORKSPACE", str(tmp_path))
+    files = [line.split(",")[0] for line in cli("check", path).stderr.splitlines()[:2]]
+    assert files == ["::error file=heavy.yaml", "::error file=typo.yaml"]
+
+
+@pytest.mark.parametrize(
+    ("written", "at", "problem"),
+    [
+        # the tab, on line 4 of the file (after configs, requirements and the item's first)
+        (
+            "  - figure: stable\n\tequals: true\n",
+            4,
+            "found a tab character that violates indentation",
+        ),
+        # a list opened on line 4 and never closed: the end of the file, line 5, says so
+        ("  - figure: stable\n    equals: [true\n", 5, "did not find expected ',' or ']'"),
+    ],
+)
+def test_a_yaml_syntax_error_is_annotated_on_its_line(
+    cli, tmp_path, monkeypatch, written, at, problem
+) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    path = spec(tmp_path, written, "[reference]")
+    report = tmp_path / "report.xml"
+    run = cli("check", path, "--junit", str(report))
+    assert run.exit_code == 2
+    lines = run.stderr.splitlines()
+    assert lines[0] == (
+        f"::error file={path},line={at},title=kartcli check%3A bad requirements file::YAML "
+        f"syntax error: {problem}"
+    )
+    assert re.fullmatch(
+        rf"kartcli: error: {re.escape(path)}:{at}:\d+: YAML syntax error: .*", lines[1]
+    )
+    ((*_, message, kind, text),) = junit_errors(report)
+    assert (message, kind, text) == (
+        f"YAML syntax error: {problem}",
+        "bad requirements file",
+        f"{path}:{at}: YAML syntax error: {problem}\n",
+    )
+
+
+def test_an_options_problem_is_annotated_on_the_job_and_reported(
+    cli, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    path = spec(tmp_path, "  - {figure: critical_speed, min: 0}\n")
+    report = tmp_path / "report.xml"
+    run = cli("check", path, "--set", "mass", "--junit", str(report))
+    problem = "--set 'mass': expected KEY=VALUE, e.g. --set mass=170kg"
+    assert run.exit_code == 2
+    assert run.stderr == (
+        f"::error title=kartcli check%3A bad input::{problem}\nkartcli: error: {problem}\n"
+    )
+    assert junit_errors(report) == [(path, path, problem, problem, "bad input", f"{problem}\n")]
+
+
+def test_a_kart_file_for_the_requirements_file_is_told_in_one_line(
+    cli, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mykart.yaml").write_text((SHIPPED_DIR / "reference.yaml").read_text())
+    run = cli("check", "mykart.yaml")
+    example = "{configs: [mykart.yaml], requirements: [{figure: critical_speed, min: 100 km/h}]}"
+    assert (run.exit_code, run.stdout) == (2, "")
+    assert run.stderr == (
+        "kartcli: error: mykart.yaml: a kart file, not a requirements file; check takes one "
+        f"such as {example}\n"
+    )
+    # what it shows is a requirements file, which checks that kart
+    Path("spec.yaml").write_text(run.stderr.rstrip("\n").partition(" such as ")[2])
+    passing, rows = check_csv(cli, "spec.yaml")
+    assert passing.exit_code == 0, passing.stderr
+    assert [(r["config"], r["figure"], r["passed"]) for r in rows] == [
+        ("mykart", "critical_speed", "true")
+    ]
+    shipped = cli("check", str(SHIPPED_DIR / "oversteer.yaml"))
+    assert shipped.stderr.endswith(
+        " such as {configs: [oversteer], requirements: [{figure: critical_speed, min: 100 km/h}]}\n"
+    )
+    assert len(shipped.stderr.splitlines()) == 1
 
 
 # -- GitHub Actions annotations ---------------------------------------------------------------
@@ -757,6 +989,68 @@ def test_the_docs_show_the_errors_of_the_bad_example_as_they_are(cli, monkeypatc
     command, _, shown = block.partition("\n")
     run = cli(*command.removeprefix("$ kartcli ").split())
     assert run.exit_code == 2 and run.stderr == shown
+
+
+def example(marker: str) -> tuple[list[str], dict[str, str], str]:
+    """A ``text`` block of the docs: its command's arguments, the environment it sets, and
+    what it prints on stderr."""
+    block = between(marker).removeprefix("```text\n").removesuffix("```\n")
+    command, _, shown = block.partition("\n")
+    words = command.removeprefix("$ ").split()
+    env = dict(word.split("=", 1) for word in words[: words.index("kartcli")])
+    return words[words.index("kartcli") + 1 :], env, shown
+
+
+def test_the_docs_show_a_check_that_cannot_run_as_it_runs(cli, tmp_path, monkeypatch) -> None:
+    """From a clone (the example files where the repository has them), as a GitHub job."""
+    (tmp_path / "docs" / "examples").mkdir(parents=True)
+    for name in ("bad-configs.yaml", "bad-kart.yaml"):
+        (tmp_path / "docs" / "examples" / name).write_text(
+            (ROOT / "docs" / "examples" / name).read_text()
+        )
+    monkeypatch.chdir(tmp_path)
+    args, env, shown = example("check-cannot-run")
+    assert env == {"GITHUB_ACTIONS": "true"}
+    run = cli(*args, env=env)
+    assert (run.exit_code, run.stdout, run.stderr) == (2, "", shown)
+    report = between("check-cannot-run-report").removeprefix("```xml\n").removesuffix("```\n")
+    assert (tmp_path / "kartcli-check.xml").read_text() == report
+    assert len(junit_errors(tmp_path / "kartcli-check.xml")) == 1
+    # the line annotated is the key's
+    line = re.search(r"line=(\d+)", shown)
+    assert line and int(line[1]) == line_of("docs/examples/bad-kart.yaml", "cg_to_rear_axle:")
+
+
+def test_the_docs_show_stability_check_annotations_as_they_are(cli, tmp_path, monkeypatch) -> None:
+    (tmp_path / "configs").mkdir()
+    (tmp_path / "configs" / "oversteer.yaml").write_text(
+        (SHIPPED_DIR / "oversteer.yaml").read_text()
+    )
+    monkeypatch.chdir(tmp_path)
+    args, env, shown = example("stability-check")
+    run = cli(*args, env=env)
+    assert (run.exit_code, run.stdout, run.stderr) == (4, "", shown)
+    # above oversteer's critical speed (131.1 km/h) of the speeds given: 140 and 150 km/h
+    assert _oversteer_critical_speed() * KMH == pytest.approx(131.1, abs=0.05)
+    assert "unstable at 140, 150 km/h" in shown
+
+
+def test_the_docs_show_a_kart_file_given_for_the_requirements_as_it_is(
+    cli, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.chdir(tmp_path)  # reference.yaml is the shipped file, as from any directory
+    args, env, shown = example("check-kart-file")
+    run = cli(*args, env=env)
+    assert (run.exit_code, run.stdout, run.stderr) == (2, "", shown)
+
+
+def test_the_exit_status_docs_say_a_bad_check_still_writes_its_report() -> None:
+    table = (ROOT / "docs" / "output.md").read_text().split("<!-- exit-codes -->")[1]
+    (usage,) = [line for line in table.splitlines() if line.startswith("| 2 |")]
+    assert usage.endswith(
+        "nothing was computed or written, but `check`'s `--junit` report, which then holds the "
+        "problems |"
+    )
 
 
 def test_the_docs_ci_jobs_run_what_ci_runs() -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from kartcli import dynamics
-from kartcli.inputs.karts import load_kart
+from kartcli.inputs.karts import SHIPPED_DIR, load_kart
 from tests.conftest import number, read_csv, table_headers
 
 COLUMNS = [
@@ -64,6 +64,31 @@ def test_check_passes_below_and_fails_above_the_critical_speed(cli) -> None:
     assert bad.stderr == "kartcli: error: --check: the kart is unstable: oversteer at 40 m/s\n"
     assert bad.stdout == ok.stdout + bad.stdout[len(ok.stdout) :]  # the data is still printed
     assert len(read_csv(bad.stdout)[1]) == 4
+
+
+def test_check_annotates_each_unstable_config_on_github(cli, tmp_path, monkeypatch) -> None:
+    """Each config unstable at a speed given is an ``::error`` on its own file, named
+    relative to the checkout; a stable one is not, and outside GitHub Actions none is."""
+    tail = tmp_path / "tail.yaml"
+    tail.write_text((SHIPPED_DIR / "oversteer.yaml").read_text())
+    args = ("stability", "reference", str(tail), "oversteer", "--speed", "120:150:10km/h")
+    quiet = cli(*args, "--check", "-f", "csv")
+    assert quiet.exit_code == 4 and "::" not in quiet.stderr
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    monkeypatch.setenv("GITHUB_WORKSPACE", str(SHIPPED_DIR.parent))
+    run = cli(*args, "--check", "-f", "csv")
+    # oversteer's critical speed, 131.1 km/h: unstable at the speeds given above it
+    u_cr = float(dynamics.critical_speed(load_kart("oversteer").kart)) * 3.6
+    assert 130 < u_cr < 140
+    assert run.exit_code == 4
+    assert run.stderr == (
+        f"::error file={tail},title=kartcli stability --check::tail is unstable at 140, 150 km/h\n"
+        f"::error file={SHIPPED_DIR.name}/oversteer.yaml,title=kartcli stability --check::"
+        "oversteer is unstable at 140, 150 km/h\n"
+        "kartcli: error: --check: the kart is unstable: tail at 140, 150 km/h; oversteer at 140, "
+        "150 km/h\n"
+    )
+    assert cli(*args, "-f", "csv").stderr == ""  # no gate, nothing to annotate
 
 
 def test_overdamped_roots_are_two_real_eigenvalues(cli) -> None:
