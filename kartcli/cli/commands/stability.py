@@ -49,7 +49,12 @@ def command(
         str, typer.Option(help="Speed(s): 15, 5,10,15, or START:STOP:STEP such as 20:140:20km/h.")
     ] = "5:40:5 m/s",
     check: Annotated[
-        bool, typer.Option("--check", help="Exit 4 if the kart is unstable at any speed given.")
+        bool,
+        typer.Option(
+            "--check",
+            help="Exit 4 if the kart is unstable at any speed given (with GITHUB_ACTIONS=true, "
+            "also an error annotation on each unstable config's file).",
+        ),
     ] = False,
     sets: Sets = None,
     fmt: FormatOption = None,
