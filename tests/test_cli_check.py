@@ -20,6 +20,7 @@ from kartcli.inputs.karts import SHIPPED_DIR, load_kart
 from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
 from tests.conftest import Run, number, read_csv
+from tests.test_output_paths import _device
 
 ROOT = Path(__file__).parent.parent
 COLUMNS = [
@@ -658,6 +659,14 @@ def test_junit_is_written_whole_or_not_at_all(cli, tmp_path) -> None:
     # the last report replaced whole by this one's, of the problem, and nothing else left
     assert ET.parse(report).getroot().get("errors") == "1"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["report.xml", "spec.yaml"]
+    # a report that cannot be written: the problems all the same, then why there is none
+    full = _device(tmp_path, "full", 7)
+    run = cli("check", bad, "--junit", str(full))
+    assert run.exit_code == 3 and run.stdout == ""
+    assert run.stderr.splitlines()[1:] == [
+        f"kartcli: error: --junit {full}: writing failed: No space left on device"
+    ]
+    assert run.stderr.startswith(f"kartcli: error: {bad}:3: requirement 1: unknown figure 'stabel'")
     report.write_text("the last report")
     missing = tmp_path / "no" / "report.xml"
     run = cli("check", TOP_SPEED, "--junit", str(missing))

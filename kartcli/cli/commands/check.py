@@ -27,7 +27,7 @@ from kartcli.cli.options import (
     destination,
     load,
 )
-from kartcli.errors import CheckFailed, InputError
+from kartcli.errors import CheckFailed, InputError, OutputError
 from kartcli.manoeuvre import OPERATING_DIMENSIONS
 
 if TYPE_CHECKING:
@@ -112,7 +112,10 @@ def command(
             for problem in problems:
                 github.annotate(problem.file, problem.line, problem.title, problem.text)
         if junit is not None:
-            write_text(problems_report(spec, problems), junit, "--junit")
+            try:
+                write_text(problems_report(spec, problems), junit, "--junit")
+            except OutputError as failed:  # the problems are still told, then why no report
+                raise OutputError(f"{error}\n{failed}") from None
         raise
     if junit is not None:
         write_text(junit_report(parsed, checked), junit, "--junit")
