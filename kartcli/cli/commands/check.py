@@ -114,8 +114,8 @@ def command(
         if junit is not None:
             try:
                 write_text(problems_report(spec, problems), junit, "--junit")
-            except OutputError as failed:  # the problems are still told, then why no report
-                raise OutputError(f"{error}\n{failed}") from None
+            except OutputError as unwritten:  # the problems are still told, then why no report
+                raise OutputError(f"{error}\n{unwritten}") from None
         raise
     if junit is not None:
         write_text(junit_report(parsed, checked), junit, "--junit")
