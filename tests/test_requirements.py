@@ -4,6 +4,7 @@ relative to the file, and every problem of a bad file reported at once, on its l
 from __future__ import annotations
 
 import textwrap
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -417,7 +418,16 @@ def test_the_cli_prints_every_problem_and_computes_nothing(cli, tmp_path) -> Non
     assert run.stderr.splitlines() == [
         f"kartcli: error: {path}:{line}: {message}" for line, message in expected
     ]
-    assert not junit.exists()
+    # the report holds the problems, and only them: an error each, with its line
+    root = ET.parse(junit).getroot()
+    assert (root.get("tests"), root.get("errors"), root.get("failures")) == (
+        str(len(expected)),
+        str(len(expected)),
+        "0",
+    )
+    assert [str(e.text) for e in root.iter("error")] == [
+        f"{path}:{line}: {message}\n" for line, message in expected
+    ]
 
 
 @pytest.mark.parametrize(

@@ -33,8 +33,8 @@ from kartcli.analysis.figures import FIGURE_LIST, FIGURES, SUFFIXES
 from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
-    KEYS,
     NOT_KARTS,
+    NUMERIC_KEYS,
     no_shipped_config,
     read_text,
     shipped_config,
@@ -220,12 +220,13 @@ class _Reader:
         return Spec(self.source, tuple(configs), tuple(requirements))
 
     def _kart_file(self, node: Any) -> bool:
-        """Whether the file is a kart file given for a requirements file (keys of a kart,
-        no section), told in one problem that shows what a requirements file is."""
+        """Whether the file is a kart file given for a requirements file (a kart's numbers,
+        ``mass`` or ``wheelbase``, and no section), told in one problem that shows what a
+        requirements file is."""
         if node.tag != _MAP:
             return False
         keys = {key.value for key, _value in node.value if key.tag == f"{_TAG}str"}
-        if keys & set(SECTIONS) or not keys & KEYS.keys():
+        if keys & set(SECTIONS) or not keys & set(NUMERIC_KEYS):
             return False
         shipped = shipped_config(self.path.stem)
         config = (
