@@ -825,6 +825,30 @@ def test_bad_configs_are_annotated_on_their_own_files_at_the_keys(
 
 
 @pytest.mark.parametrize(
+    ("old", "new", "marks"),
+    [
+        ("wheelbase: 1045 mm", "wheelbase: 1045 kg", "wheelbase: 1045 kg"),  # a unit
+        ("cg_to_rear_axle: 400 mm", "cg_to_rear_axle: 1400 mm", "cg_to_rear_axle"),  # a rule
+        ("rolling_radius: 139 mm", "rolling_radius: 139 mm\nmass: 170 kg", "mass: 170 kg"),
+        ("cg_height: 250 mm", "\tcg_height: 250 mm", "\tcg_height"),  # YAML syntax
+    ],
+)
+def test_a_bad_configs_annotation_is_on_the_line_of_its_problem(
+    cli, tmp_path, monkeypatch, old, new, marks
+) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    kart = tmp_path / "kart.yaml"
+    kart.write_text((SHIPPED_DIR / "reference.yaml").read_text().replace(old, new))
+    run = cli("check", spec(tmp_path, "  - {figure: critical_speed, min: 0}\n", "[kart.yaml]"))
+    assert run.exit_code == 2
+    annotation, printed = run.stderr.splitlines()
+    assert annotation.startswith(
+        f"::error file={kart},line={line_of(kart, marks)},title=kartcli check%3A bad config::"
+    )
+    assert printed.startswith(f"kartcli: error: {kart}")
+
+
+@pytest.mark.parametrize(
     ("written", "at", "problem"),
     [
         # the tab, on line 4 of the file (after configs, requirements and the item's first)
