@@ -1,5 +1,5 @@
 # The reference kart with a slip of the keyboard: G placed 1400 mm ahead of the rear
-# axle, behind the front one. Named by bad-configs.yaml (docs/ci.md).
+# axle, ahead of the front one. Named by bad-configs.yaml (docs/ci.md).
 name: Reference kart, G misplaced
 description: A kart file with one problem, for the CI examples.
 mass: 165 kg                          # kart + driver, kg
