@@ -848,6 +848,38 @@ def test_a_bad_configs_annotation_is_on_the_line_of_its_problem(
     assert printed.startswith(f"kartcli: error: {kart}")
 
 
+def test_every_problem_of_a_kart_file_is_annotated_on_its_own_line(
+    cli, tmp_path, monkeypatch
+) -> None:
+    monkeypatch.setenv("GITHUB_ACTIONS", "true")
+    kart = tmp_path / "kart.yaml"
+    reference = (SHIPPED_DIR / "reference.yaml").read_text()
+    wrong = reference.replace("mass: 165 kg", "mass: -165 kg").replace(
+        "wheelbase: 1045 mm", "wheelbase: 1045 kg"
+    )
+    kart.write_text(wrong + "rear_trak: 1\n")
+    report = tmp_path / "report.xml"
+    path = spec(tmp_path, "  - {figure: critical_speed, min: 0}\n", "[kart.yaml]")
+    run = cli("check", path, "--junit", str(report))
+    problems = [
+        (line_of(kart, "rear_trak"), "unknown key 'rear_trak' (did you mean 'rear_track'?)"),
+        (
+            line_of(kart, "wheelbase: 1045 kg"),
+            "wheelbase: 'kg' is a unit of mass, not of length; expected a length (m, mm, cm, "
+            "km, in, ft; a bare number is m)",
+        ),
+        (line_of(kart, "mass: -165 kg"), "mass: must be greater than zero, got '-165 kg'"),
+    ]
+    assert run.exit_code == 2
+    assert run.stderr.splitlines() == [
+        f"::error file={kart},line={line},title=kartcli check%3A bad config::{text}"
+        for line, text in problems
+    ] + [f"kartcli: error: {kart}: {text}" for _, text in problems]
+    assert [(file, text) for _, file, _, _, _, text in junit_errors(report)] == [
+        (str(kart), f"{kart}:{line}: {text}\n") for line, text in problems
+    ]
+
+
 @pytest.mark.parametrize(
     ("written", "at", "problem"),
     [
@@ -892,7 +924,10 @@ def test_an_options_problem_is_annotated_on_the_job_and_reported(
     path = spec(tmp_path, "  - {figure: critical_speed, min: 0}\n")
     report = tmp_path / "report.xml"
     run = cli("check", path, "--set", "mass", "--junit", str(report))
-    problem = "--set 'mass': expected KEY=VALUE, e.g. --set mass=170kg"
+    problem = (
+        "--set 'mass': expected KEY=VALUE (or KEY+=VALUE, KEY-=VALUE, KEY*=FACTOR), e.g. --set "
+        "mass=170kg"
+    )
     assert run.exit_code == 2
     assert run.stderr == (
         f"::error title=kartcli check%3A bad input::{problem}\nkartcli: error: {problem}\n"

@@ -476,9 +476,9 @@ def load(
         except InputError as error:
             problems.append(error)
     if problems:
-        joined = InputError("\n".join(dict.fromkeys(str(error) for error in problems)))
-        for error in problems:
-            joined.places |= error.places  # where each problem is, for CI annotations
+        joined = InputError("\n".join(dict.fromkeys(str(problem) for problem in problems)))
+        for problem in problems:
+            joined.places |= problem.places  # where each problem is, for CI annotations
         raise joined
     warn(list(dict.fromkeys(w for config in loaded for w in implausible(config))))
     return distinct_labels(loaded)
