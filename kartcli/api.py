@@ -462,7 +462,10 @@ def load(config: str | os.PathLike[str], /, **overrides: object) -> Kart:
         A YAML kart file, or the name of a shipped config.
     **overrides
         Kart-file keys to replace, as ``--set`` does: numbers in SI or text
-        with units, e.g. ``rear_track="1150 mm"``.
+        with units, e.g. ``rear_track="1150 mm"``; text starting ``+=``, ``-=`` or
+        ``*=`` changes the file's value, as ``--set rear_track+=20mm`` does:
+        ``rear_track="+=20 mm"``, ``mass="*=1.05"`` (``+=`` on a fraction is
+        percentage points).
 
     Raises
     ------
@@ -596,7 +599,14 @@ def target(
         if steer_angle is None
         else _scalar("steer_angle", steer_angle, "angle", positive=False),
     }
-    goals = analysis_target.plan(figures, values, Manoeuvre.parse(manoeuvre), given, written)
+    goals = analysis_target.plan(
+        figures,
+        values,
+        Manoeuvre.parse(manoeuvre),
+        given,
+        written,
+        warn=lambda message: _warn_user([message]),
+    )
     analysis_target.check_keys(keys)
     found = analysis_target.rows(_config(config), goals, keys, ranges)
     _warn_user(found.warnings)
@@ -656,7 +666,14 @@ def montecarlo(
         seed = secrets.randbelow(10**12)
     names = None if figures is None else _listed(figures)
     study = analysis_montecarlo.plan(
-        parsed, samples, seed, _speeds(speed).tolist(), distribution, names, model
+        parsed,
+        samples,
+        seed,
+        _speeds(speed).tolist(),
+        distribution,
+        names,
+        model,
+        units=_written_units(speed=speed),
     )
     karts = _configs(configs)
     analysis_montecarlo.check_used(study.tolerances, karts)
@@ -702,7 +719,9 @@ def sensitivity(
     along = None
     if lateral_acceleration is not None:
         along = _scalar("lateral_acceleration", lateral_acceleration, "acceleration")
-    found = analysis_sensitivity.rows(_config(config), at, T, along)
+    found = analysis_sensitivity.rows(
+        _config(config), at, T, along, units=_written_units(speed=speed)
+    )
     _warn_user(found.warnings)
     return _frame(found)
 
@@ -747,6 +766,20 @@ def check(spec: str | os.PathLike[str]) -> pl.DataFrame:
     found = verdicts.judge(parsed, distinct_labels(karts)).result
     _warn_user(found.warnings)
     return _frame(found)
+
+
+def _written_units(**given: object) -> dict[str, str]:
+    """The unit each operating value given as text is written in (``km/h`` of
+    ``"60 km/h"``), which row names name it in, as the command line's do; none for numbers
+    (SI, bare)."""
+    from kartcli.inputs.values import written_unit
+    from kartcli.manoeuvre import OPERATING_DIMENSIONS
+
+    return {
+        name: written_unit(value, OPERATING_DIMENSIONS[name])[0]
+        for name, value in given.items()
+        if isinstance(value, str)
+    }
 
 
 def _listed(given: str | Sequence[str]) -> list[str]:

@@ -8,7 +8,7 @@ are also :class:`ValueError`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from enum import IntEnum
 
 
@@ -18,7 +18,8 @@ class ExitStatus(IntEnum):
     OK = 0
     #: A figure was asked for that cannot be computed for this kart.
     NOT_COMPUTABLE = 1
-    #: Bad command line, bad kart file, bad value: nothing was computed.
+    #: Bad command line, bad kart file, bad value: nothing was computed (``check``
+    #: still writes its ``--junit`` report, of the problems).
     USAGE = 2
     #: The output could not be written (disk full, I/O error); no file was left.
     OUTPUT_FAILED = 3
@@ -46,7 +47,17 @@ class KartcliError(Exception):
 
 
 class InputError(KartcliError, ValueError):
-    """A kart file, option or value is not what kartcli expects."""
+    """A kart file, option or value is not what kartcli expects.
+
+    ``places`` holds, for each problem (a line of the message) whose place is known, its
+    line (1-based) in the file it names: the key of a kart file, the mark of a YAML
+    syntax error; ``line`` gives it for an error of one problem. CI annotations point at
+    them (``kartcli check``).
+    """
+
+    def __init__(self, *args: object, line: int | None = None) -> None:
+        super().__init__(*args)
+        self.places: dict[str, int] = {str(self): line} if line is not None else {}
 
 
 class NotComputableError(KartcliError, ValueError):
@@ -87,6 +98,21 @@ def suggest(key: str, choices: tuple[str, ...] | list[str]) -> str:
 
     close = difflib.get_close_matches(key, choices, n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+#: A list of choices a one-line message shows whole; a longer one is cut to its first
+#: :data:`SHOWN_CHOICES`, with where the whole list is.
+MAX_CHOICES = 12
+SHOWN_CHOICES = 10
+
+
+def choices(names: Sequence[str], see: str) -> str:
+    """``a, b, c`` for a short list of valid choices; for a long one (more than
+    :data:`MAX_CHOICES`), its first :data:`SHOWN_CHOICES` and ``…; see `kartcli figures```,
+    ``see`` saying where the whole list is, so that a one-line error stays readable."""
+    if len(names) <= MAX_CHOICES:
+        return ", ".join(names)
+    return f"{', '.join(names[:SHOWN_CHOICES])}, … ({len(names)} in all); see {see}"
 
 
 class Spelling:

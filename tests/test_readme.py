@@ -149,6 +149,7 @@ def command_columns() -> list[tuple[str, str]]:
         compare,
         critical_speed,
         diagram,
+        figures,
         frequency_response,
         montecarlo,
         sensitivity,
@@ -184,6 +185,7 @@ def command_columns() -> list[tuple[str, str]]:
             "model`, the toleranced keys, the figures and events",
         ),
         ("`target`", listed(target_rows.TARGET_COLUMNS)),
+        ("`figures`", listed(figures.FIGURES_COLUMNS)),
     ]
 
 
@@ -203,6 +205,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         compare,
         critical_speed,
         diagram,
+        figures,
         frequency_response,
         montecarlo,
         sensitivity,
@@ -234,6 +237,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         "check": [("", check.CHECK_COLUMNS)],
         "montecarlo": [("", montecarlo.MONTECARLO_COLUMNS)],
         "target": [("", target_rows.TARGET_COLUMNS)],
+        "figures": [("", figures.FIGURES_COLUMNS)],
     }
 
 

@@ -4,6 +4,7 @@ relative to the file, and every problem of a bad file reported at once, on its l
 from __future__ import annotations
 
 import textwrap
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -205,8 +206,8 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
             (
                 2,
                 "configs: 'referense': no such file in DIR, and no shipped config is called "
-                "that (shipped: formula-clutch, formula-viscous, narrow-rear, oversteer, "
-                "reference, seat-forward)",
+                "that; did you mean 'reference'? (shipped: formula-clutch, formula-viscous, "
+                "narrow-rear, oversteer, reference, seat-forward)",
             ),
             (3, "configs: 'setups/*.yaml' matches no file in DIR"),
             (4, "configs: 'kart.yml': no such file in DIR"),
@@ -399,9 +400,10 @@ def test_every_problem_of_a_file_on_its_line(tmp_path, case) -> None:
     path = tmp_path / "spec.yaml"
     path.write_text(text)
     directory = "the current directory" if path.parent == Path() else f"'{tmp_path}'"
+    # the first ten figures, and where the rest are: a line stays readable
+    listed = f"{', '.join(list(FIGURES)[:10])}, … ({len(FIGURES)} in all); see `kartcli figures`"
     wanted = [
-        (line, m.replace("DIR", directory).replace("FIGURES", ", ".join(FIGURES)))
-        for line, m in expected
+        (line, m.replace("DIR", directory).replace("FIGURES", listed)) for line, m in expected
     ]
     assert problems(str(path)) == wanted
 
@@ -416,7 +418,16 @@ def test_the_cli_prints_every_problem_and_computes_nothing(cli, tmp_path) -> Non
     assert run.stderr.splitlines() == [
         f"kartcli: error: {path}:{line}: {message}" for line, message in expected
     ]
-    assert not junit.exists()
+    # the report holds the problems, and only them: an error each, with its line
+    root = ET.parse(junit).getroot()
+    assert (root.get("tests"), root.get("errors"), root.get("failures")) == (
+        str(len(expected)),
+        str(len(expected)),
+        "0",
+    )
+    assert [str(e.text) for e in root.iter("error")] == [
+        f"{path}:{line}: {message}\n" for line, message in expected
+    ]
 
 
 @pytest.mark.parametrize(

@@ -52,6 +52,8 @@ from kartcli.interrupts import stops_deferred
 if TYPE_CHECKING:
     import numpy.typing as npt
 
+    from kartcli.analysis.figures import Units
+
 Array: TypeAlias = "npt.NDArray[Any]"
 
 #: Samples per block: each block draws from its own streams (see the module docstring).
@@ -871,7 +873,8 @@ def tolerance(key: str, spec: str | float, spelling: Spelling = PYTHON) -> Toler
     InputError
         For a key that is not a numeric key the model uses, or a bad amount.
     """
-    from kartcli.errors import suggest
+    from kartcli.errors import choices, suggest
+    from kartcli.inputs.keys import KEY_LIST
     from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
 
     said = spelling("tolerances", key=key)
@@ -879,7 +882,7 @@ def tolerance(key: str, spec: str | float, spelling: Spelling = PYTHON) -> Toler
     if key not in KEYS or KEYS[key].dimension is None:
         raise InputError(
             f"{said}: not a numeric kart-file key{suggest(key, numeric)}; "
-            f"expected one of {', '.join(numeric)}"
+            f"expected one of {choices(numeric, KEY_LIST)}"
         )
     if not KEYS[key].used:
         raise InputError(f"{said}: the model does not use {key}; varying it changes nothing")
@@ -921,6 +924,7 @@ def plan(
     model: str,
     spelling: Spelling = PYTHON,
     speeds_said: str | None = None,
+    units: Units | None = None,
 ) -> Study:
     """A checked study, before any config is read.
 
@@ -941,6 +945,9 @@ def plan(
         ``kart``, ``ordinary`` or ``both``.
     spelling : Spelling
         How messages name the arguments; ``speeds_said`` how they name the speeds as given.
+    units : mapping, optional
+        The unit the speeds were written in (``{"speed": "km/h"}``), which the labels name
+        them in (``oversteer@u=60km/h``); SI, bare, without it.
     """
     from kartcli.analysis.figure_points import (
         distinct,
@@ -965,7 +972,13 @@ def plan(
         )
     if model not in ("kart", "ordinary", "both"):
         raise InputError(f"{spelling('model', value=model)}: expected kart, ordinary or both")
-    speeds = distinct([float(u) for u in speeds], "speed", speeds_said or spelling("speed"))
+    units = dict(units or {})
+    speeds = distinct(
+        [float(u) for u in speeds],
+        "speed",
+        speeds_said or spelling("speed"),
+        unit=units.get("speed", ""),
+    )
     names = DEFAULT_FIGURES if figures is None else tuple(figures)
     chosen: list[FigureAt] = []
     events: list[Event] = []
@@ -974,8 +987,11 @@ def plan(
         if name in EVENTS:
             rule = EVENT_RULES[name]
             for u in speeds:
-                at = figure_at(rule.figure, constant_speed, {"speed": u}, "figures", spelling)
-                events.append(Event(label(name, {"speed": u}), at, rule.kind, rule.threshold(u)))
+                at = figure_at(
+                    rule.figure, constant_speed, {"speed": u}, "figures", spelling, units
+                )
+                named = label(name, {"speed": u}, units)
+                events.append(Event(named, at, rule.kind, rule.threshold(u)))
             continue
         figure = resolved(name, constant_speed)
         held = registry_name(name, constant_speed)[1]
@@ -988,13 +1004,15 @@ def plan(
         if needs_speed and "speed" not in written and not placed:
             each = list(speeds)
         for at_speed in each:
-            at = figure_at(name, constant_speed, {"speed": at_speed}, "figures", spelling)
+            at = figure_at(name, constant_speed, {"speed": at_speed}, "figures", spelling, units)
             if at.boolean:
                 events.append(Event(at.label, at, "true"))
             else:
                 chosen.append(at)
-    labels = [f.label for f in chosen] + [e.label for e in events]
-    if len(set(labels)) != len(labels):
+    # the same figure at the same point, whatever units name it
+    same: list[object] = [f.identity for f in chosen]
+    same += [(*e.figure.identity, e.label.split("@")[0], e.threshold) for e in events]
+    if len(set(same)) != len(same):
         raise InputError(f"{spelling('figures')}: a figure is listed twice")
     return Study(
         parsed,

@@ -29,14 +29,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from kartcli.analysis.figures import FIGURES
-from kartcli.errors import InputError, ModelWarning, printable, suggest
+from kartcli.analysis.figures import FIGURE_LIST, FIGURES, SUFFIXES
+from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
     NOT_KARTS,
+    NUMERIC_KEYS,
+    no_shipped_config,
     read_text,
     shipped_config,
-    shipped_configs,
     yaml_node,
 )
 from kartcli.inputs.shipped import shipped_file
@@ -199,6 +200,8 @@ class _Reader:
         if node is None:
             self.problem(None, "file is empty; expected 'configs' and 'requirements'")
             return None
+        if self._kart_file(node):
+            return None
         self._plain(node)
         if node.tag != _MAP:
             kind = "a list" if node.tag == _SEQ else "a single value"
@@ -215,6 +218,27 @@ class _Reader:
             self._requirements(sections["requirements"][1]) if "requirements" in sections else []
         )
         return Spec(self.source, tuple(configs), tuple(requirements))
+
+    def _kart_file(self, node: Any) -> bool:
+        """Whether the file is a kart file given for a requirements file (a kart's numbers,
+        ``mass`` or ``wheelbase``, and no section), told in one problem that shows what a
+        requirements file is."""
+        if node.tag != _MAP:
+            return False
+        keys = {key.value for key, _value in node.value if key.tag == f"{_TAG}str"}
+        if keys & set(SECTIONS) or not keys & set(NUMERIC_KEYS):
+            return False
+        shipped = shipped_config(self.path.stem)
+        config = (
+            self.path.stem if shipped is not None and shipped.samefile(self.path) else self.source
+        )
+        example = (
+            f"{{configs: [{config}], requirements: [{{figure: critical_speed, min: 100 km/h}}]}}"
+        )
+        self.problem(
+            None, f"a kart file, not a requirements file; check takes one such as {example}"
+        )
+        return True
 
     def _plain(self, root: Any) -> None:
         """Refuse explicit tags and repeated keys anywhere in the file."""
@@ -306,11 +330,7 @@ class _Reader:
             yield text, f"shipped:{text}"
         else:
             named = Path(text).name == text and not Path(text).suffix
-            hint = (
-                f", and no shipped config is called that (shipped: {', '.join(shipped_configs())})"
-                if named and text not in NOT_KARTS
-                else ""
-            )
+            hint = no_shipped_config(text) if named and text not in NOT_KARTS else ""
             self.problem(node, f"configs: '{printable(text)}': no such file in {_dir(base)}{hint}")
 
     def _is_spec(self, path: Path) -> bool:
@@ -359,13 +379,18 @@ class _Reader:
         }
         figure = text.get("figure")
         if "figure" not in fields:
-            self.problem(node, f"{where}: no 'figure'; expected one of {', '.join(FIGURES)}")
+            listed = choices(list(FIGURES), FIGURE_LIST)
+            self.problem(node, f"{where}: no 'figure'; expected one of {listed}")
+        elif figure is not None and "@" in figure and at_a_point(figure) is not None:
+            # a row name of another command (damping_ratio@u=60km/h): fields give the point
+            self.problem(fields["figure"][1], f"{where}: {at_a_point(figure)}")
+            figure = None
         elif figure is not None and figure not in FIGURES:
             hint = suggest(figure, list(FIGURES))
             self.problem(
                 fields["figure"][1],
                 f"{where}: unknown figure '{printable(figure)}'{hint}; expected one of "
-                f"{', '.join(FIGURES)}",
+                f"{choices(list(FIGURES), FIGURE_LIST)}",
             )
             figure = None
         if figure is not None:
@@ -630,3 +655,21 @@ def shown(name: str, value: object) -> str | None:
     column = COLUMNS[name]
     text = scaled(value, column.scale, column.digits)
     return f"{text} {column.table_unit}" if column.table_unit else text
+
+
+def at_a_point(figure: str) -> str | None:
+    """What to write instead of a figure named at its point (``damping_ratio@u=60km/h``):
+    the figure, and the point as the requirement's fields (``speed: 60km/h``); None when
+    the name before the point is no figure."""
+    name, *written = (part.strip() for part in figure.split("@"))
+    if name not in FIGURES:
+        return None
+    variables = {suffix: variable for variable, suffix in SUFFIXES.items()}
+    point = ", ".join(
+        f"{variables.get(suffix.strip(), suffix.strip())}: {value.strip()}"
+        for suffix, _, value in (part.partition("=") for part in written)
+    )
+    return (
+        f"figure '{printable(figure)}' names its point; write figure: {name} with the "
+        f"point as fields ({point})"
+    )

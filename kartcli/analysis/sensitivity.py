@@ -17,6 +17,7 @@ from kartcli.inputs.units import KMH
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
+    from kartcli.analysis.figures import Units
     from kartcli.inputs.karts import KartConfig
 
 SENSITIVITY_COLUMNS = ("parameter", "figure", "value", "derivative", "elasticity", "method")
@@ -47,8 +48,11 @@ def rows(
     ramp: float = 0.1,
     lateral_acceleration: float | None = None,
     spelling: Spelling = PYTHON,
+    *,
+    units: Units | None = None,
 ) -> Result:
-    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|.
+    """Derivative and elasticity of each figure to each parameter, ranked by |elasticity|;
+    a figure at the speed names it in ``units`` (``@u=60km/h``), else in SI.
 
     A figure that does not exist (the critical speed of an understeering kart)
     has neither; a parameter at zero (no locked axle) has elasticity zero.
@@ -92,7 +96,7 @@ def rows(
         partials = computed[figure]
         F = float(partials.value)
         # those at the speed U (as the registry says) carry it in their row name
-        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed})
+        name = row_name(figure, Manoeuvre.CONSTANT_SPEED, {"speed": speed}, units)
         block: list[dict[str, Value]] = []
         for parameter in parameters:
             derivative = clean(partials[parameter]) if math.isfinite(F) else None
@@ -119,8 +123,10 @@ def rows(
     missing.add(config.label, config.kart, speed)
     title = f"Sensitivity at {speed * KMH:g} km/h"
     notes = [
-        "elasticity: % change of the figure per % change of the parameter; derivative in "
-        "SI units of the figure per SI unit of the parameter, analytic (exact to rounding)."
+        "elasticity: % change of the figure per % change of the parameter; derivative, "
+        "analytic (exact to rounding), in the table in the figure's unit per the "
+        "parameter's (deg/g per mm), in CSV and JSON in SI units of the figure per SI unit "
+        "of the parameter (rad/(m/s²) per m)."
     ]
     return Result(
         title, SENSITIVITY_COLUMNS, found, notes, warnings=beyond.warnings() + missing.warnings()

@@ -720,6 +720,7 @@ def plan(
     given: Mapping[str, float | None],
     written: Mapping[str, object],
     spelling: Spelling = PYTHON,
+    warn: Callable[[str], None] | None = None,
 ) -> list[Goal]:
     """The figures and their targets (SI), checked before any config is read.
 
@@ -733,9 +734,12 @@ def plan(
     given : mapping
         ``speed``, ``radius`` and ``steer_angle`` (SI) for the figures that need one, or None.
     written : mapping
-        The same as the caller gave them (text or numbers), for messages.
+        The same as the caller gave them (text or numbers), for messages; the labels name
+        a point given as text in the unit it was written in (``@u=60km/h``).
     spelling : Spelling
         How messages name the arguments ``figure``, ``value``, ``speed``, ...
+    warn : callable, optional
+        Told each warning of a bare target implausible in SI (:func:`bare_target`).
 
     Raises
     ------
@@ -743,7 +747,15 @@ def plan(
         For a yes/no figure, a figure given twice, a bad target, or a point no figure takes.
     """
     from kartcli.analysis.figure_points import figure_at, resolved
+    from kartcli.inputs.values import written_unit
+    from kartcli.manoeuvre import OPERATING_DIMENSIONS
 
+    # a label names a point in the unit it was written in (@u=60km/h)
+    units = {
+        variable: written_unit(text, OPERATING_DIMENSIONS[variable])[0]
+        for variable in GIVEN
+        if isinstance(text := written.get(variable), str)
+    }
     goals = []
     for text, wanted in zip(figures, values, strict=True):
         name = text.split("@")[0].strip()
@@ -754,10 +766,14 @@ def plan(
                 f"{spelling('figure', value=name)}: is yes or no, not a number; target a number "
                 "such as the critical_speed instead"
             )
-        at = figure_at(text, manoeuvre, dict(given), "figure", spelling)
+        at = figure_at(text, manoeuvre, dict(given), "figure", spelling, units)
         goals.append(Goal(at, target_value(wanted, at, spelling)))
-    labels = [g.figure.label for g in goals]
-    if len(set(labels)) != len(labels):
+        warning = bare_target(wanted, at.column, goals[-1].target, spelling)
+        if warning and warn is not None:
+            warn(warning)
+    # the same figure at the same point, whatever units name it
+    same = [g.figure.identity for g in goals]
+    if len(set(same)) != len(same):
         raise InputError(f"{spelling('figure')}: a figure is given twice")
     for variable in GIVEN:
         shown = written.get(variable)
@@ -793,9 +809,51 @@ def target_value(value: str | float, figure: FigureAt, spelling: Spelling = PYTH
         raise InputError(f"{spelling('value', value=value)}: {error}") from None
 
 
+#: The magnitude, rad/(m/s²), that no vehicle's handling gradient (K, the sideslip and the
+#: steering-wheel angle gradients) reaches: 112 deg/g. A bare target beyond it that deg/g
+#: would bring within is warned of, as a bare option value in the wrong unit is.
+PLAUSIBLE_GRADIENT = 0.2
+#: The dimension of values.PLAUSIBLE that a column's SI unit says a bare target is judged in.
+_PLAUSIBLE_BY_UNIT = {"m/s": "speed", "m/s²": "acceleration"}
+
+
+def bare_target(
+    text: str | float, column: str, si: float, spelling: Spelling = PYTHON
+) -> str | None:
+    """The warning for a bare target (text without a unit) implausible as SI but plausible
+    in the column's table unit (``0.5`` for K: 0.5 rad/(m/s²) = 280.9 deg/g, meant as
+    ``0.5deg/g``); None for a number, a value with a unit, or one that no unit makes
+    plausible."""
+    from kartcli.inputs.columns import COLUMNS
+    from kartcli.inputs.units import split_quantity
+
+    if not isinstance(text, str):
+        return None
+    quantity = split_quantity(text)
+    if quantity is None or quantity[1]:
+        return None
+    spec = COLUMNS[column]
+    if spec.si_unit == "rad/(m/s²)":
+        if abs(si) <= PLAUSIBLE_GRADIENT or abs(si) / spec.scale > PLAUSIBLE_GRADIENT:
+            return None
+        written = text.strip()
+        return (
+            f"{spelling('value', value=written)}: read as {si:g} {spec.si_unit} = "
+            f"{si * spec.scale:.1f} {spec.table_unit}, beyond any kart; did you mean "
+            f"'{written}{spec.table_unit}'?"
+        )
+    dimension = _PLAUSIBLE_BY_UNIT.get(spec.si_unit)
+    if dimension is None:
+        return None
+    from kartcli.inputs.values import implausible
+
+    return implausible(text, np.array([si]), dimension, spelling("value"))
+
+
 def check_keys(keys: Sequence[str], spelling: Spelling = PYTHON) -> None:
     """Refuse a key that is not a numeric key the model uses, or one given twice."""
-    from kartcli.errors import suggest
+    from kartcli.errors import choices, suggest
+    from kartcli.inputs.keys import KEY_LIST
 
     numeric = [k for k, s in KEYS.items() if s.dimension is not None and s.used]
     for key in keys:
@@ -804,7 +862,8 @@ def check_keys(keys: Sequence[str], spelling: Spelling = PYTHON) -> None:
             unused = key in KEYS and KEYS[key].dimension is not None
             reason = "the model does not use it" if unused else f"not a numeric key{hint}"
             raise InputError(
-                f"{spelling('adjust', value=key)}: {reason}; expected one of {', '.join(numeric)}"
+                f"{spelling('adjust', value=key)}: {reason}; "
+                f"expected one of {choices(numeric, KEY_LIST)}"
             )
     if len(set(keys)) != len(keys):
         raise InputError(f"{spelling('adjust')}: a key is given twice")

@@ -12,7 +12,7 @@ import dataclasses
 import functools
 import math
 import sys
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -67,7 +67,14 @@ from kartcli.inputs.tyre_keys import (
     parse_block,
     without_other_ways,
 )
-from kartcli.inputs.units import DIMENSIONS, UnitError, describe, parse_quantity, split_quantity
+from kartcli.inputs.units import (
+    DIMENSIONS,
+    UnitError,
+    describe,
+    parse_quantity,
+    split_number,
+    split_quantity,
+)
 from kartcli.limits import MAX_FILE_BYTES
 
 #: Keys of which a kart gives exactly one of a group: G's placement and each stiffness.
@@ -226,6 +233,7 @@ class Origin(NamedTuple):
     where: str  #: ``kart.yaml: mass`` or ``--set mass``: how messages name it
     raw: object  #: the value as written
     override: bool = False  #: given by ``--set`` (or a library override), not the file
+    line: int | None = None  #: the key's line in the file, where known
 
 
 @dataclass(frozen=True)
@@ -417,7 +425,7 @@ def implausible(config: KartConfig) -> list[str]:
     has refused it.
     """
     found = []
-    for key, (where, raw, _override) in config.origins.items():
+    for key, (where, raw, *_) in config.origins.items():
         spec, si = KEYS[key], config.values.get(key)
         if spec.plausible is None or spec.dimension is None or si is None:
             continue
@@ -428,9 +436,22 @@ def implausible(config: KartConfig) -> list[str]:
         quantity = f"{_number(si)} {unit}" if unit else _number(si)  # a ratio has no unit
         message = f"{where}: {quantity} is outside {plausible_range(key)}"
         number = _bare_number(raw)
+        units = DIMENSIONS[spec.dimension].units.items()
         if number is not None:
-            units = DIMENSIONS[spec.dimension].units.items()
             meant = [f"'{number:g} {u}'" for u, f in units if low <= number * f <= high]
+            if meant:
+                message += f"; did you mean {' or '.join(meant)}?"
+        change = relative(raw)
+        operand = _bare_number(change[1]) if change is not None and change[0] != "*=" else None
+        if change is not None and operand is not None:
+            # rear_track+=20 is 20 m more: which unit of the 20 would have been plausible
+            sign = 1 if change[0] == "+=" else -1
+            before = si - sign * operand
+            meant = [
+                f"'{change[0]}{operand:g} {u}'"
+                for u, f in units
+                if f != 1 and low <= before + sign * operand * f <= high
+            ]
             if meant:
                 message += f"; did you mean {' or '.join(meant)}?"
         found.append(message)
@@ -496,9 +517,21 @@ def resolve(spec: str) -> Path:
     shipped_path = shipped_config(spec)
     if shipped_path is not None:
         return shipped_path
-    shipped = ", ".join(shipped_configs())
-    hint = f", and no shipped config is called that (shipped: {shipped})" if looks_like_name else ""
+    hint = no_shipped_config(spec) if looks_like_name else ""
     raise InputError(f"{spec}: no such file{hint}")
+
+
+def no_shipped_config(name: str) -> str:
+    """``, and no shipped config is called that; did you mean 'reference'? (shipped: …)``:
+    what a message adds for a config named like a shipped one that is none. Names are
+    compared in lower case, so that ``Reference`` finds ``reference``."""
+    import difflib  # only a misspelt name needs it
+
+    names = shipped_configs()
+    lower = {shipped.lower(): shipped for shipped in names}
+    close = difflib.get_close_matches(name.lower(), list(lower), n=1, cutoff=0.6)
+    meant = f"; did you mean '{lower[close[0]]}'?" if close else ""
+    return f", and no shipped config is called that{meant} (shipped: {', '.join(names)})"
 
 
 def read_stdin() -> bytes:
@@ -562,11 +595,28 @@ def decoded(spec: str, raw: bytes, kind: str = "kart file") -> str:
         ) from None
 
 
-def _parse_yaml(spec: str, text: str) -> Any:
-    import yaml
+class Document(dict[Any, Any]):
+    """A kart file's top-level mapping, with the line (1-based) of each of its keys."""
 
+    lines: dict[Any, int]
+
+
+def _parse_yaml(spec: str, text: str) -> Any:
+    """The document of a kart file; a mapping as a :class:`Document`, with its keys' lines."""
     with yaml_errors(spec, text):
-        return yaml.load(text, Loader=_loader_class(core_schema=True))
+        loader = _loader_class(core_schema=True)(text)
+        try:
+            node = loader.get_single_node()
+            document = loader.construct_document(node) if node is not None else None
+            if isinstance(document, dict):
+                document = Document(document)
+                # each key as constructed (``010`` the integer 10), as the document holds it
+                document.lines = {
+                    loader.construct_object(key): key.start_mark.line + 1 for key, _ in node.value
+                }
+        finally:
+            loader.dispose()
+    return document
 
 
 def yaml_node(spec: str, text: str) -> Any:
@@ -590,26 +640,31 @@ def yaml_errors(spec: str, text: str) -> Iterator[None]:
     try:
         yield
     except _DuplicateKey as error:
-        raise InputError(f"{spec}:{error.line}: key {error.key!r} appears twice") from None
+        raise InputError(
+            f"{spec}:{error.line}: key {error.key!r} appears twice", line=error.line
+        ) from None
     except yaml.constructor.ConstructorError as error:
-        where = _mark(spec, error.problem_mark)
+        where, line = _mark(spec, error.problem_mark), _line(error.problem_mark)
         problem = str(error.problem or "")
         if "constructor for the tag" in problem:
             tag = problem.rpartition(" ")[2].strip("'").replace("tag:yaml.org,2002:", "!!")
             raise InputError(
-                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)"
+                f"{where}: YAML tag {tag} is refused; kart files are plain YAML (safe loader)",
+                line=line,
             ) from None
-        raise InputError(f"{where}: YAML error: {problem}") from None
+        raise InputError(f"{where}: YAML error: {problem}", line=line) from None
     except yaml.reader.ReaderError as error:
         line = text.count("\n", 0, error.position) + 1
         column = error.position - (text.rfind("\n", 0, error.position) + 1) + 1
         raise InputError(
             f"{spec}:{line}:{column}: YAML syntax error: character #x{error.character:04x} "
-            "is not allowed in YAML"
+            "is not allowed in YAML",
+            line=line,
         ) from None
     except yaml.MarkedYAMLError as error:
         raise InputError(
-            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}"
+            f"{_mark(spec, error.problem_mark)}: YAML syntax error: {error.problem}",
+            line=_line(error.problem_mark),
         ) from None
     except yaml.YAMLError as error:
         raise InputError(f"{spec}: YAML error: {_first_line(str(error))}") from None
@@ -619,6 +674,10 @@ def yaml_errors(spec: str, text: str) -> Iterator[None]:
 
 def _mark(spec: str, mark: Any) -> str:
     return f"{spec}:{mark.line + 1}:{mark.column + 1}" if mark is not None else spec
+
+
+def _line(mark: Any) -> int | None:
+    return mark.line + 1 if mark is not None else None
 
 
 def _first_line(text: str) -> str:
@@ -723,9 +782,14 @@ def parse_value(key: str, value: object, where: str) -> float:
     return si
 
 
+#: Overrides: values by key (``--set``, a library's keywords), or (key, value) pairs applied
+#: in order, so that ``--set mass=170kg --set mass*=1.05`` changes the mass set before.
+Overrides = Mapping[str, object] | Sequence[tuple[str, object]]
+
+
 def load_kart(
     spec: str,
-    overrides: Mapping[str, object] | None = None,
+    overrides: Overrides | None = None,
     *,
     via: str = "--set",
     data: bytes | None = None,
@@ -736,9 +800,11 @@ def load_kart(
     ----------
     spec : str
         A path to a YAML file, or the name of a shipped config.
-    overrides : mapping, optional
-        Values by key (``--set``), numbers in SI or text with units. Setting one
-        way of placing G replaces the way the file uses.
+    overrides : mapping or sequence of pairs, optional
+        Values by key (``--set``), numbers in SI or text with units, applied in
+        order; text starting ``+=``, ``-=`` or ``*=`` changes the value given so
+        far (:func:`relative`). Setting one way of placing G replaces the way the
+        file uses.
     via : str
         How messages name an override: ``--set`` names ``--set mass``.
     data : bytes, optional
@@ -750,7 +816,7 @@ def load_kart(
     return from_mapping(document, spec, path.stem, overrides, via=via)
 
 
-def _load_vehicle(spec: str, overrides: Mapping[str, object] | None, via: str) -> KartConfig:
+def _load_vehicle(spec: str, overrides: Overrides | None, via: str) -> KartConfig:
     """A fastest-lap vehicle file as the kart file ``kartcli import`` writes from it."""
     from kartcli.inputs.fastest_lap import read_vehicle
 
@@ -777,7 +843,7 @@ def from_mapping(
     document: Mapping[Any, object],
     spec: str,
     label: str,
-    overrides: Mapping[str, object] | None = None,
+    overrides: Overrides | None = None,
     *,
     via: str = "--set",
 ) -> KartConfig:
@@ -793,16 +859,49 @@ def from_mapping(
     text: dict[str, str] = {}
     origins: dict[str, Origin] = {}
     tyres: dict[str, TyreBlock] = {}
+    problems: list[str] = []  # every one of the file's, a line each
+    failed: list[str] = []
+    lines = document.lines if isinstance(document, Document) else {}
+    unknown = [key for key in document if not isinstance(key, str) or key not in KEYS]
+    if unknown:
+        listed = [f"'{printable(key)}'{suggest(str(key), list(KEYS))}" for key in unknown]
+        problems.append(f"{spec}: unknown key{'s' if len(unknown) > 1 else ''} {', '.join(listed)}")
     for key, value in document.items():
         if not isinstance(key, str) or key not in KEYS:
-            hint = suggest(str(key), list(KEYS))
-            raise InputError(f"{spec}: unknown key '{printable(key)}'{hint}")
-        _store(key, Origin(f"{spec}: {key}", value), values, text, origins, tyres)
-    values, tyres = _override(overrides or {}, via, values, text, origins, tyres)
-    return build(spec, label, values, text, origins, tyres)
+            continue
+        try:
+            origin = Origin(f"{spec}: {key}", value, line=lines.get(key))
+            _store(key, origin, values, text, origins, tyres)
+        except InputError as error:
+            problems.append(str(error))
+            failed.append(key)
+    try:
+        values, tyres = _override(overrides or {}, via, values, text, origins, tyres, source=spec)
+    except InputError as error:
+        problems.append(str(error))
+    first_unknown = lines.get(unknown[0]) if unknown else None
+    with _on_lines(origins, {problems[0]: first_unknown} if first_unknown else {}):
+        return build(spec, label, values, text, origins, tyres, problems=problems, failed=failed)
 
 
-def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str) -> KartConfig:
+@contextlib.contextmanager
+def _on_lines(origins: Mapping[str, Origin], known: Mapping[str, int]) -> Iterator[None]:
+    """An input error raised inside, with the line in the file of each of its problems that
+    ``known`` gives or that names a key the file gives (``kart.yaml: mass: …``)."""
+    try:
+        yield
+    except InputError as error:
+        for problem in str(error).splitlines():
+            line = known.get(problem) or next(
+                (o.line for o in origins.values() if o.line and problem.startswith(f"{o.where}: ")),
+                None,
+            )
+            if line is not None:
+                error.places.setdefault(problem, line)
+        raise
+
+
+def overridden(config: KartConfig, overrides: Overrides, *, via: str) -> KartConfig:
     """``config`` with ``overrides`` given as :func:`load_kart` gives them (``--set``): each
     replaces the other ways of giving its key, and the kart is checked again.
 
@@ -810,7 +909,9 @@ def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str)
     it still gives.
     """
     values, text, origins = dict(config.values), dict(config.text), dict(config.origins)
-    values, tyres = _override(overrides, via, values, text, origins, dict(config.tyres))
+    values, tyres = _override(
+        overrides, via, values, text, origins, dict(config.tyres), source=config.source
+    )
     built = build(config.source, config.label, values, text, origins, tyres)
 
     def kept(key: str) -> bool:
@@ -824,24 +925,145 @@ def overridden(config: KartConfig, overrides: Mapping[str, object], *, via: str)
 
 
 def _override(
-    overrides: Mapping[str, object],
+    overrides: Overrides,
     via: str,
     values: dict[str, float],
     text: dict[str, str],
     origins: dict[str, Origin],
     tyres: dict[str, TyreBlock],
+    *,
+    source: str,
 ) -> tuple[dict[str, float], dict[str, TyreBlock]]:
     """The keys with ``overrides`` stored in ``text`` and ``origins`` and returned in
-    ``values`` and ``tyres``: a way of placing G or giving a stiffness replaces the
-    file's."""
-    for key, value in overrides.items():
+    ``values`` and ``tyres``, in order: a way of placing G or giving a stiffness replaces
+    the file's; a relative one (:func:`relative`) changes the value ``source`` and the
+    overrides before it give."""
+    pairs = overrides.items() if isinstance(overrides, Mapping) else overrides
+    for key, value in pairs:
         if key not in KEYS:
             raise InputError(f"{via} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
         if key in BLOCKS:
             raise InputError(_no_block_override(via, key))
+        origin = Origin(f"{via} {key}", value, override=True)
+        change = relative(value)
+        if change is None:
+            _refuse_plus(key, value, via)
+            values, tyres = without_alternatives(key, values, tyres)
+            _store(key, origin, values, text, origins, tyres)
+            continue
+        changed = _changed(key, *change, via, source, values, tyres, text)
         values, tyres = without_alternatives(key, values, tyres)
-        _store(key, Origin(f"{via} {key}", value, override=True), values, text, origins, tyres)
+        values[key], origins[key] = changed, origin
     return values, tyres
+
+
+#: The operators of a relative override: ``--set rear_track+=20mm``, the library's
+#: ``rear_track="+=20mm"``.
+RELATIVE = ("+=", "-=", "*=")
+
+
+def relative(value: object) -> tuple[str, str] | None:
+    """``"+=20 mm"`` → ``("+=", "20 mm")``: a relative override's operator and operand;
+    None for an absolute value."""
+    if not isinstance(value, str):
+        return None
+    written = value.strip()
+    return (written[:2], written[2:].strip()) if written[:2] in RELATIVE else None
+
+
+def _refuse_plus(key: str, value: object, via: str) -> None:
+    """Refuse ``+20mm`` as a value: written as a change, it would set the key to 20 mm."""
+    if not isinstance(value, str) or not value.strip().startswith("+"):
+        return
+    operand = value.strip()[1:].strip()
+    wanted = f"--set {key}+={operand}" if via == "--set" else f"{key}='+={operand}'"
+    raise InputError(
+        f"{via} {key}: a leading + sets {key} to {operand}, it does not add it; "
+        f"write {wanted} to add {operand}, or drop the + to set it"
+    )
+
+
+def _changed(
+    key: str,
+    operator: str,
+    operand: str,
+    via: str,
+    source: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    text: Mapping[str, str],
+) -> float:
+    """The value of ``key`` after a relative override, SI: what ``values`` give (or the kart
+    gives, for a key the file gives another way) plus, less or times the operand."""
+    where = f"{via} {key}{operator}{printable(operand)}"
+    dimension = KEYS[key].dimension
+    if dimension is None:
+        raise InputError(f"{where}: {key} is text; {operator} changes a number")
+    current = _current(key, values, tyres, text)
+    if current is None:
+        raise InputError(
+            f"{where}: {source} gives no {key} to change; set it with "
+            f"{'--set ' + key + '=VALUE' if via == '--set' else key + '=VALUE'}"
+        )
+    if operator == "*=":
+        factor = split_quantity(operand)
+        if factor is None or factor[1] or not math.isfinite(factor[0]):
+            raise InputError(f"{where}: expected a factor such as 1.05, got {operand!r}")
+        return current * factor[0]
+    try:
+        change = parse_quantity(operand, dimension)
+    except UnitError as error:
+        raise InputError(f"{where}: {error}") from None
+    bare = split_quantity(operand)
+    if dimension == "fraction" and bare is not None and not bare[1] and abs(change) >= 1:
+        raise InputError(
+            f"{where}: a bare number is a fraction ({operand} is {change:.0%}); did you "
+            f"mean {operator}{operand}% (percentage points)?"
+        )
+    return current + change if operator == "+=" else current - change
+
+
+def _current(
+    key: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    text: Mapping[str, str],
+) -> float | None:
+    """The value of ``key`` so far, SI: given, or the kart's for a key the file gives
+    another way (G placed by another key, a stiffness per tyre, per axle or by a tyre
+    block); None when neither."""
+    if key in values:
+        return values[key]
+    if key not in ALTERNATIVES:
+        return None
+    try:
+        differential = text.get("differential", Differential.LOCKED.value)
+        kart, _linearised = kart_of(values, tyres, differential)
+    except (ParameterError, KeyError):
+        return None  # the file is incomplete or wrong; build() says how
+    derived = geometry(kart) | stiffnesses(kart)
+    derived |= {tyre: derived[axle] / 2 for tyre, axle in PER_TYRE.items()}
+    return derived.get(key)
+
+
+def assignment_label(key: str, value: str) -> str:
+    """How a label shows an override: ``rear_track=1150mm``, or the change of a relative
+    one, ``rear_track +20 mm``, ``rear_track -10 mm``, ``mass ×1.05``."""
+    change = relative(value)
+    if change is None:
+        return f"{key}={value}"
+    operator, operand = change
+    if operator == "*=":
+        return f"{key} ×{operand}"
+    parts = split_number(operand)
+    if parts is None:
+        return f"{key} {operator[0]}{operand}"
+    number, unit = parts
+    negative = (operator == "-=") != number.startswith("-")
+    shown = f"{'-' if negative else '+'}{number.lstrip('+-')} {unit}".rstrip()
+    if KEYS[key].dimension == "fraction" and unit == "%":
+        shown += " points"
+    return f"{key} {shown}"
 
 
 def _no_block_override(via: str, key: str) -> str:
@@ -881,9 +1103,24 @@ def build(
     text: dict[str, str],
     origins: dict[str, Origin],
     tyres: dict[str, TyreBlock] | None = None,
+    *,
+    problems: Iterable[str] = (),
+    failed: Iterable[str] = (),
 ) -> KartConfig:
-    """Check completeness and physical ranges, and make the :class:`KartConfig`."""
+    """Check completeness and physical ranges, and make the :class:`KartConfig`.
+
+    ``problems`` are those found reading the file, a line each; ``failed`` the keys whose
+    values could not be read, which are then neither missing nor checked.
+
+    Raises
+    ------
+    InputError
+        With every problem, a line each: ``problems``, the keys missing, G placed or a
+        stiffness given more or less than once, and every value out of range.
+    """
     tyres = tyres or {}
+    found = list(problems)
+    unread = set(failed)
     given = {
         axle: [way for way in WAYS[axle] if way in values or axle in _gives(tyres, way)]
         for axle in STIFFNESS_KEYS
@@ -891,50 +1128,118 @@ def build(
     missing = [
         f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))})"
         for k, s in KEYS.items()
-        if s.required and k not in values
+        if s.required and k not in values and k not in unread
     ]
     missing += [
         f"'{axle}' ({KEYS[axle].meaning}, {describe(_dim(axle))}; or '{TYRE_KEY[axle]}' for "
         f"one tyre, or a '{WAYS[axle][2]}' block)"
         for axle, ways in given.items()
-        if not ways
+        if not ways and not unread & set(WAYS[axle])
     ]
     differential = text.get("differential", Differential.LOCKED.value)
     missing += [
         f"'{k}' ({KEYS[k].meaning}, {describe(_dim(k))}; needed for differential: {differential})"
         for k, s in KEYS.items()
-        if differential in s.required_for and k not in values
+        if differential in s.required_for and k not in values and k not in unread
     ]
     if missing:
-        raise InputError(
-            f"{spec}: missing key{'s' if len(missing) > 1 else ''} {', '.join(missing)}"
-        )
+        found.append(f"{spec}: missing key{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
     placements = [k for k in CG_PLACEMENTS if k in values]
-    if len(placements) != 1:
-        found = " and ".join(placements) if placements else "none of them"
-        raise InputError(
+    if len(placements) != 1 and not unread & set(CG_PLACEMENTS):
+        placed = " and ".join(placements) if placements else "none of them"
+        found.append(
             f"{spec}: G must be placed by exactly one of {', '.join(CG_PLACEMENTS)}; "
-            f"the file gives {found}"
+            f"the file gives {placed}"
         )
     for axle, ways in given.items():
         if len(ways) > 1:
-            raise InputError(
+            found.append(
                 f"{spec}: {NAMES[axle]} must be given by exactly one of "
                 f"{', '.join(WAYS[axle])}; the file gives {' and '.join(ways)}"
             )
+    if found:
+        # the values that were read are still checked, on stand-ins for the rest
+        stood_in = _stand_ins(values, differential, placements)
+        found += _out_of_range(spec, stood_in, {}, differential, origins, set(values))[0]
+        raise InputError("\n".join(dict.fromkeys(found)))
+    given_keys = set(values) | set(tyres)
+    broken, built = _out_of_range(spec, values, tyres, differential, origins, given_keys)
+    if built is not None and not broken:  # a rule broken on no key given: still refused
+        broken = [f"{spec}: {v.key}: {v.rule}" for v in built.violations if np.any(v.where)][:1]
+    if broken or built is None:
+        raise InputError("\n".join(broken))
+    config = KartConfig(label, spec, values, text, origins, tyres, built.linearised)
+    config.__dict__["kart"] = built.kart  # the cached_property's value: this kart, just checked
+    return config
+
+
+def _stand_ins(
+    values: Mapping[str, float],
+    differential: str,
+    placements: list[str],
+) -> dict[str, float]:
+    """``values`` completed, so that the model's rules can be checked on the values a file
+    gives while others are missing or given twice: the first of the ways given, else 1 for
+    each key missing (half, for G's placement, as a weight fraction) and for a stiffness from
+    a tyre block, whose loads come from values that may be missing. A stand-in breaks no
+    rule of its own."""
+    completed = {k: v for k, v in values.items() if k not in CG_PLACEMENTS}
+    fraction = next(k for k in CG_PLACEMENTS if KEYS[k].dimension == "fraction")
+    completed |= {placements[0]: values[placements[0]]} if placements else {fraction: 0.5}
+    for per_axle, per_tyre, _block in WAYS.values():
+        if per_axle in values:
+            completed.pop(per_tyre, None)
+        elif per_tyre not in values:
+            completed[per_axle] = 1.0
+    for key, spec in KEYS.items():
+        needed = spec.required or differential in spec.required_for
+        if needed and spec.dimension is not None:
+            completed.setdefault(key, 1.0)
+    return completed
+
+
+def _out_of_range(
+    spec: str,
+    values: Mapping[str, float],
+    tyres: Mapping[str, TyreBlock],
+    differential: str,
+    origins: Mapping[str, Origin],
+    given: set[str],
+) -> tuple[list[str], Assembled | None]:
+    """A line for each key of ``given`` whose value breaks a rule of the model (the first
+    rule it breaks), in the order :func:`kart_of` checks them, and the kart assembled
+    (None when none could be)."""
+    placements = [k for k in CG_PLACEMENTS if k in values]
     try:
-        kart, linearised = kart_of(values, tyres, differential)
-    except ParameterError as error:
+        built = assembled(values, tyres, differential)
+    except ParameterError as refused:
+        return [f"{spec}: {refused.key}: {refused.rule}"], None
+    found: dict[str, str] = {}
+    for violation in built.violations:
+        if not np.any(violation.where):
+            continue
+        error = (
+            _block_error(built, violation)
+            if violation.key in tyres
+            else ParameterError(violation.key, violation.rule)
+        )
         # A rule on a derived symbol (b from a, say) is reported on the key given.
         key = error.key
         if key not in origins:
             key = TYRE_KEY.get(key, key) if TYRE_KEY.get(key) in values else placements[0]
-        where, raw, _override = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
+        if key not in given or key in found:
+            continue
+        # where G is follows from the wheelbase: a bad or missing one says it all
+        outside = error.rule.startswith("puts G outside")
+        if outside and (WHEELBASE in found or not {WHEELBASE, key} <= given):
+            continue
+        where, raw, *_ = origins.get(key, Origin(f"{spec}: {key}", values.get(key)))
         got = "" if key in tyres else f", got {str(raw)[:40]!r}"
-        raise InputError(f"{where}: {error.rule}{got}") from None
-    config = KartConfig(label, spec, values, text, origins, tyres, linearised)
-    config.__dict__["kart"] = kart  # the cached_property's value: this kart, just checked
-    return config
+        if relative(raw) is not None and key in values:
+            unit = DIMENSIONS[_dim(key)].si_unit
+            got = f", got {f'{_number(values[key])} {unit}'.rstrip()} from {key}{raw}"
+        found[key] = f"{where}: {error.rule}{got}"
+    return list(found.values()), built
 
 
 def _gives(tyres: Mapping[str, TyreBlock], name: str) -> tuple[str, ...]:
@@ -1050,15 +1355,27 @@ def _dim(key: str) -> str:
 
 
 def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
-    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key."""
+    """``"rear_track=1.15 m"`` → ``("rear_track", "1.15 m")``, checking the key; a relative
+    one keeps its operator with the value, as the library writes it: ``"rear_track+=20mm"``
+    → ``("rear_track", "+=20mm")`` (:func:`relative`)."""
     key, sep, value = item.partition("=")
     key = key.strip()
+    operator = ""
+    if key[-1:] in ("+", "-", "*"):
+        operator, key = key[-1] + "=", key[:-1].strip()
     if not sep or not key:
-        raise InputError(f"{option} {item!r}: expected KEY=VALUE, e.g. {option} mass=170kg")
+        raise InputError(
+            f"{option} {item!r}: expected KEY=VALUE (or KEY+=VALUE, KEY-=VALUE, KEY*=FACTOR), "
+            f"e.g. {option} mass=170kg"
+        )
     if key not in KEYS:
         raise InputError(f"{option} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
     if key in BLOCKS:
         raise InputError(_no_block_override(option, key))
-    if KEYS[key].dimension is not None and split_quantity(value) is None:
+    if operator and KEYS[key].dimension is None:
+        raise InputError(f"{option} {key}{operator}: {key} is text; {operator} changes a number")
+    if operator == "*=" and split_quantity(value) is None:
+        raise InputError(f"{option} {key}*=: expected a factor such as 1.05, got {value!r}")
+    if not operator and KEYS[key].dimension is not None and split_quantity(value) is None:
         raise InputError(f"{option} {key}: expected {describe(_dim(key))}, got {value!r}")
-    return key, value.strip()
+    return key, operator + value.strip()

@@ -20,6 +20,7 @@ from typing import Annotated
 
 import typer
 
+from kartcli.analysis.result import Result
 from kartcli.analysis.sensitivity import SENSITIVITY_COLUMNS
 from kartcli.cli.options import (
     Columns,
@@ -69,6 +70,7 @@ def command(
     """Derivative and elasticity of K, K0, u*, u_cr, damping and yaw response to each parameter."""
     from kartcli.analysis import sensitivity
     from kartcli.cli.writers import emit
+    from kartcli.inputs.values import written_unit
 
     out = destination("sensitivity", fmt, output, columns, strict)
     at = value(speed, "speed", "--speed", warn=out.warn)
@@ -77,4 +79,58 @@ def command(
     if lateral_acceleration is not None:
         along = value(lateral_acceleration, "acceleration", "--lateral-acceleration", warn=out.warn)
     (kart,) = load([config], sets, warn=out.warn)
-    emit(sensitivity.rows(kart, at, T, along, SPELLING), out, configs=[kart])
+    # row names give the speed in the unit --speed was written in (@u=60km/h)
+    units = {"speed": written_unit(speed, "speed")[0]}
+    result = sensitivity.rows(kart, at, T, along, SPELLING, units=units)
+    result.layout = lambda colour: to_table(result, colour=colour)
+    emit(result, out, configs=[kart])
+
+
+def derivative_unit(figure: str, parameter: str) -> tuple[str, float]:
+    """The table unit of dF/dp, ``deg/g per mm``, and its scale from SI: the figure's
+    table unit per the parameter's (docs/commands/sensitivity.md, "Columns")."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.inputs.columns import COLUMNS
+
+    of, per = COLUMNS[column_of(figure)], COLUMNS[parameter]
+    unit = " per ".join(u for u in (of.table_unit, per.table_unit) if u)
+    if per.table_unit and not of.table_unit:
+        unit = f"per {per.table_unit}"
+    return unit, of.scale / per.scale
+
+
+def to_table(result: Result, *, colour: bool) -> str:
+    """The rows with each value in its figure's engineering unit and each derivative in
+    that unit per the parameter's (:func:`derivative_unit`); fitted to a terminal
+    (kartcli.cli.render.fitted_text)."""
+    from kartcli.analysis.figures import column_of
+    from kartcli.cli.render import WIDTH, fitted_text
+    from kartcli.inputs.columns import KEY, SECONDARY, engineering, scaled
+
+    headers = ["parameter", "figure", "value", "derivative", "unit", "elasticity", "method"]
+    lines = []
+    for row in result.rows:
+        figure, parameter = str(row["figure"]), str(row["parameter"])
+        unit, scale = derivative_unit(figure, parameter)
+        lines.append(
+            [
+                parameter,
+                figure,
+                engineering(column_of(figure), row["value"]),
+                scaled(row["derivative"], scale),
+                unit,
+                scaled(row["elasticity"]),
+                str(row["method"]),
+            ]
+        )
+    return fitted_text(
+        result.title,
+        headers,
+        lines,
+        names=headers,
+        ranks=[KEY, KEY, 1, 2, 2, 2, SECONDARY],
+        right=[False, False, True, True, False, True, False],
+        notes=result.notes,
+        colour=colour,
+        width=WIDTH.get(),
+    )

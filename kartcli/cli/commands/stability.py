@@ -49,7 +49,12 @@ def command(
         str, typer.Option(help="Speed(s): 15, 5,10,15, or START:STOP:STEP such as 20:140:20km/h.")
     ] = "5:40:5 m/s",
     check: Annotated[
-        bool, typer.Option("--check", help="Exit 4 if the kart is unstable at any speed given.")
+        bool,
+        typer.Option(
+            "--check",
+            help="Exit 4 if the kart is unstable at any speed given (with GITHUB_ACTIONS=true, "
+            "also an error annotation on each unstable config's file).",
+        ),
     ] = False,
     sets: Sets = None,
     fmt: FormatOption = None,
@@ -72,7 +77,23 @@ def command(
                 unstable.setdefault(str(r["config"]), []).append(float(r["speed"]))  # type: ignore[arg-type]
         if unstable:
             listed = "; ".join(f"{c} at {_speeds(u, speed)}" for c, u in unstable.items())
+            _annotate(karts, {c: _speeds(u, speed) for c, u in unstable.items()})
             raise CheckFailed(f"--check: the kart is unstable: {listed}")
+
+
+def _annotate(karts: list[KartConfig], unstable: dict[str, str]) -> None:
+    """Under GitHub Actions, an ``::error`` annotation on each unstable config's file."""
+    from kartcli.cli import github
+
+    if not github.active():
+        return
+    from kartcli.inputs.karts import STDIN, resolve
+
+    for config in karts:
+        if config.label in unstable:
+            file = str(resolve(config.source)) if config.source != STDIN else None
+            text = f"{config.label} is unstable at {unstable[config.label]}"
+            github.annotate(file, None, "kartcli stability --check", text)
 
 
 def _speeds(unstable: list[float], text: str) -> str:

@@ -9,7 +9,7 @@ at half its final value.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -41,6 +41,11 @@ from kartcli.cli.options import (
 )
 from kartcli.errors import InputError, Spelling
 from kartcli.inputs.units import KMH
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from kartcli.inputs.karts import KartConfig
 
 __all__ = ["HISTORY_COLUMNS", "STEP_COLUMNS", "command", "plot", "steer_level"]
 
@@ -96,7 +101,12 @@ def command(
     sets: Sets = None,
     fmt: Annotated[
         Format | None,
-        typer.Option("--format", "-f", help="table (engineering units, default) or csv/json (SI)."),
+        typer.Option(
+            "--format",
+            "-f",
+            case_sensitive=False,
+            help="table (engineering units, default) or csv/json (SI).",
+        ),
     ] = None,
     output: Annotated[
         Path | None,
@@ -146,7 +156,7 @@ def command(
         curves = histories(karts, speeds, level, T, length, step, SPELLING)
         metrics.warnings = list(dict.fromkeys(metrics.warnings + curves.warnings))
         inches = out.plot.size
-        metrics.drawing = lambda: plot(metrics, curves, level, T, inches)
+        metrics.drawing = lambda: plot(metrics, curves, level, T, inches, karts)
         emit(metrics, out, configs=karts)
         return
     if history:
@@ -178,17 +188,20 @@ def plot(
     level: Level,
     ramp_time: float,
     size: tuple[float, float] = PLOT_SIZE,
+    configs: Sequence[KartConfig] = (),
 ) -> Any:
     """r/r_ss and a_y/a_y,ss against time: a colour per config and speed, the kart solid and
     the ordinary vehicle dashed, the 90 % line and each response time marked.
 
     ``metrics`` (from :func:`kartcli.analysis.response.step_rows`) gives the steady values
     and response times; a curve without a steady value (at or above the critical speed)
-    is left out.
+    is left out. The legend names each of ``configs`` by its ``name`` (its file stem
+    without one).
     """
+    from kartcli.cli.plotting import config_names, pyplot
     from kartcli.cli.plotting import figure as new_figure
-    from kartcli.cli.plotting import pyplot
 
+    names = config_names(configs)
     plt = pyplot()
     figure, (yaw_axes, lateral_axes) = new_figure(size, PLOT_SIZE, nrows=1, ncols=2, sharex=True)
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
@@ -217,7 +230,8 @@ def plot(
             steady = test[f"{name}_steady"]
             if not isinstance(steady, float):
                 continue
-            label = f"{config}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
+            named = names.get(str(config), config)
+            label = f"{named}, {float(speed) * KMH:.4g} km/h" if kart else None  # type: ignore[arg-type]
             axes.plot(times, [r[name] / steady for r in rows_], **style, label=label)  # type: ignore[operator]
             response_time = test[f"{name}_response_time"]
             if isinstance(response_time, float):

@@ -132,7 +132,9 @@ def plan(
         "steer_angle": _steer(steer, warn) if steer is not None else None,
     }
     written = {"speed": speed, "radius": radius, "steer_angle": steer}
-    return goals(figures, values, manoeuvre, given, written, SPELLING)
+    return goals(
+        figures, values, manoeuvre, given, written, SPELLING, lambda message: warn([message])
+    )
 
 
 def _steer(text: str, warn: Warnings) -> float:
