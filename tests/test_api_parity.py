@@ -213,6 +213,46 @@ def test_a_bare_number_in_text_is_si_and_warned_of_when_implausible_at_the_calle
     assert warning.filename == __file__  # the caller's line, not kartcli's
 
 
+def test_row_names_give_a_speed_written_as_text_in_its_unit_and_a_number_bare() -> None:
+    # 54 km/h is 15 m/s: the same rows, named @u=54km/h (as --speed 54km/h names them) or @u=15
+    def named(frame: Any, suffix: str) -> list[dict[str, Any]]:
+        return [
+            r | {"figure": str(r["figure"]).replace(suffix, "@u=SPEED")} for r in frame.to_dicts()
+        ]
+
+    for make in (
+        lambda speed: kartcli.sensitivity("reference", speed),
+        lambda speed: kartcli.target(
+            "reference", "understeer_gradient", "0.5 deg/g", "rear_track", speed=speed
+        ),
+        lambda speed: kartcli.montecarlo(
+            "reference",
+            {"mass": "±5kg"},
+            samples=200,
+            seed=3,
+            speed=speed,
+            figures=["understeer_gradient", "damping_ratio", "oversteer"],
+        ),
+    ):
+        in_kmh, in_si = make("54 km/h"), make(15.0)
+        assert "understeer_gradient@u=54km/h" in in_kmh["figure"].to_list()
+        assert "understeer_gradient@u=15" in in_si["figure"].to_list()
+        assert named(in_kmh, "@u=54km/h") == named(in_si, "@u=15")
+
+
+def test_a_bare_target_implausible_in_si_is_warned_of_by_its_argument() -> None:
+    with warnings.catch_warnings(record=True) as caught, pytest.raises(kartcli.NotComputableError):
+        warnings.simplefilter("always")
+        kartcli.target("reference", "understeer_gradient", "0.5", "rear_track", speed=15.0)
+    (warning,) = caught
+    # 0.5 rad/(m/s²) × 180/π deg/rad × 9.80665 (m/s²)/g = 280.9 deg/g
+    assert str(warning.message) == (
+        "value='0.5': read as 0.5 rad/(m/s²) = 280.9 deg/g, beyond any kart; "
+        "did you mean '0.5deg/g'?"
+    )
+    assert warning.filename == __file__
+
+
 # ---- messages name the Python arguments ------------------------------------------------------
 
 
