@@ -13,3 +13,6 @@ MAX_TABLE_ROWS = 10_000
 #: Rows of one ``check`` (configs × models × operating points, every requirement):
 #: each is held as a row object, about 1 kB; a gate needs far fewer, a sweep streams.
 MAX_CHECK_ROWS = 1_000_000
+#: Bytes of one data-logger export (``kartcli log``, ``replay``): an hour at 100 Hz of
+#: 30 channels is about 100 MB; the log is held in memory while it is read.
+MAX_LOG_BYTES = 200_000_000

@@ -69,6 +69,8 @@ FACTORS: dict[str, dict[str, Factor]] = {
     "angle": {"rad": (1, 1), "deg": DEGREE, "mrad": (1, 1000)},
     "acceleration": {"m/s²": (1, 1), "g": (980_665, 100_000)},
     "time": {"s": (1, 1), "ms": (1, 1000)},
+    # data loggers' gyros and yaw-rate channels
+    "angular velocity": {"rad/s": (1, 1), "deg/s": DEGREE, "rpm": math.pi / 30},
     "frequency": {"Hz": (1, 1), "kHz": (1000, 1)},
     # 1 lbf ft = 0.45359237 kg × 9.80665 m/s² × 0.3048 m, exactly
     "torque": {
@@ -87,6 +89,7 @@ _ALIASES: dict[str, dict[str, str]] = {
     "speed": {"kph": "km/h", "kmh": "km/h", "km/hr": "km/h", "mi/h": "mph"},
     "angle": {"°": "deg"},
     "acceleration": {"m/s^2": "m/s²", "m/s2": "m/s²"},
+    "angular velocity": {"°/s": "deg/s", "dps": "deg/s"},
     "ratio": {":1": ""},
 }
 
