@@ -45,6 +45,8 @@ COMMANDS = (
     "montecarlo",
     "target",
     "figures",
+    "log",
+    "replay",
 )
 
 SETTINGS: dict[str, Any] = {

@@ -297,6 +297,49 @@ COLUMNS: dict[str, Column] = {
     "differential_state": _text(
         "locked, open, viscous or slipping (a clutch in a turn tighter than R_lock)"
     ),
+    # Data-logger laps (kartcli log) and their replay through setups (kartcli replay)
+    "lap": _text("lap number, from 1 (the first lap starts at the log's start)", rank=KEY),
+    "lap_start": Column("s", "s", 1.0, "when the lap starts, from the log's time 0"),
+    "lap_time": Column("s", "s", 1.0, "the lap's time, from beacon to beacon", digits=5),
+    "best": _text("true for the fastest lap that starts at a beacon"),
+    "distance": Column("m", "m", 1.0, "Σ u dt over the samples", digits=5),
+    "top_speed": Column("m/s", "km/h", KMH, "the highest logged speed"),
+    "peak_lateral_acceleration": Column(
+        "m/s²", "g", 1 / STANDARD_GRAVITY, "the largest logged |a_y|"
+    ),
+    "curvature": Column("1/m", "1/m", 1.0, "κ = r / u of the path, smoothed"),
+    "logged_lateral_acceleration": Column(
+        "m/s²", "g", 1 / STANDARD_GRAVITY, "a_y as logged (the model's is u² κ)"
+    ),
+    "rear_scrub_energy": Column(
+        "J", "kJ", 1e-3, "Σ P dt: energy scrubbed by the locked rear axle over the lap"
+    ),
+    "mean_scrub_power": Column("W", "W", 1.0, "rear_scrub_energy / lap_time"),
+    "peak_scrub_power": Column("W", "W", 1.0, "the largest axle scrub power −Mz2 r of the lap"),
+    "cornering_drag_energy": Column(
+        "J", "kJ", 1e-3, "Σ Fx2 u dt over the corners (|a_y| ≥ 0.1 g): traction to hold them"
+    ),
+    "peak_steer_angle": Column("rad", "deg", 1 / DEGREE, "the largest |δ| the lap needs"),
+    "beyond_linear_share": Column(
+        "", "%", 100.0, "share of the lap's samples beyond the linear model's range"
+    ),
+    "skipped_share": Column(
+        "", "%", 100.0, "share of the lap's samples skipped: below the speed floor, or no turn"
+    ),
+    "measured_understeer_gradient": Column(
+        "rad/(m/s²)",
+        "deg/g",
+        STANDARD_GRAVITY / DEGREE,
+        "slope of δ − l κ against the logged a_y over the quasi-steady samples",
+        header="K measured",
+    ),
+    "measured_understeer_interval": Column(
+        "rad/(m/s²)",
+        "deg/g",
+        STANDARD_GRAVITY / DEGREE,
+        "half-width of the measured gradient's 95 % confidence interval",
+        header="± 95 %",
+    ),
     # Kart-file keys, as they appear in sweep columns: declared with the key.
     **{
         key: Column(

@@ -124,8 +124,9 @@ class Lap(NamedTuple):
 
     @property
     def time(self) -> float:
-        """The lap time, s."""
-        return self.end - self.start
+        """The lap time, s (to the nanosecond: the markers' difference without its rounding
+        error, 58.51 and not 58.50999999999999)."""
+        return round(self.end - self.start, 9)
 
 
 @dataclass
