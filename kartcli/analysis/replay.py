@@ -22,6 +22,7 @@ speed band, with a 95 % confidence interval.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, NamedTuple
@@ -95,7 +96,7 @@ def smoothed(values: Array, samples: int) -> Array:
 
 def window(smooth: float, interval: float) -> int:
     """The odd number of samples nearest ``smooth`` seconds at ``interval`` s (1: none)."""
-    n = int(round(smooth / interval))
+    n = round(smooth / interval)
     return max(1, n + 1 - n % 2) if n > 1 else 1
 
 
@@ -113,6 +114,7 @@ class Path(NamedTuple):
     used: npt.NDArray[np.bool_]  #: at or above the speed floor
     interval: float  #: dt, s
     laps: tuple[Lap, ...]
+    window: int  #: samples of the moving average (1: not smoothed)
 
 
 def path(log: Log, laps: Sequence[Lap], smooth: float = DEFAULT_SMOOTH) -> Path:
@@ -124,7 +126,9 @@ def path(log: Log, laps: Sequence[Lap], smooth: float = DEFAULT_SMOOTH) -> Path:
     r_all = smoothed(log.data["yaw_rate"], n)
     pieces = [log.samples(lap) for lap in laps]
     index = np.concatenate([np.arange(s.start, s.stop) for s in pieces])
-    lap = np.concatenate([np.full(s.stop - s.start, lap.number) for s, lap in zip(pieces, laps)])
+    lap = np.concatenate(
+        [np.full(s.stop - s.start, lap.number) for s, lap in zip(pieces, laps, strict=True)]
+    )
     u, r = u_all[index], r_all[index]
     used = u >= SPEED_FLOOR
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -144,13 +148,48 @@ def path(log: Log, laps: Sequence[Lap], smooth: float = DEFAULT_SMOOTH) -> Path:
         used,
         dt,
         tuple(laps),
+        n,
     )
 
 
-def replay(kart: dynamics.Kart, samples: Path) -> dynamics.Turn:
-    """Every sample as the kart's steady turn at its speed and radius (NaN where skipped)."""
-    u = np.where(samples.used, samples.speed, np.nan)
-    return dynamics.turn(kart, speed=u, radius=samples.radius)
+def lap_only(samples: Path, number: int) -> Path:
+    """The samples of lap ``number`` alone."""
+    mine = samples.lap == number
+    arrays = ("lap", "time", "distance", "speed", "curvature", "radius")
+    cut = {name: getattr(samples, name)[mine] for name in arrays}
+    steering = None if samples.steering is None else samples.steering[mine]
+    return samples._replace(
+        **cut,
+        logged_lateral_acceleration=samples.logged_lateral_acceleration[mine],
+        steering=steering,
+        used=samples.used[mine],
+        laps=tuple(lap for lap in samples.laps if lap.number == number),
+    )
+
+
+def sample_columns(samples: Path, turn: dynamics.Turn) -> dict[str, Array]:
+    """The columns of :data:`SAMPLE_COLUMNS` of every sample replayed, SI (NaN: skipped)."""
+    held = np.asarray(turn.exists) & samples.used
+
+    def of(values: object) -> Array:
+        return np.where(held, np.asarray(values, dtype=float), np.nan)
+
+    return {
+        "lap": samples.lap.astype(float),
+        "time": samples.time,
+        "distance": samples.distance,
+        "speed": samples.speed,
+        "curvature": samples.curvature,
+        "radius": samples.radius,
+        "logged_lateral_acceleration": samples.logged_lateral_acceleration,
+        "lateral_acceleration": of(turn.lateral_acceleration),
+        "steer_angle": of(turn.steer_angle),
+        "front_slip_angle": of(turn.front_slip_angle),
+        "rear_slip_angle": of(turn.rear_slip_angle),
+        "locked_axle_moment": of(turn.locked_axle_moment),
+        "tractive_force": of(turn.tractive_force),
+        "axle_scrub_power": of(turn.axle_scrub_power),
+    }
 
 
 def beyond_linear(turn: dynamics.Turn) -> npt.NDArray[np.bool_]:
@@ -301,16 +340,14 @@ def measured_understeer(
     y_all = understeer_angle(samples, wheelbase, ratio)
     steady = quasi_steady(samples) & np.isfinite(y_all)
     fits = []
-    for low, high in zip(bands[:-1], bands[1:], strict=True):
+    for low, high in itertools.pairwise(bands):
         pick = steady & (samples.speed >= low) & (samples.speed < high)
         n = int(pick.sum())
         if n < MIN_FIT_SAMPLES:
             continue
         x, y = samples.logged_lateral_acceleration[pick], y_all[pick]
         slope, intercept, half = _slope(x, y)
-        fits.append(
-            Fit(low, high, n, float(samples.speed[pick].mean()), slope, half, intercept)
-        )
+        fits.append(Fit(low, high, n, float(samples.speed[pick].mean()), slope, half, intercept))
     return fits
 
 

@@ -533,7 +533,7 @@ def _check_signs(log: Log, spelling: Spelling) -> None:
         return
     lateral, yaw = log.role("lateral_acceleration"), log.role("yaw_rate")
     assert lateral is not None and yaw is not None
-    flip = {c.role: c._replace(sign=-c.sign).spelled for c in (lateral, yaw)}
+    flip = {str(c.role): c._replace(sign=-c.sign).spelled for c in (lateral, yaw)}
     rotation = gps_rotation(log)
     yaw_agrees = None if rotation is None else _agree(rotation[moving], r[moving])
     if not _agree(a_y[moving], u[moving] * r[moving]):
@@ -669,4 +669,3 @@ def _given_laps(log: Log, lap_times: Sequence[float], spelling: Spelling) -> lis
         laps.append(Lap(i + 1, start, end, True))
         start = end
     return laps
-

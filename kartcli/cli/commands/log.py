@@ -191,9 +191,7 @@ def rows(log: Log) -> Result:
                     f"lap {lap.number}: {lap.time:.6g} s from the beacon markers, "
                     f"{given:.6g} s in the Segment Times"
                 )
-    return Result(
-        f"Laps of {log.path}", LOG_COLUMNS, found, notes=session(log), warnings=warnings
-    )
+    return Result(f"Laps of {log.path}", LOG_COLUMNS, found, notes=session(log), warnings=warnings)
 
 
 def plot(log: Log, size: tuple[float, float]) -> Any:

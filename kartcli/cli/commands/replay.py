@@ -1,0 +1,479 @@
+"""``kartcli replay``: a logged lap driven by each setup, sample by sample, as steady turns.
+
+Every sample of the chosen laps is the steady turn of each config at the logged
+speed and path curvature ``κ = r / u`` (kartcli.analysis.replay; the turn is
+``kartcli turn --speed U --radius 1/κ``'s). Rows are long-form like ``compare``'s
+(``lap, setup, figure, value, delta, unit``), SI, the delta against the first
+config; the table pivots each lap into a column per setup. With a steering
+channel the understeer measured from the log is fitted per speed band beside the
+model's K.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
+
+from kartcli.analysis.result import Result, Value, clean
+from kartcli.cli.commands.log import ChannelOption, LapTimesOption
+from kartcli.cli.options import (
+    Columns,
+    Configs,
+    Dpi,
+    FormatOption,
+    Output,
+    Plots,
+    Sets,
+    Size,
+    Strict,
+    Warnings,
+    destination,
+    load,
+)
+from kartcli.errors import InputError, printable
+
+if TYPE_CHECKING:
+    from kartcli import dynamics
+    from kartcli.analysis import replay as replaying
+    from kartcli.inputs.karts import KartConfig
+    from kartcli.inputs.logs import Lap, Log
+
+REPLAY_COLUMNS = ("lap", "setup", "figure", "value", "delta", "unit")
+#: The plot's size unless --size says, inches.
+PLOT_SIZE = (9.0, 5.0)
+#: Most laps one plot draws (an axes each).
+MAX_PLOTTED_LAPS = 6
+#: What a rise and a fall of each lap figure mean, for the table's deltas.
+DIRECTIONS: dict[str, tuple[str, str] | None] = {
+    "rear_scrub_energy": ("more scrub", "less scrub"),
+    "mean_scrub_power": ("more scrub", "less scrub"),
+    "peak_scrub_power": ("more scrub", "less scrub"),
+    "cornering_drag_energy": ("more drag", "less drag"),
+    "peak_steer_angle": ("more steer", "less steer"),
+    "beyond_linear_share": ("more beyond", "less beyond"),
+}
+#: How the table names each lap figure.
+LABELS = {
+    "lap_time": "lap time",
+    "distance": "distance",
+    "rear_scrub_energy": "rear scrub energy",
+    "mean_scrub_power": "mean scrub power",
+    "peak_scrub_power": "peak scrub power",
+    "cornering_drag_energy": "cornering drag energy",
+    "peak_steer_angle": "peak steer angle",
+    "beyond_linear_share": "beyond the linear range",
+    "skipped_share": "samples skipped",
+}
+
+
+def command(
+    configs: Configs,
+    log_file: Annotated[
+        str,
+        typer.Option(
+            "--log",
+            metavar="LOG",
+            help="The data-logger export: an AiM Race Studio CSV, or a CSV with channel names.",
+            show_default=False,
+        ),
+    ],
+    lap: Annotated[
+        str,
+        typer.Option(help="best (the fastest timed lap), a lap number or numbers (3,5), or all."),
+    ] = "best",
+    smooth: Annotated[
+        str,
+        typer.Option(
+            help="Centred moving average of speed and yaw rate before κ = r/u (zero phase); "
+            "0 for none."
+        ),
+    ] = "0.3s",
+    steering_ratio: Annotated[
+        str | None,
+        typer.Option(
+            "--steering-ratio",
+            metavar="N|auto",
+            help="Steering-wheel per road-wheel angle for the measured understeer (default: "
+            "each config's steering_ratio); auto estimates it from slow, gentle corners.",
+            show_default=False,
+        ),
+    ] = None,
+    plot_column: Annotated[
+        str,
+        typer.Option(
+            "--plot", metavar="COLUMN", help="The sample column -o FILE.png draws over distance."
+        ),
+    ] = "axle_scrub_power",
+    samples_out: Annotated[
+        Path | None,
+        typer.Option(
+            "--samples-out",
+            metavar="FILE",
+            help="Write every replayed sample (.csv, .json or .parquet), SI.",
+            show_default=False,
+        ),
+    ] = None,
+    channel: ChannelOption = None,
+    lap_times: LapTimesOption = None,
+    sets: Sets = None,
+    fmt: FormatOption = None,
+    output: Output = None,
+    dpi: Dpi = None,
+    size: Size = None,
+    columns: Columns = None,
+    strict: Strict = False,
+) -> None:
+    """Each sample of logged laps as a steady turn of each config at the logged speed and
+    path curvature: per lap, scrub energy and power, cornering drag, peak steer, the share
+    beyond the linear range, deltas against the first config; the understeer measured
+    from a steering channel beside the model's K."""
+    from kartcli.analysis import replay as replaying
+    from kartcli.cli.commands.log import read
+    from kartcli.cli.destination import check_distinct, check_output_path
+    from kartcli.cli.writers import emit
+
+    out = destination(
+        "replay",
+        fmt,
+        output,
+        columns,
+        strict,
+        plots=Plots.instead,
+        dpi=dpi,
+        size=size,
+        plot_size=PLOT_SIZE,
+    )
+    samples_format = _samples_format(samples_out)
+    if samples_out is not None:
+        check_output_path(samples_out, "--samples-out")
+        check_distinct(("-o", output), ("--samples-out", samples_out))
+    if plot_column not in replaying.SAMPLE_COLUMNS[3:]:
+        from kartcli.errors import suggest
+
+        raise InputError(
+            f"--plot {printable(plot_column)}: not a sample column"
+            f"{suggest(plot_column, list(replaying.SAMPLE_COLUMNS))}; they are "
+            f"{', '.join(replaying.SAMPLE_COLUMNS[3:])}"
+        )
+    window = (
+        0.0 if smooth.strip() in ("0", "0s") else value(smooth, "time", "--smooth", warn=out.warn)
+    )
+    ratio = _ratio(steering_ratio)
+    karts = load(configs, sets, warn=out.warn)
+    log = read(log_file, channel, lap_times)
+    laps = chosen_laps(log, lap)
+    samples = replaying.path(log, laps, window)
+    turns = [replaying.replay(config.kart, samples) for config in karts]
+    found = rows(log, karts, samples, turns, ratio)
+    inches = out.plot.size if out.plot is not None else PLOT_SIZE
+    if out.plot is not None and len(laps) > MAX_PLOTTED_LAPS:
+        raise InputError(
+            f"-o {output}: a plot draws at most {MAX_PLOTTED_LAPS} laps; pick fewer with --lap"
+        )
+    found.drawing = lambda: plot(karts, samples, turns, plot_column, inches)
+    if samples_out is not None:
+        write_samples(karts, samples, turns, samples_out, samples_format)
+    emit(found, out, configs=karts)
+
+
+def _smooth(text: str, warn: Warnings) -> float:
+    """``--smooth``: a time, zero (no smoothing) or more, s."""
+    from kartcli.cli.options import values
+
+    parsed = values(text, "time", "--smooth", warn=warn, positive=False)
+    if len(parsed) != 1 or not parsed[0] >= 0:
+        raise InputError(f"--smooth {printable(text)!r}: give one time, 0 or more, e.g. 0.3s")
+    return float(parsed[0])
+
+
+def _samples_format(path: Path | None) -> str:
+    if path is None:
+        return "csv"
+    formats = {".csv": "csv", ".json": "json", ".parquet": "parquet"}
+    found = formats.get(path.suffix.lower())
+    if found is None:
+        raise InputError(
+            f"--samples-out {path}: name it .csv, .json or .parquet (its suffix is its format)"
+        )
+    return found
+
+
+def _ratio(text: str | None) -> float | str | None:
+    """``--steering-ratio``: a ratio, ``auto``, or None (each config's)."""
+    if text is None or text.strip().lower() == "auto":
+        return None if text is None else "auto"
+    from kartcli.inputs.units import UnitError, parse_quantity
+
+    try:
+        ratio = parse_quantity(text.strip(), "ratio")
+    except UnitError as error:
+        raise InputError(f"--steering-ratio {printable(text)!r}: {error}, or auto") from None
+    if not ratio > 0:
+        raise InputError(f"--steering-ratio {printable(text)!r}: must be positive")
+    return ratio
+
+
+def chosen_laps(log: Log, text: str) -> list[Lap]:
+    """``--lap``: ``best``, ``all``, or lap numbers separated by commas."""
+    spoken = text.strip().lower()
+    if spoken == "all":
+        return list(log.laps)
+    if spoken == "best":
+        best = log.best
+        assert best is not None
+        return [best]
+    numbers = []
+    for item in spoken.split(","):
+        if not item.strip().isdigit():
+            raise InputError(
+                f"--lap {printable(text)!r}: expected best, all or lap numbers such as 3 or 3,5"
+            )
+        numbers.append(int(item))
+    return [log.lap(n) for n in dict.fromkeys(numbers)]
+
+
+def rows(
+    log: Log,
+    configs: list[KartConfig],
+    samples: replaying.Path,
+    turns: list[dynamics.Turn],
+    ratio: float | str | None,
+) -> Result:
+    """The long-form rows, lap by lap and setup by setup, deltas against the first setup;
+    the table is one pivot per lap (compare's)."""
+    from kartcli.analysis import replay as replaying
+    from kartcli.cli.commands.compare import _unique
+    from kartcli.inputs.columns import COLUMNS
+
+    setups = _unique([c.label for c in configs])
+    figures = [replaying.lap_figures(samples, turn) for turn in turns]
+    notes: list[str] = []
+    warnings: list[str] = []
+    measured = _measured(samples, configs, ratio, notes)
+    found: list[dict[str, Value]] = []
+    labels, column_of = dict(LABELS), {name: name for name in LABELS}
+    directions: dict[str, tuple[str, str] | None] = {name: DIRECTIONS.get(name) for name in LABELS}
+    for lap in samples.laps:
+        base: dict[str, Value] = {}
+        for setup, values, extra in zip(setups, figures, measured, strict=True):
+            entries: dict[str, Value] = {k: clean(v) for k, v in values[lap.number].items()}
+            for name, (measure, label, column) in extra.get(lap.number, {}).items():
+                entries[name] = clean(measure)
+                labels[name], column_of[name] = label, column
+                directions.setdefault(name, None)
+            for name, v in entries.items():
+                reference = base.setdefault(name, v)
+                delta = (
+                    v - reference if isinstance(v, float) and isinstance(reference, float) else None
+                )
+                found.append(
+                    {
+                        "lap": lap.number,
+                        "setup": setup,
+                        "figure": name,
+                        "value": v,
+                        "delta": clean(delta),
+                        "unit": COLUMNS[column_of[name]].si_unit,
+                    }
+                )
+    skipped: dict[str, list[str]] = {}
+    for setup, values in zip(setups, figures, strict=True):
+        laps = ", ".join(str(n) for n, v in values.items() if v["skipped_share"] > 0)
+        if laps:
+            skipped.setdefault(laps, []).append(setup)
+    for laps, which in skipped.items():
+        who = "every setup" if len(which) == len(setups) > 1 else ", ".join(which)
+        warnings.append(
+            f"samples skipped on lap {laps} for {who} (below "
+            f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h, or no steady turn that can be held)"
+        )
+    beyond = max((v["beyond_linear_share"] for f in figures for v in f.values()), default=0.0)
+    if beyond > 0:
+        warnings.append(
+            f"up to {beyond:.0%} of a lap's samples are beyond the linear model's range "
+            "(|δ| > 10 deg, a slip angle > 5 deg or |a_y| > 0.6 g): read those laps' figures "
+            "as the linear model's, not the kart's"
+        )
+    best = log.best
+    notes.insert(
+        0,
+        f"{log.path}: laps {', '.join(str(lap.number) for lap in samples.laps)} "
+        f"(best: {best.number if best else '—'}); speed and yaw rate smoothed over "
+        f"{_smoothing(samples)}; {int((~samples.used).sum()):,} samples below "
+        f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h skipped.",
+    )
+    result = Result("Replay", REPLAY_COLUMNS, found, notes=notes, warnings=warnings)
+    result.layout = lambda colour: _table(result, setups, labels, column_of, directions, colour)
+    return result
+
+
+def _smoothing(samples: replaying.Path) -> str:
+    """How speed and yaw rate were smoothed, in words."""
+    if samples.window <= 1:
+        return "no samples (not smoothed)"
+    return f"{samples.window} samples ({samples.window * samples.interval:.3g} s)"
+
+
+def _measured(
+    samples: replaying.Path,
+    configs: list[KartConfig],
+    ratio: float | str | None,
+    notes: list[str],
+) -> list[dict[int, dict[str, tuple[float, str, str]]]]:
+    """For each config, lap → figure → (value, table label, column): the measured
+    understeer per speed band and the model's K at the band's mean speed."""
+    import math
+
+    from kartcli.analysis import replay as replaying
+    from kartcli.inputs.units import KMH
+
+    empty: list[dict[int, dict[str, tuple[float, str, str]]]] = [{} for _ in configs]
+    if samples.steering is None:
+        notes.append("No steering channel: no measured understeer.")
+        return empty
+    found = []
+    for config in configs:
+        kart = config.kart
+        l = float(kart.l)  # noqa: E741
+        if ratio == "auto":
+            try:
+                used, spread, n = replaying.estimate_ratio(samples, l)
+            except ValueError as error:
+                raise InputError(f"--steering-ratio auto: {error}") from None
+            notes.append(
+                f"{config.label}: steering ratio {used:.4g} ± {spread:.2g} estimated from "
+                f"{n:,} slow, gentle corner samples."
+            )
+        elif isinstance(ratio, float):
+            used = ratio
+        else:
+            used = float(kart.steering_ratio)
+            if not math.isfinite(used):
+                raise InputError(
+                    f"{config.source}: no steering_ratio, which the measured understeer needs; "
+                    "give one there, or --steering-ratio N or auto"
+                )
+        per_lap: dict[int, dict[str, tuple[float, str, str]]] = {}
+        for lap in samples.laps:
+            mine = replaying.lap_only(samples, lap.number)
+            entries: dict[str, tuple[float, str, str]] = {}
+            for fit in replaying.measured_understeer(mine, l, used):
+                band = f"{fit.low * KMH:.0f}-{fit.high * KMH:.0f}km/h"
+                shown = f"{fit.low * KMH:.0f}–{fit.high * KMH:.0f} km/h"
+                entries[f"measured_understeer_gradient@band={band}"] = (
+                    fit.gradient,
+                    f"K measured, {shown} ({fit.samples} samples)",
+                    "measured_understeer_gradient",
+                )
+                entries[f"measured_understeer_interval@band={band}"] = (
+                    fit.interval,
+                    f"± 95 % of K measured, {shown}",
+                    "measured_understeer_interval",
+                )
+                entries[f"understeer_gradient@u={fit.speed:.4g}"] = (
+                    replaying.model_gradient(kart, fit.speed),
+                    f"K of the model at {fit.speed * KMH:.4g} km/h",
+                    "understeer_gradient",
+                )
+            if not entries:
+                notes.append(
+                    f"{config.label}, lap {lap.number}: too few quasi-steady samples in any "
+                    "speed band to measure the understeer."
+                )
+            per_lap[lap.number] = entries
+        found.append(per_lap)
+    return found
+
+
+def _table(
+    result: Result,
+    setups: list[str],
+    labels: dict[str, str],
+    columns: dict[str, str],
+    directions: dict[str, tuple[str, str] | None],
+    colour: bool,
+) -> str:
+    """compare's pivot, one per lap."""
+    from kartcli.cli.commands.compare import COMPARE_COLUMNS, Comparison, to_table
+
+    tables = []
+    laps = dict.fromkeys(row["lap"] for row in result.rows)
+    for lap in laps:
+        mine = [
+            {k: v for k, v in row.items() if k != "lap"} for row in result.rows if row["lap"] == lap
+        ]
+        part = Result(f"{result.title}, lap {lap}", COMPARE_COLUMNS, mine)
+        tables.append(
+            to_table(Comparison(part, setups, labels, columns, directions), colour=colour)
+        )
+    from kartcli.cli.render import as_text
+
+    notes = as_text("", *result.notes, colour=colour) if result.notes else ""
+    return "".join(tables) + notes
+
+
+def write_samples(
+    configs: list[KartConfig],
+    samples: replaying.Path,
+    turns: list[dynamics.Turn],
+    path: Path,
+    fmt: str,
+) -> None:
+    """Every replayed sample of every config, a row each, SI, whole or not at all."""
+    import io
+
+    import polars as pl
+
+    from kartcli.analysis import replay as replaying
+    from kartcli.cli.commands.compare import _unique
+    from kartcli.cli.destination import open_output
+
+    frames = []
+    for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
+        columns = replaying.sample_columns(samples, turn)
+        frames.append(pl.DataFrame({"setup": setup, **columns}))
+    frame = pl.concat(frames).fill_nan(None).with_columns(pl.col("lap").cast(pl.Int64))
+    with open_output(path, "--samples-out") as stream:
+        buffer = io.BytesIO()
+        if fmt == "parquet":
+            frame.write_parquet(buffer)
+        elif fmt == "json":
+            buffer.write(frame.write_json().encode())
+        else:
+            frame.write_csv(buffer)
+        stream.write(buffer.getvalue())
+
+
+def plot(
+    configs: list[KartConfig],
+    samples: replaying.Path,
+    turns: list[dynamics.Turn],
+    column: str,
+    size: tuple[float, float],
+) -> Any:
+    """The chosen sample column over each lap's distance, a line per config; with a steering
+    channel nothing more (the fit is in the rows)."""
+    import numpy as np
+
+    from kartcli.analysis import replay as replaying
+    from kartcli.cli.commands.compare import _unique
+    from kartcli.cli.plotting import figure
+    from kartcli.inputs.columns import COLUMNS
+
+    laps = samples.laps
+    fig, axes = figure(size, PLOT_SIZE, nrows=len(laps), squeeze=False, sharex=True)
+    declared = COLUMNS[column]
+    for axis, lap in zip(axes[:, 0], laps, strict=True):
+        mine = samples.lap == lap.number
+        for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
+            values = replaying.sample_columns(samples, turn)[column]
+            axis.plot(
+                samples.distance[mine], np.asarray(values)[mine] * declared.scale, label=setup
+            )
+        axis.set_ylabel(f"{column.replace('_', ' ')}, {declared.table_unit}")
+        axis.set_title(f"lap {lap.number} ({lap.time:.3f} s)")
+    axes[-1, 0].set_xlabel("distance, m")
+    axes[0, 0].legend(loc="upper right")
+    return fig
