@@ -167,6 +167,12 @@ def lap_only(samples: Path, number: int) -> Path:
     )
 
 
+def replay(kart: dynamics.Kart, samples: Path) -> dynamics.Turn:
+    """Every sample as the kart's steady turn at its speed and radius (NaN where skipped)."""
+    u = np.where(samples.used, samples.speed, np.nan)
+    return dynamics.turn(kart, speed=u, radius=samples.radius)
+
+
 def sample_columns(samples: Path, turn: dynamics.Turn) -> dict[str, Array]:
     """The columns of :data:`SAMPLE_COLUMNS` of every sample replayed, SI (NaN: skipped)."""
     held = np.asarray(turn.exists) & samples.used

@@ -71,7 +71,7 @@ REQUIRED = ("time", "speed", "lateral_acceleration", "yaw_rate")
 #: leading ``-`` flips the sign (AiM's lateral channels are positive in right turns).
 DEFAULTS: dict[str, tuple[str, ...]] = {
     "time": ("Time", "t", "time_s"),
-    "speed": ("GPS Speed", "Speed", "Vehicle Speed", "speed_mps"),
+    "speed": ("GPS Speed", "Speed", "Vehicle Speed", "u"),
     "lateral_acceleration": ("-GPS LatAcc", "-LatAcc", "Lateral Acceleration", "ay"),
     "yaw_rate": ("-GPS Gyro", "-GyroZ", "Yaw Rate", "r"),
     "steering": ("Steering", "Steer", "Steering Angle", "SteerAngle"),

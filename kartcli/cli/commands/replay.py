@@ -157,9 +157,7 @@ def command(
             f"{suggest(plot_column, list(replaying.SAMPLE_COLUMNS))}; they are "
             f"{', '.join(replaying.SAMPLE_COLUMNS[3:])}"
         )
-    window = (
-        0.0 if smooth.strip() in ("0", "0s") else value(smooth, "time", "--smooth", warn=out.warn)
-    )
+    window = _smooth(smooth, out.warn)
     ratio = _ratio(steering_ratio)
     karts = load(configs, sets, warn=out.warn)
     log = read(log_file, channel, lap_times)
@@ -300,7 +298,7 @@ def rows(
     notes.insert(
         0,
         f"{log.path}: laps {', '.join(str(lap.number) for lap in samples.laps)} "
-        f"(best: {best.number if best else '—'}); speed and yaw rate smoothed over "
+        f"(best: {best.number if best else '—'}); speed and yaw rate "
         f"{_smoothing(samples)}; {int((~samples.used).sum()):,} samples below "
         f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h skipped.",
     )
@@ -312,8 +310,8 @@ def rows(
 def _smoothing(samples: replaying.Path) -> str:
     """How speed and yaw rate were smoothed, in words."""
     if samples.window <= 1:
-        return "no samples (not smoothed)"
-    return f"{samples.window} samples ({samples.window * samples.interval:.3g} s)"
+        return "not smoothed"
+    return f"smoothed over {samples.window} samples ({samples.window * samples.interval:.3g} s)"
 
 
 def _measured(
