@@ -258,7 +258,7 @@ SPEED_BANDS = tuple(v / KMH for v in (20.0, 40.0, 60.0, 80.0, 100.0, 120.0))
 MIN_FIT_SAMPLES = 20
 #: Estimating the steering ratio: samples slower than this, m/s …
 RATIO_SPEED = 8.0
-#: … with |a_y| below this, m/s² (0.3 g), where δ ≈ l κ (K a_y small) …
+#: … with |a_y| below this, m/s² (0.3 g), where the tyres' share K0 a_y is small …
 RATIO_LATERAL = 0.3 * STANDARD_GRAVITY
 #: … and curved enough that the ratio is not noise over a straight, 1/m (R ≤ 50 m).
 RATIO_CURVATURE = 1 / 50
@@ -302,9 +302,11 @@ def understeer_angle(samples: Path, wheelbase: float, ratio: float) -> Array:
     return np.asarray(samples.steering / ratio - wheelbase * samples.curvature)
 
 
-def estimate_ratio(samples: Path, wheelbase: float) -> tuple[float, float, int]:
-    """The steering ratio from slow, gentle, curved samples, where ``δ ≈ l κ``: the median
-    of ``steering / (l κ)``, the spread (half the interquartile range) and the count.
+def estimate_ratio(samples: Path, steer: Array) -> tuple[float, float, int]:
+    """The steering ratio from slow, gentle, curved samples: the median of the logged
+    steering over ``steer``, the model's road-wheel angle at each sample (rad; there,
+    ``δ ≈ (l + KR) κ``, the locked axle's share included), with the spread (half the
+    interquartile range) and the count.
 
     Raises
     ------
@@ -312,14 +314,14 @@ def estimate_ratio(samples: Path, wheelbase: float) -> tuple[float, float, int]:
         With fewer than :data:`MIN_FIT_SAMPLES` such samples.
     """
     assert samples.steering is not None
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):
         pick = (
             samples.used
             & (samples.speed < RATIO_SPEED)
             & (np.abs(samples.logged_lateral_acceleration) < RATIO_LATERAL)
             & (np.abs(samples.curvature) >= RATIO_CURVATURE)
         )
-    ratios = samples.steering[pick] / (wheelbase * samples.curvature[pick])
+        ratios = samples.steering[pick] / steer[pick]
     ratios = ratios[np.isfinite(ratios) & (ratios > 0)]
     if len(ratios) < MIN_FIT_SAMPLES:
         raise ValueError(

@@ -249,7 +249,7 @@ def rows(
     figures = [replaying.lap_figures(samples, turn) for turn in turns]
     notes: list[str] = []
     warnings: list[str] = []
-    measured = _measured(samples, configs, ratio, notes)
+    measured = _measured(samples, configs, turns, ratio, notes)
     found: list[dict[str, Value]] = []
     labels, column_of = dict(LABELS), {name: name for name in LABELS}
     directions: dict[str, tuple[str, str] | None] = {name: DIRECTIONS.get(name) for name in LABELS}
@@ -317,12 +317,15 @@ def _smoothing(samples: replaying.Path) -> str:
 def _measured(
     samples: replaying.Path,
     configs: list[KartConfig],
+    turns: list[dynamics.Turn],
     ratio: float | str | None,
     notes: list[str],
 ) -> list[dict[int, dict[str, tuple[float, str, str]]]]:
     """For each config, lap → figure → (value, table label, column): the measured
     understeer per speed band and the model's K at the band's mean speed."""
     import math
+
+    import numpy as np
 
     from kartcli.analysis import replay as replaying
     from kartcli.inputs.units import KMH
@@ -332,12 +335,12 @@ def _measured(
         notes.append("No steering channel: no measured understeer.")
         return empty
     found = []
-    for config in configs:
+    for config, turn in zip(configs, turns, strict=True):
         kart = config.kart
         l = float(kart.l)  # noqa: E741
         if ratio == "auto":
             try:
-                used, spread, n = replaying.estimate_ratio(samples, l)
+                used, spread, n = replaying.estimate_ratio(samples, np.asarray(turn.steer_angle))
             except ValueError as error:
                 raise InputError(f"--steering-ratio auto: {error}") from None
             notes.append(
