@@ -51,6 +51,8 @@ TABLES = {
         "rear_weight_fraction",
     ],
     "figures": ["figures"],
+    "log": ["log", "sskc-laps.csv"],
+    "replay": ["replay", "reference", "narrow-rear", "--log", "sskc-laps.csv"],
     "diagram": ["diagram", "reference", "-f", "csv"],  # no table: CSV whatever the terminal
 }
 #: What a terminal shows a table at most.

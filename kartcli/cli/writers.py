@@ -408,3 +408,17 @@ def write_samples(study: Study, configs: list[KartConfig], path: Path, fmt: str)
             sink_parquet(frames, montecarlo.sample_schema(study), expressions, stream)
         else:
             write_csv((frame.select(expressions) for frame in frames), stream, stream.regular)
+
+
+def write_frame(frame: Any, path: Path, fmt: str, option: str) -> None:
+    """A polars frame small enough to hold (``replay --samples-out``: a row per sample) to
+    ``path`` as ``csv``, ``json`` or ``parquet``, written whole or not at all."""
+    buffer = io.BytesIO()
+    if fmt == "parquet":
+        frame.write_parquet(buffer)
+    elif fmt == "json":
+        buffer.write(frame.write_json().encode())
+    else:
+        frame.write_csv(buffer)
+    with open_output(path, option) as stream:
+        stream.write(buffer.getvalue())

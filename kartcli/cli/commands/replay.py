@@ -423,28 +423,18 @@ def write_samples(
     fmt: str,
 ) -> None:
     """Every replayed sample of every config, a row each, SI, whole or not at all."""
-    import io
-
     import polars as pl
 
     from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
-    from kartcli.cli.destination import open_output
+    from kartcli.cli.writers import write_frame
 
     frames = []
     for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
         columns = replaying.sample_columns(samples, turn)
         frames.append(pl.DataFrame({"setup": setup, **columns}))
     frame = pl.concat(frames).fill_nan(None).with_columns(pl.col("lap").cast(pl.Int64))
-    with open_output(path, "--samples-out") as stream:
-        buffer = io.BytesIO()
-        if fmt == "parquet":
-            frame.write_parquet(buffer)
-        elif fmt == "json":
-            buffer.write(frame.write_json().encode())
-        else:
-            frame.write_csv(buffer)
-        stream.write(buffer.getvalue())
+    write_frame(frame, path, fmt, "--samples-out")
 
 
 def plot(
