@@ -208,3 +208,9 @@ def test_the_steering_ratio_estimated_from_slow_corners(cli, tmp_path: Path) -> 
     )
     assert abs(estimate - 13.0) <= max(spread, 0.05 * 13.0)
     assert math.isfinite(spread) and spread < 1.0
+
+
+def test_the_sample_columns_are_the_analysis_ones() -> None:
+    from kartcli.cli.commands import replay
+
+    assert replay.SAMPLE_COLUMNS == replaying.SAMPLE_COLUMNS

@@ -150,7 +150,9 @@ def command_columns() -> list[tuple[str, str]]:
         diagram,
         figures,
         frequency_response,
+        log,
         montecarlo,
+        replay,
         sensitivity,
         show,
         stability,
@@ -186,6 +188,9 @@ def command_columns() -> list[tuple[str, str]]:
         ),
         ("`target`", listed(target.TARGET_COLUMNS)),
         ("`figures`", listed(figures.FIGURES_COLUMNS)),
+        ("`log`", listed(log.LOG_COLUMNS)),
+        ("`replay`", listed(replay.REPLAY_COLUMNS)),
+        ("`replay --samples-out`", listed(("setup", *replay.SAMPLE_COLUMNS))),
     ]
 
 
@@ -206,7 +211,9 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         diagram,
         figures,
         frequency_response,
+        log,
         montecarlo,
+        replay,
         sensitivity,
         show,
         stability,
@@ -238,6 +245,11 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
         "montecarlo": [("", montecarlo.MONTECARLO_COLUMNS)],
         "target": [("", target.TARGET_COLUMNS)],
         "figures": [("", figures.FIGURES_COLUMNS)],
+        "log": [("", log.LOG_COLUMNS)],
+        "replay": [
+            ("", replay.REPLAY_COLUMNS),
+            ("--samples-out", ("setup", *replay.SAMPLE_COLUMNS)),
+        ],
     }
 
 
@@ -411,7 +423,7 @@ def test_the_commands_said_not_to_take_set_are_those_without_it() -> None:
         for name, command in typer.main.get_command(build()).commands.items()  # type: ignore[attr-defined]
         if not any("--set" in parameter.opts for parameter in command.params)
     }
-    assert set(said[1].split(" and ")) == without
+    assert set(re.split(r", | and ", said[1])) == without
 
 
 def test_every_exit_status_is_documented() -> None:
@@ -453,7 +465,7 @@ def test_images_the_pages_show_exist() -> None:
         for path in pages()
         for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", path.read_text())
     ]
-    assert len(images) == 6
+    assert len(images) == 7
     for image in images:
         data = image.read_bytes()
         assert data.startswith(b"\x89PNG") and 5_000 < len(data) < 200_000, image

@@ -299,7 +299,7 @@ COLUMNS: dict[str, Column] = {
     ),
     # Data-logger laps (kartcli log) and their replay through setups (kartcli replay)
     "lap": _text("lap number, from 1 (the first lap starts at the log's start)", rank=KEY),
-    "lap_start": Column("s", "s", 1.0, "when the lap starts, from the log's time 0"),
+    "lap_start": Column("s", "s", 1.0, "when the lap starts, from the log's time 0", digits=5),
     "lap_time": Column("s", "s", 1.0, "the lap's time, from beacon to beacon", digits=5),
     "best": _text("true for the fastest lap that starts at a beacon"),
     "distance": Column("m", "m", 1.0, "Σ u dt over the samples", digits=5),

@@ -41,6 +41,23 @@ if TYPE_CHECKING:
     from kartcli.inputs.logs import Lap, Log
 
 REPLAY_COLUMNS = ("lap", "setup", "figure", "value", "delta", "unit")
+#: The columns of ``--samples-out`` after ``setup`` (kartcli.analysis.replay.SAMPLE_COLUMNS).
+SAMPLE_COLUMNS = (
+    "lap",
+    "time",
+    "distance",
+    "speed",
+    "curvature",
+    "radius",
+    "logged_lateral_acceleration",
+    "lateral_acceleration",
+    "steer_angle",
+    "front_slip_angle",
+    "rear_slip_angle",
+    "locked_axle_moment",
+    "tractive_force",
+    "axle_scrub_power",
+)
 #: The plot's size unless --size says, inches.
 PLOT_SIZE = (9.0, 5.0)
 #: Most laps one plot draws (an axes each).
@@ -297,7 +314,8 @@ def rows(
     best = log.best
     notes.insert(
         0,
-        f"{log.path}: laps {', '.join(str(lap.number) for lap in samples.laps)} "
+        f"{log.path}: lap{'s' if len(samples.laps) > 1 else ''} "
+        f"{', '.join(str(lap.number) for lap in samples.laps)} "
         f"(best: {best.number if best else '—'}); speed and yaw rate "
         f"{_smoothing(samples)}; {int((~samples.used).sum()):,} samples below "
         f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h skipped.",
