@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from kartcli.api import Kart, Stability, load, sweep
+    from kartcli.api import Kart, Log, Stability, load, read_log, sweep
     from kartcli.errors import InputError, KartcliError, ModelWarning, NotComputableError
     from kartcli.manoeuvre import Manoeuvre
 
@@ -28,6 +28,8 @@ _PUBLIC = {
     "Kart": "kartcli.api",
     "Stability": "kartcli.api",
     "load": "kartcli.api",
+    "Log": "kartcli.api",
+    "read_log": "kartcli.api",
     "sweep": "kartcli.api",
     "Manoeuvre": "kartcli.manoeuvre",
     "InputError": "kartcli.errors",
@@ -40,12 +42,14 @@ __all__ = [
     "InputError",
     "Kart",
     "KartcliError",
+    "Log",
     "Manoeuvre",
     "ModelWarning",
     "NotComputableError",
     "Stability",
     "__version__",
     "load",
+    "read_log",
     "sweep",
 ]
 

@@ -35,9 +35,10 @@ if TYPE_CHECKING:
     import numpy.typing as npt
     import polars as pl
 
+    from kartcli.inputs import logs
     from kartcli.inputs.values import Values
 
-__all__ = ["Kart", "Stability", "load", "sweep"]
+__all__ = ["Kart", "Log", "Stability", "load", "read_log", "sweep"]
 
 
 class Stability(NamedTuple):
@@ -264,6 +265,25 @@ class Kart:
         self._warn_nonlinear(at.get("steer_angle"), at.get("lateral_acceleration"))
         return found
 
+    def replay(
+        self, log: Log, *, lap: str | int | Sequence[int] = "best", smooth: float = 0.3
+    ) -> pl.DataFrame:
+        """Logged laps driven by this kart, as ``kartcli replay`` does: every sample the
+        steady turn at its speed and path curvature (speed and yaw rate smoothed over
+        ``smooth`` s). A row per lap (``"best"``, ``"all"``, a lap number or numbers) with
+        ``lap`` and the figures of :data:`kartcli.analysis.replay.LAP_FIGURES`, SI."""
+        import polars as pl
+
+        from kartcli.analysis import replay as replaying
+
+        laps = log.chosen(lap)
+        samples = replaying.path(log.source, laps, smooth)
+        figures = replaying.lap_figures(samples, replaying.replay(self.model, samples))
+        beyond = max(values["beyond_linear_share"] for values in figures.values())
+        if beyond > 0:
+            _warn([f"up to {beyond:.0%} of a lap's samples are beyond the linear model's range"])
+        return pl.DataFrame([{"lap": n, **values} for n, values in figures.items()])
+
     def __repr__(self) -> str:
         return f"kartcli.Kart({self.label!r})"
 
@@ -451,3 +471,88 @@ def _figure(value: Any) -> Any:
     if np.ndim(value) != 0:
         return value
     return bool(value) if np.asarray(value).dtype == bool else float(value)
+
+
+class Log:
+    """A data-logger export read into SI (:func:`read_log`).
+
+    Attributes
+    ----------
+    samples : polars.DataFrame
+        A column per role found (``time`` s, ``speed`` m/s, ``lateral_acceleration``
+        m/s², ``yaw_rate`` rad/s, and where present ``steering`` rad,
+        ``longitudinal_acceleration`` m/s², ``latitude`` and ``longitude`` rad), in
+        kartcli's signs (left turns positive), and ``lap``: the lap number of each
+        sample, null outside the laps.
+    info : dict
+        The export's header entries as written (``Venue``, ``Vehicle``, ``Date``, …).
+    channels : dict
+        Role → the channel read for it, ``-`` before a flipped one.
+    laps : polars.DataFrame
+        A row per lap: ``lap``, ``lap_start`` and ``lap_time`` (s), ``best``.
+    """
+
+    def __init__(self, source: logs.Log) -> None:
+        import polars as pl
+
+        self.source = source
+        self.info = dict(source.info)
+        self.channels = {c.role: c.spelled for c in source.channels if c.role is not None}
+        lap = np.full(len(source.time), None, dtype=object)
+        for each in source.laps:
+            lap[source.samples(each)] = each.number
+        self.samples = pl.DataFrame(dict(source.data)).with_columns(
+            pl.Series("lap", lap.tolist(), dtype=pl.Int64)
+        )
+        best = source.best
+        self.laps = pl.DataFrame(
+            {
+                "lap": [each.number for each in source.laps],
+                "lap_start": [each.start for each in source.laps],
+                "lap_time": [each.time for each in source.laps],
+                "best": [each == best for each in source.laps],
+            }
+        )
+
+    def chosen(self, lap: str | int | Sequence[int]) -> list[logs.Lap]:
+        """The laps ``lap`` names: ``"best"``, ``"all"``, a number or numbers."""
+        if isinstance(lap, str):
+            if lap == "all":
+                return list(self.source.laps)
+            best = self.source.best
+            if lap != "best" or best is None:
+                raise InputError(f"lap={lap!r}: expected 'best', 'all' or lap numbers")
+            return [best]
+        numbers = [lap] if isinstance(lap, int) else list(lap)
+        return [self.source.lap(int(n)) for n in numbers]
+
+    def __repr__(self) -> str:
+        return f"kartcli.Log({self.source.path!r}, {len(self.source.laps)} laps)"
+
+
+def read_log(
+    path: str | os.PathLike[str],
+    /,
+    *,
+    channels: Mapping[str, str] | None = None,
+    lap_times: Sequence[float] | None = None,
+) -> Log:
+    """Read a data-logger export (an AiM Race Studio CSV, or a CSV with a row of channel
+    names; a file shipped with kartcli's examples by its name) as ``kartcli log`` does:
+    ``channels`` maps roles to channel names
+    (``{"yaw_rate": "-GyroZ"}``), ``lap_times`` (s) gives the laps of a log without
+    beacon markers.
+
+    Raises
+    ------
+    InputError
+        A line naming the file and what is wrong with it.
+    """
+    from pathlib import Path
+
+    from kartcli.inputs.logs import read_log as read
+    from kartcli.inputs.shipped import shipped_file
+
+    given = Path(path)
+    found = given if given.exists() else shipped_file(os.fspath(path)) or given
+    return Log(read(found, channels=channels, lap_times=lap_times))
