@@ -14,7 +14,7 @@ import pytest
 from kartcli.analysis import replay as replaying
 from kartcli.inputs import logs
 from kartcli.inputs.karts import load_kart
-from tests.conftest import number, read_csv
+from tests.conftest import number
 from tests.synthetic_logs import aim_text, drive, write
 from tests.test_logs import EXCERPT, SEGMENT_TIMES
 
