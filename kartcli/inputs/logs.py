@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
@@ -281,14 +281,19 @@ def parse_log(
             f"{path}: {len(body)} samples; a log needs at least {MIN_SAMPLES} "
             "(a row of channel names, units if any, then samples)"
         )
-    rows = [line.split(sep) for line in body]
-    decimal_comma = sep == ";"
+    text = _sample_text(body, decimal_comma=sep == ";")
+    fast = _parsed(text, sep, sorted({index for index, *_ in roles.values()}))
+    column_cells = None if fast is not None else _by_column(text, sep)
     data: dict[str, Array] = {}
     notes: list[str] = []
     chosen: dict[str, Channel] = {}
     for role, (index, sign, unit, explicit) in roles.items():
         channel = found[index]
-        values = _column(rows, index, decimal_comma, path, channel.name, at + 1)
+        if column_cells is None:
+            assert fast is not None
+            values = fast[index]
+        else:
+            values = _column(column_cells(index), path, channel.name, at + 1)
         to_si = factor(unit, ROLES[role])
         if to_si is None:
             raise InputError(
@@ -454,21 +459,56 @@ def _listed(names: list[str], most: int = 12) -> str:
     return shown + (f" and {len(names) - most} more" if len(names) > most else "")
 
 
-def _column(
-    rows: list[list[str]], index: int, decimal_comma: bool, path: str, name: str, first: int
-) -> Array:
-    """One column as floats, NaN for blank cells; ``first`` is the file line of ``rows[0]``."""
-    cells = [row[index].strip().strip('"') if index < len(row) else "" for row in rows]
-    if decimal_comma:
-        cells = [cell.replace(",", ".") for cell in cells]
+def _sample_text(body: list[str], *, decimal_comma: bool) -> str:
+    """The sample rows as one text, quotes dropped and decimal commas made points."""
+    text = "\n".join(body)
+    if '"' in text:
+        text = text.replace('"', "")
+    return text.replace(",", ".") if decimal_comma else text
+
+
+def _parsed(text: str, sep: str, indices: list[int]) -> dict[int, Array] | None:
+    """The columns ``indices`` of a well-formed sample table (every cell a number, every
+    row as long), read by numpy at once; None otherwise, for :func:`_by_column` to read
+    cell by cell and say what is wrong."""
+    import io
+
+    try:
+        table = np.loadtxt(
+            io.StringIO(text), delimiter=sep, usecols=indices, comments=None, ndmin=2
+        )
+    except ValueError:
+        return None
+    return {index: np.ascontiguousarray(table[:, i]) for i, index in enumerate(indices)}
+
+
+def _by_column(text: str, sep: str) -> Callable[[int], list[str]]:
+    """The cells of the sample rows, column by column: one split of the whole text when
+    every row has as many cells, else row by row (short rows padded with blanks)."""
+    lines = text.split("\n")
+    width = lines[0].count(sep) + 1
+    if all(line.count(sep) == width - 1 for line in lines):
+        flat = text.replace("\n", sep).split(sep)
+        return lambda i: flat[i::width] if i < width else [""] * len(lines)
+    rows = [line.split(sep) for line in lines]
+    return lambda i: [row[i] if i < len(row) else "" for row in rows]
+
+
+def _column(cells: list[str], path: str, name: str, first: int) -> Array:
+    """One column as floats, NaN for blank cells; ``first`` is the file line of ``cells[0]``."""
     strings = np.array(cells)
-    strings[strings == ""] = "nan"
+    try:
+        strings[strings == ""] = "nan"
+        return strings.astype(float)
+    except ValueError:
+        strings = np.char.strip(strings)
+        strings[strings == ""] = "nan"
     try:
         return strings.astype(float)
     except ValueError:
         for i, cell in enumerate(cells):
             try:
-                float(cell or "nan")
+                float(cell.strip() or "nan")
             except ValueError:
                 raise InputError(
                     f"{path}: line {first + i}, channel {name!r}: {printable(cell)!r} is not "
