@@ -214,3 +214,12 @@ def test_the_sample_columns_are_the_analysis_ones() -> None:
     from kartcli.cli.commands import replay
 
     assert replay.SAMPLE_COLUMNS == replaying.SAMPLE_COLUMNS
+
+
+def test_the_plot_with_the_measured_understeer(cli, tmp_path: Path) -> None:
+    kart = load_kart("reference").kart
+    path = write(tmp_path / "steer.csv", aim_text(drive(kart, noise=0.5, seed=3)))
+    out = tmp_path / "measured.png"
+    run = cli("replay", "reference", "--log", str(path), "--steering-ratio", "12", "-o", str(out))
+    assert run.exit_code == 0 and run.stdout == ""
+    assert out.read_bytes().startswith(b"\x89PNG")

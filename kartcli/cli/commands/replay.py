@@ -37,10 +37,13 @@ from kartcli.errors import InputError, printable
 if TYPE_CHECKING:
     from kartcli import dynamics
     from kartcli.analysis import replay as replaying
+    from kartcli.analysis.replay import Array
     from kartcli.inputs.karts import KartConfig
     from kartcli.inputs.logs import Lap, Log
 
 REPLAY_COLUMNS = ("lap", "setup", "figure", "value", "delta", "unit")
+#: Lap → the first config's quasi-steady a_y (m/s²), δ − l κ (rad), speed (m/s) and fits.
+Scatter = dict[int, tuple["Array", "Array", "Array", list["replaying.Fit"]]]
 #: The columns of ``--samples-out`` after ``setup`` (kartcli.analysis.replay.SAMPLE_COLUMNS).
 SAMPLE_COLUMNS = (
     "lap",
@@ -181,13 +184,14 @@ def command(
     laps = chosen_laps(log, lap)
     samples = replaying.path(log, laps, window)
     turns = [replaying.replay(config.kart, samples) for config in karts]
-    found = rows(log, karts, samples, turns, ratio)
+    scatter: Scatter = {}
+    found = rows(log, karts, samples, turns, ratio, scatter)
     inches = out.plot.size if out.plot is not None else PLOT_SIZE
     if out.plot is not None and len(laps) > MAX_PLOTTED_LAPS:
         raise InputError(
             f"-o {output}: a plot draws at most {MAX_PLOTTED_LAPS} laps; pick fewer with --lap"
         )
-    found.drawing = lambda: plot(karts, samples, turns, plot_column, inches)
+    found.drawing = lambda: plot(karts, samples, turns, plot_column, inches, scatter)
     if samples_out is not None:
         write_samples(karts, samples, turns, samples_out, samples_format)
     emit(found, out, configs=karts)
@@ -255,6 +259,7 @@ def rows(
     samples: replaying.Path,
     turns: list[dynamics.Turn],
     ratio: float | str | None,
+    scatter: Scatter | None = None,
 ) -> Result:
     """The long-form rows, lap by lap and setup by setup, deltas against the first setup;
     the table is one pivot per lap (compare's)."""
@@ -266,7 +271,7 @@ def rows(
     figures = [replaying.lap_figures(samples, turn) for turn in turns]
     notes: list[str] = []
     warnings: list[str] = []
-    measured = _measured(samples, configs, turns, ratio, notes)
+    measured = _measured(samples, configs, turns, ratio, notes, {} if scatter is None else scatter)
     found: list[dict[str, Value]] = []
     labels, column_of = dict(LABELS), {name: name for name in LABELS}
     directions: dict[str, tuple[str, str] | None] = {name: DIRECTIONS.get(name) for name in LABELS}
@@ -277,7 +282,7 @@ def rows(
             for name, (measure, label, column) in extra.get(lap.number, {}).items():
                 entries[name] = clean(measure)
                 labels[name], column_of[name] = label, column
-                directions.setdefault(name, None)
+                directions.setdefault(name, ("towards understeer", "towards oversteer"))
             for name, v in entries.items():
                 reference = base.setdefault(name, v)
                 delta = (
@@ -338,9 +343,11 @@ def _measured(
     turns: list[dynamics.Turn],
     ratio: float | str | None,
     notes: list[str],
+    scatter: Scatter,
 ) -> list[dict[int, dict[str, tuple[float, str, str]]]]:
     """For each config, lap → figure → (value, table label, column): the measured
-    understeer per speed band and the model's K at the band's mean speed."""
+    understeer per speed band and the model's K at the band's mean speed; the first
+    config's quasi-steady samples and fits, lap by lap, into ``scatter``."""
     import math
 
     import numpy as np
@@ -352,7 +359,7 @@ def _measured(
     if samples.steering is None:
         notes.append("No steering channel: no measured understeer.")
         return empty
-    found = []
+    found: list[dict[int, dict[str, tuple[float, str, str]]]] = []
     for config, turn in zip(configs, turns, strict=True):
         kart = config.kart
         l = float(kart.l)  # noqa: E741
@@ -378,7 +385,17 @@ def _measured(
         for lap in samples.laps:
             mine = replaying.lap_only(samples, lap.number)
             entries: dict[str, tuple[float, str, str]] = {}
-            for fit in replaying.measured_understeer(mine, l, used):
+            fits = replaying.measured_understeer(mine, l, used)
+            if not found:
+                steady = replaying.quasi_steady(mine)
+                angle = replaying.understeer_angle(mine, l, used)
+                scatter[lap.number] = (
+                    mine.logged_lateral_acceleration[steady],
+                    angle[steady],
+                    mine.speed[steady],
+                    fits,
+                )
+            for fit in fits:
                 band = f"{fit.low * KMH:.0f}-{fit.high * KMH:.0f}km/h"
                 shown = f"{fit.low * KMH:.0f}–{fit.high * KMH:.0f} km/h"
                 entries[f"measured_understeer_gradient@band={band}"] = (
@@ -461,28 +478,52 @@ def plot(
     turns: list[dynamics.Turn],
     column: str,
     size: tuple[float, float],
+    scatter: Scatter | None = None,
 ) -> Any:
     """The chosen sample column over each lap's distance, a line per config; with a steering
-    channel nothing more (the fit is in the rows)."""
+    channel, beside each lap the first config's δ − l κ against a_y over the quasi-steady
+    samples, coloured by speed, with each band's fit."""
     import numpy as np
 
     from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.cli.plotting import figure
     from kartcli.inputs.columns import COLUMNS
+    from kartcli.inputs.units import DEGREE, KMH, STANDARD_GRAVITY
 
     laps = samples.laps
-    fig, axes = figure(size, PLOT_SIZE, nrows=len(laps), squeeze=False, sharex=True)
+    measured = bool(scatter)
+    fig, axes = figure(
+        size, PLOT_SIZE, nrows=len(laps), ncols=2 if measured else 1, squeeze=False, sharex="col"
+    )
     declared = COLUMNS[column]
-    for axis, lap in zip(axes[:, 0], laps, strict=True):
+    for row, lap in enumerate(laps):
+        axis = axes[row, 0]
         mine = samples.lap == lap.number
         for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
             values = replaying.sample_columns(samples, turn)[column]
-            axis.plot(
-                samples.distance[mine], np.asarray(values)[mine] * declared.scale, label=setup
-            )
+            shown = np.asarray(values)[mine] * declared.scale
+            axis.plot(samples.distance[mine], shown, label=setup)
         axis.set_ylabel(f"{column.replace('_', ' ')}, {declared.table_unit}")
         axis.set_title(f"lap {lap.number} ({lap.time:.3f} s)")
+        if measured and scatter is not None and lap.number in scatter:
+            x, y, u, fits = scatter[lap.number]
+            right = axes[row, 1]
+            points = right.scatter(x / STANDARD_GRAVITY, y / DEGREE, c=u * KMH, s=3, cmap="viridis")
+            for fit in fits:
+                span = np.linspace(x.min(), x.max(), 2)
+                right.plot(
+                    span / STANDARD_GRAVITY,
+                    (fit.intercept + fit.gradient * span) / DEGREE,
+                    label=f"{fit.low * KMH:.0f}–{fit.high * KMH:.0f} km/h: "
+                    f"{fit.gradient * STANDARD_GRAVITY / DEGREE:.3g} deg/g",
+                )
+            right.set_ylabel("δ − l κ, deg")
+            right.set_title(f"measured understeer, {configs[0].label}")
+            right.legend(loc="upper left", fontsize="small")
+            fig.colorbar(points, ax=right, label="speed, km/h")
     axes[-1, 0].set_xlabel("distance, m")
+    if measured:
+        axes[-1, 1].set_xlabel("logged a_y, g")
     axes[0, 0].legend(loc="upper right")
     return fig
