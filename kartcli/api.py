@@ -536,12 +536,13 @@ def read_log(
     *,
     channels: Mapping[str, str] | None = None,
     lap_times: Sequence[float] | None = None,
+    lap_distance: float | None = None,
 ) -> Log:
     """Read a data-logger export (an AiM Race Studio CSV, or a CSV with a row of channel
     names; a file shipped with kartcli's examples by its name) as ``kartcli log`` does:
     ``channels`` maps roles to channel names
-    (``{"yaw_rate": "-GyroZ"}``), ``lap_times`` (s) gives the laps of a log without
-    beacon markers.
+    (``{"yaw_rate": "-GyroZ"}``), ``lap_times`` (s) or ``lap_distance`` (m) gives the
+    laps of a log without beacon markers.
 
     Raises
     ------
@@ -555,4 +556,4 @@ def read_log(
 
     given = Path(path)
     found = given if given.exists() else shipped_file(os.fspath(path)) or given
-    return Log(read(found, channels=channels, lap_times=lap_times))
+    return Log(read(found, channels=channels, lap_times=lap_times, lap_distance=lap_distance))

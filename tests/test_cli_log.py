@@ -133,3 +133,17 @@ def test_bad_logs_exit_2_and_write_nothing(cli, tmp_path: Path) -> None:
     )
     run = cli("log", str(tmp_path / "missing.csv"))
     assert run.exit_code == 2 and "cannot read the log" in run.stderr
+
+
+def test_laps_by_distance(cli, tmp_path: Path) -> None:
+    # 100 s at a steady 10 m/s: a lap of 300 m ends every 30 s, and what is left is no lap
+    channels = drive(load_kart("reference").kart, speeds=(10.0,), seconds=100)
+    path = write(tmp_path / "steady.csv", aim_text(channels))
+    run = cli("log", str(path), "--lap-distance", "0.3km", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    _, rows = read_csv(run.stdout)
+    found = [(number(r["lap_start"]), number(r["lap_time"])) for r in rows]
+    assert found == [pytest.approx(lap, abs=1e-9) for lap in [(0, 30), (30, 30), (60, 30)]]
+    too_long = cli("log", str(path), "--lap-distance", "2km")
+    assert too_long.exit_code == 2
+    assert "--lap-distance: the log covers 999.5 m, less than one lap of 2000 m" in too_long.stderr

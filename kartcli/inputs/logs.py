@@ -96,7 +96,9 @@ EARTH_RADIUS = 6_371_000.0
 BINARY_SUFFIXES = (".xrk", ".xrz", ".drk")
 
 #: The command line's spelling of the reader's arguments.
-COMMAND_LINE = Spelling({"channels": "--channel", "lap_times": "--lap-times"})
+COMMAND_LINE = Spelling(
+    {"channels": "--channel", "lap_times": "--lap-times", "lap_distance": "--lap-distance"}
+)
 
 
 class Channel(NamedTuple):
@@ -192,6 +194,7 @@ def read_log(
     *,
     channels: Mapping[str, str] | None = None,
     lap_times: Sequence[float] | None = None,
+    lap_distance: float | None = None,
     spelling: Spelling = PYTHON,
 ) -> Log:
     """Read a data-logger export.
@@ -206,6 +209,9 @@ def read_log(
     lap_times : sequence of float, optional
         Lap times, s, the first lap starting at the first sample, for a file without
         beacon markers.
+    lap_distance : float, optional
+        The length of a lap, m, instead: a lap ends each time ``∫ u dt`` from the first
+        sample passes a multiple of it (the time interpolated between samples).
     spelling : Spelling
         How messages name ``channels`` and ``lap_times``.
 
@@ -232,7 +238,14 @@ def read_log(
         raw = file.read_bytes()
     except OSError as error:
         raise InputError(f"{shown}: cannot read the log: {error.strerror or error}") from None
-    return parse_log(raw, shown, channels=channels, lap_times=lap_times, spelling=spelling)
+    return parse_log(
+        raw,
+        shown,
+        channels=channels,
+        lap_times=lap_times,
+        lap_distance=lap_distance,
+        spelling=spelling,
+    )
 
 
 def parse_log(
@@ -241,6 +254,7 @@ def parse_log(
     *,
     channels: Mapping[str, str] | None = None,
     lap_times: Sequence[float] | None = None,
+    lap_distance: float | None = None,
     spelling: Spelling = PYTHON,
 ) -> Log:
     """A log from the bytes of its file (:func:`read_log`); ``path`` names it in messages."""
@@ -321,8 +335,14 @@ def parse_log(
     ]
     log = Log(path, "AiM" if aim else "CSV", info, found, data, [], notes=notes)
     _check_signs(log, spelling)
+    if lap_times is not None and lap_distance is not None:
+        raise InputError(
+            f"{spelling('lap_times')} and {spelling('lap_distance')}: give one of them"
+        )
     if lap_times is not None:
         log.laps = _given_laps(log, lap_times, spelling)
+    elif lap_distance is not None:
+        log.laps = _distance_laps(log, lap_distance, spelling)
     else:
         log.laps, log.segment_times = _beacon_laps(log, raw_info)
     return log
@@ -709,3 +729,24 @@ def _given_laps(log: Log, lap_times: Sequence[float], spelling: Spelling) -> lis
         laps.append(Lap(i + 1, start, end, True))
         start = end
     return laps
+
+
+def _distance_laps(log: Log, length: float, spelling: Spelling) -> list[Lap]:
+    """Laps of ``length`` m: each ends where the distance travelled (trapezoidal ∫ u dt from
+    the first sample) passes the next multiple of it; what is left at the end is no lap."""
+    if not (math.isfinite(length) and length > 0):
+        raise InputError(f"{spelling('lap_distance')}: a lap's length must be positive")
+    t, u = log.time, log.data["speed"]
+    travelled = np.concatenate(([0.0], np.cumsum((u[1:] + u[:-1]) / 2 * np.diff(t))))
+    count = int(travelled[-1] // length)
+    if count == 0:
+        raise InputError(
+            f"{log.path}: {spelling('lap_distance')}: the log covers {travelled[-1]:.6g} m, "
+            f"less than one lap of {length:.6g} m"
+        )
+    ends = np.interp(length * np.arange(1, count + 1), travelled, t)
+    starts = np.concatenate(([t[0]], ends[:-1]))
+    return [
+        Lap(i + 1, float(start), float(end), i > 0)
+        for i, (start, end) in enumerate(zip(starts, ends, strict=True))
+    ]

@@ -15,7 +15,17 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from kartcli.analysis.result import Result, Value
-from kartcli.cli.options import Columns, Dpi, FormatOption, Output, Plots, Size, Strict, destination
+from kartcli.cli.options import (
+    Columns,
+    Dpi,
+    FormatOption,
+    Output,
+    Plots,
+    Size,
+    Strict,
+    Warnings,
+    destination,
+)
 
 if TYPE_CHECKING:
     from kartcli.inputs.logs import Log
@@ -63,12 +73,23 @@ LapTimesOption = Annotated[
         show_default=False,
     ),
 ]
+LapDistanceOption = Annotated[
+    str | None,
+    typer.Option(
+        "--lap-distance",
+        metavar="LENGTH",
+        help="The length of a lap (e.g. 1094m), for a log without beacon markers: a lap "
+        "ends each time the distance travelled passes a multiple of it.",
+        show_default=False,
+    ),
+]
 
 
 def command(
     log_file: LogFile,
     channel: ChannelOption = None,
     lap_times: LapTimesOption = None,
+    lap_distance: LapDistanceOption = None,
     fmt: FormatOption = None,
     output: Output = None,
     dpi: Dpi = None,
@@ -92,14 +113,21 @@ def command(
         size=size,
         plot_size=PLOT_SIZE,
     )
-    log = read(log_file, channel, lap_times)
+    log = read(log_file, channel, lap_times, lap_distance, warn=out.warn)
     found = rows(log)
     inches = out.plot.size if out.plot is not None else PLOT_SIZE
     found.drawing = lambda: plot(log, inches)
     emit(found, out)
 
 
-def read(log_file: str, channel: list[str] | None, lap_times: str | None) -> Log:
+def read(
+    log_file: str,
+    channel: list[str] | None,
+    lap_times: str | None,
+    lap_distance: str | None = None,
+    *,
+    warn: Warnings,
+) -> Log:
     """The log a command names: a file, else one shipped with kartcli's examples."""
     from kartcli.errors import InputError, printable
     from kartcli.inputs.logs import COMMAND_LINE, parse_lap_time, read_log
@@ -122,10 +150,17 @@ def read(log_file: str, channel: list[str] | None, lap_times: str | None) -> Log
                 f"--lap-times {printable(lap_times)!r}: expected lap times in s or m:ss.sss, "
                 "separated by commas, e.g. 58.6,1:02.3"
             ) from None
+    length = None
+    if lap_distance is not None:
+        from kartcli.cli.options import value
+
+        length = value(lap_distance, "length", "--lap-distance", warn=warn)
     path = Path(log_file)
     if not path.exists():
         path = shipped_file(log_file) or path
-    log = read_log(path, channels=roles, lap_times=times, spelling=COMMAND_LINE)
+    log = read_log(
+        path, channels=roles, lap_times=times, lap_distance=length, spelling=COMMAND_LINE
+    )
     log.path = log_file
     return log
 

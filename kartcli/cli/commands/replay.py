@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 
 from kartcli.analysis.result import Result, Value, clean
-from kartcli.cli.commands.log import ChannelOption, LapTimesOption
+from kartcli.cli.commands.log import ChannelOption, LapDistanceOption, LapTimesOption
 from kartcli.cli.options import (
     Columns,
     Configs,
@@ -137,6 +137,7 @@ def command(
     ] = None,
     channel: ChannelOption = None,
     lap_times: LapTimesOption = None,
+    lap_distance: LapDistanceOption = None,
     sets: Sets = None,
     fmt: FormatOption = None,
     output: Output = None,
@@ -180,7 +181,7 @@ def command(
     window = _smooth(smooth, out.warn)
     ratio = _ratio(steering_ratio)
     karts = load(configs, sets, warn=out.warn)
-    log = read(log_file, channel, lap_times)
+    log = read(log_file, channel, lap_times, lap_distance, warn=out.warn)
     laps = chosen_laps(log, lap)
     samples = replaying.path(log, laps, window)
     turns = [replaying.replay(config.kart, samples) for config in karts]
