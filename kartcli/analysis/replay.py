@@ -15,6 +15,11 @@ interval ``dt`` (a log's samples are evenly spaced; kartcli.inputs.logs checks i
 ``cornering_drag_energy = Σ Fx2 u dt`` over the corners, the samples with
 ``|a_y| ≥`` :data:`CORNER_LATERAL_ACCELERATION`.
 
+The nonlinear steady state of issue 22 (:func:`nonlinear_figures`, for a
+:class:`kartcli.dynamics.nonlinear.NonlinearKart`) gives the shares of a lap beyond
+the kart's own grip limit and with its inner rear wheel lifted; the command line and
+``Kart.replay`` offer it once a kart file can describe a NonlinearKart.
+
 The understeer measured from a steering channel (:func:`measured_understeer`) is
 ``δ − l κ`` against the logged a_y, fitted over the quasi-steady samples per
 speed band, with a 95 % confidence interval.
@@ -40,6 +45,7 @@ from kartcli.inputs.units import KMH, STANDARD_GRAVITY
 if TYPE_CHECKING:
     import numpy.typing as npt
 
+    from kartcli.dynamics.nonlinear import NonlinearKart
     from kartcli.inputs.logs import Lap, Log
 
     Array = npt.NDArray[np.float64]
@@ -238,6 +244,37 @@ def lap_figures(samples: Path, turn: dynamics.Turn) -> dict[int, dict[str, float
             "peak_steer_angle": float(np.nanmax(steer[mine])) if held.any() else math.nan,
             "beyond_linear_share": float(beyond[mine].sum() / count) if count else math.nan,
             "skipped_share": float((~held).sum() / count) if count else math.nan,
+        }
+    return found
+
+
+# ---- the nonlinear model (issue 22): the grip limit and the inner rear wheel ----------
+
+#: The per-lap figures of the nonlinear model.
+NONLINEAR_FIGURES = ("grip_limit_share", "inner_rear_lift_share")
+
+
+def nonlinear_figures(kart: NonlinearKart, samples: Path) -> dict[int, dict[str, float]]:
+    """For each lap, the shares of its samples (at or above the speed floor) that are
+    beyond the kart's own grip limit at their speed and curvature (no equilibrium on the
+    branch from straight running, or tipping) and that lift the inner rear wheel, by the
+    nonlinear steady state (:func:`kartcli.dynamics.nonlinear.steady_turn`) at each
+    sample's speed and radius."""
+    from kartcli.dynamics import nonlinear
+
+    u = np.where(samples.used, samples.speed, np.nan)
+    with np.errstate(invalid="ignore"):
+        equilibrium = nonlinear.steady_turn(kart, speed=u, radius=samples.radius)
+    status = np.asarray(equilibrium.status)
+    beyond = samples.used & np.isin(status, [nonlinear.Status.BEYOND_LIMIT, nonlinear.Status.TIP])
+    lifted = samples.used & (status == nonlinear.Status.OK) & np.asarray(equilibrium.rear_lift)
+    found: dict[int, dict[str, float]] = {}
+    for lap in samples.laps:
+        mine = (samples.lap == lap.number) & samples.used
+        count = int(mine.sum())
+        found[lap.number] = {
+            "grip_limit_share": float(beyond[mine].sum() / count) if count else math.nan,
+            "inner_rear_lift_share": float(lifted[mine].sum() / count) if count else math.nan,
         }
     return found
 

@@ -326,6 +326,12 @@ COLUMNS: dict[str, Column] = {
     "skipped_share": Column(
         "", "%", 100.0, "share of the lap's samples skipped: below the speed floor, or no turn"
     ),
+    "grip_limit_share": Column(
+        "", "%", 100.0, "share of the lap's samples beyond the kart's grip limit (nonlinear model)"
+    ),
+    "inner_rear_lift_share": Column(
+        "", "%", 100.0, "share of the lap's samples with the inner rear wheel lifted (nonlinear)"
+    ),
     "measured_understeer_gradient": Column(
         "rad/(m/s²)",
         "deg/g",
