@@ -272,9 +272,11 @@ class Kart:
         steady turn at its speed and path curvature (speed and yaw rate smoothed over
         ``smooth`` s). A row per lap (``"best"``, ``"all"``, a lap number or numbers) with
         ``lap`` and the figures of :data:`kartcli.analysis.replay.LAP_FIGURES`, SI."""
-        import polars as pl
-
         from kartcli.analysis import replay as replaying
+        from kartcli.interrupts import stops_deferred
+
+        with stops_deferred():  # a signal there makes polars panic
+            import polars as pl
 
         laps = log.chosen(lap)
         samples = replaying.path(log.source, laps, smooth)
@@ -493,7 +495,10 @@ class Log:
     """
 
     def __init__(self, source: logs.Log) -> None:
-        import polars as pl
+        from kartcli.interrupts import stops_deferred
+
+        with stops_deferred():  # a signal there makes polars panic
+            import polars as pl
 
         self.source = source
         self.info = dict(source.info)

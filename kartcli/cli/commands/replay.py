@@ -459,11 +459,13 @@ def write_samples(
     fmt: str,
 ) -> None:
     """Every replayed sample of every config, a row each, SI, whole or not at all."""
-    import polars as pl
-
     from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.cli.writers import write_frame
+    from kartcli.interrupts import stops_deferred
+
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
 
     frames = []
     for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
