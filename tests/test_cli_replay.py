@@ -223,3 +223,12 @@ def test_the_plot_with_the_measured_understeer(cli, tmp_path: Path) -> None:
     run = cli("replay", "reference", "--log", str(path), "--steering-ratio", "12", "-o", str(out))
     assert run.exit_code == 0 and run.stdout == ""
     assert out.read_bytes().startswith(b"\x89PNG")
+
+
+def test_a_steering_ratio_without_a_steering_channel_is_warned_of(cli) -> None:
+    run = cli("replay", "reference", "--log", str(EXCERPT), "--steering-ratio", "12", "-f", "csv")
+    assert run.exit_code == 0
+    assert "kartcli: warning: --steering-ratio: the log has no steering channel" in run.stderr
+    strict = cli("replay", "reference", "--log", str(EXCERPT), "--steering-ratio", "12",
+                 "--strict", "-f", "csv")  # fmt: skip
+    assert strict.exit_code == 2 and strict.stdout == ""

@@ -272,7 +272,9 @@ def rows(
     figures = [replaying.lap_figures(samples, turn) for turn in turns]
     notes: list[str] = []
     warnings: list[str] = []
-    measured = _measured(samples, configs, turns, ratio, notes, {} if scatter is None else scatter)
+    measured = _measured(
+        samples, configs, turns, ratio, notes, {} if scatter is None else scatter, warnings
+    )
     found: list[dict[str, Value]] = []
     labels, column_of = dict(LABELS), {name: name for name in LABELS}
     directions: dict[str, tuple[str, str] | None] = {name: DIRECTIONS.get(name) for name in LABELS}
@@ -345,6 +347,7 @@ def _measured(
     ratio: float | str | None,
     notes: list[str],
     scatter: Scatter,
+    warnings: list[str],
 ) -> list[dict[int, dict[str, tuple[float, str, str]]]]:
     """For each config, lap → figure → (value, table label, column): the measured
     understeer per speed band and the model's K at the band's mean speed; the first
@@ -359,6 +362,8 @@ def _measured(
     empty: list[dict[int, dict[str, tuple[float, str, str]]]] = [{} for _ in configs]
     if samples.steering is None:
         notes.append("No steering channel: no measured understeer.")
+        if ratio is not None:
+            warnings.append("--steering-ratio: the log has no steering channel to measure with")
         return empty
     found: list[dict[int, dict[str, tuple[float, str, str]]]] = []
     for config, turn in zip(configs, turns, strict=True):
