@@ -13,6 +13,7 @@ from kartcli.errors import InputError
 from kartcli.inputs import logs
 from kartcli.inputs.karts import load_kart
 from kartcli.inputs.shipped import EXAMPLES_DIR
+from tests.synthetic_logs import AIM as AIM_NAMES
 from tests.synthetic_logs import aim_text, drive, write
 
 #: The excerpt of the real log (two timed laps of the SSKC session; its licence beside it).
@@ -253,3 +254,52 @@ def test_too_few_samples_and_text_in_a_number(tmp_path: Path) -> None:
     lines[-1] = lines[-1].replace(lines[-1].split(",")[1], "fast", 1)
     write(path, "\n".join(lines) + "\n")
     assert "channel 'GPS Speed': 'fast' is not a number" in _message(path)
+
+
+def test_an_export_with_every_cell_quoted(tmp_path: Path) -> None:
+    # some Race Studio versions quote every cell: "Time","GPS Speed",…
+    lines = EXCERPT.read_text().splitlines()
+    quoted = [",".join(f'"{cell}"' for cell in line.split(",")) for line in lines[14:]]
+    header = lines[:14]
+    read = logs.read_log(write(tmp_path / "quoted.csv", "\n".join(header + quoted) + "\n"))
+    original = logs.read_log(EXCERPT)
+    for role in original.data:
+        np.testing.assert_array_equal(read.data[role], original.data[role])
+
+
+def test_the_gps_track_says_which_channel_to_flip() -> None:
+    both = {"lateral_acceleration": "GPS LatAcc", "yaw_rate": "GPS Gyro"}
+    message = _message(EXCERPT, channels=both, spelling=logs.COMMAND_LINE)
+    assert message.endswith(
+        "positive in right turns by the GPS track, and kartcli's in left turns: flip both with "
+        "--channel lateral_acceleration=-GPS LatAcc and --channel yaw_rate=-GPS Gyro"
+    )
+    message = _message(EXCERPT, channels={"yaw_rate": "GPS Gyro"}, spelling=logs.COMMAND_LINE)
+    assert message.endswith(
+        "the GPS track turns the other way from the yaw rate: flip it with "
+        "--channel yaw_rate=-GPS Gyro"
+    )
+    message = _message(EXCERPT, channels={"lateral_acceleration": "GPS LatAcc"})
+    assert message.endswith(
+        "the GPS track turns as the yaw rate says: flip it with "
+        "channels={'lateral_acceleration': '-GPS LatAcc'}"
+    )
+
+
+def test_a_gps_without_a_fix_says_nothing_of_signs(tmp_path: Path) -> None:
+    # latitude and longitude stuck at one point (no fix): the track cannot tell the signs
+    channels = drive(load_kart("reference").kart, seconds=5)
+    names = {
+        **AIM_NAMES,
+        "latitude": ("GPS Latitude", "deg", 1.0),
+        "longitude": ("GPS Longitude", "deg", 1.0),
+    }
+    del channels["steering"]
+    channels["latitude"] = np.full_like(channels["time"], 50.5)
+    channels["longitude"] = np.full_like(channels["time"], -104.5)
+    both = {
+        "lateral_acceleration": -channels["lateral_acceleration"],
+        "yaw_rate": -channels["yaw_rate"],
+    }
+    read = logs.read_log(write(tmp_path / "nofix.csv", aim_text({**channels, **both}, names=names)))
+    assert read.role("latitude") is not None

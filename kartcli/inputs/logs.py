@@ -285,7 +285,7 @@ def parse_log(
         units = [u.strip() for u in _cells(lines[at], sep)] + [""] * len(names)
         units = units[: len(names)]
         at += 1
-    while at < len(lines) and not lines[at].strip(sep + " \t"):
+    while at < len(lines) and _blank(lines[at], sep):
         at += 1
     found = [Channel(*_named_unit(name, unit)) for name, unit in zip(names, units, strict=True)]
     roles = _roles(found, channels, path, spelling)
@@ -356,6 +356,11 @@ def _decode(raw: bytes) -> str:
         return raw.decode("cp1252", errors="replace")
 
 
+def _blank(line: str, sep: str) -> bool:
+    """Whether a row has no cell with anything in it (quotes aside)."""
+    return not line.strip(sep + '" \t')
+
+
 def _separator(first: str) -> str:
     """``;`` when the first row has more of them than commas (Race Studio's decimal-comma
     export), else ``,``."""
@@ -401,14 +406,14 @@ def _aim_header(
     info: dict[str, str] = {}
     raw: dict[str, list[str]] = {}
     at = 0
-    while at < len(lines) and lines[at].strip(sep + " \t"):
+    while at < len(lines) and not _blank(lines[at], sep):
         cells = _cells(lines[at], sep)
         values = [v.strip() for v in cells[1:] if v.strip()]
         raw[cells[0].strip()] = values
         if values:
             info[cells[0].strip()] = values[0]
         at += 1
-    while at < len(lines) and not lines[at].strip(sep + " \t"):
+    while at < len(lines) and _blank(lines[at], sep):
         at += 1
     if at >= len(lines):
         raise InputError(f"{path}: an AiM header with no channel names or samples after it")
@@ -595,7 +600,7 @@ def _check_signs(log: Log, spelling: Spelling) -> None:
     assert lateral is not None and yaw is not None
     flip = {str(c.role): c._replace(sign=-c.sign).spelled for c in (lateral, yaw)}
     rotation = gps_rotation(log)
-    yaw_agrees = None if rotation is None else _agree(rotation[moving], r[moving])
+    yaw_agrees = _track_agrees(None if rotation is None else rotation[moving], r[moving])
     if not _agree(a_y[moving], u[moving] * r[moving]):
         if yaw_agrees is False:
             wrong = "yaw_rate"
@@ -635,14 +640,31 @@ def _agree(x: Array, y: Array) -> bool:
 
 
 def gps_rotation(log: Log) -> Array | None:
-    """The rate of turn of the GPS track, rad/s (left positive), None without GPS: the
-    heading of its velocity on a local plane, differentiated in time."""
+    """The rate of turn of the GPS track, rad/s (left positive; NaN where the track moves
+    slower than :data:`SIGN_SPEED`, as without a fix), None without GPS: the heading of
+    its velocity on a local plane, differentiated in time."""
     x, y = gps_track(log) or (None, None)
     if x is None or y is None:
         return None
     t = log.time
-    heading = np.unwrap(np.arctan2(np.gradient(y, t), np.gradient(x, t)))
-    return np.gradient(heading, t)
+    vx, vy = np.gradient(x, t), np.gradient(y, t)
+    heading = np.unwrap(np.arctan2(vy, vx))
+    return np.where(np.hypot(vx, vy) >= SIGN_SPEED, np.gradient(heading, t), np.nan)
+
+
+def _track_agrees(rotation: Array | None, r: Array) -> bool | None:
+    """Whether the GPS track turns as the yaw rate says; None when it cannot tell (no GPS,
+    too few moving samples, or the two hardly related: correlation below 0.5 in size)."""
+    if rotation is None:
+        return None
+    moving = np.isfinite(rotation)
+    if moving.sum() < MIN_SAMPLES:
+        return None
+    with np.errstate(invalid="ignore", divide="ignore"):
+        correlation = float(np.corrcoef(rotation[moving], r[moving])[0, 1])
+    if not abs(correlation) >= 0.5:
+        return None
+    return correlation > 0
 
 
 def gps_track(log: Log) -> tuple[Array, Array] | None:
