@@ -232,3 +232,19 @@ def test_a_steering_ratio_without_a_steering_channel_is_warned_of(cli) -> None:
     strict = cli("replay", "reference", "--log", str(EXCERPT), "--steering-ratio", "12",
                  "--strict", "-f", "csv")  # fmt: skip
     assert strict.exit_code == 2 and strict.stdout == ""
+
+
+def test_the_shipped_steering_example_is_the_models_with_its_noise() -> None:
+    # docs/examples/synthetic-steer.csv: the reference kart's steer × 12, 0.5° of noise
+    from kartcli.inputs.shipped import EXAMPLES_DIR
+    from tests.synthetic_logs import STEER_COMMENT, STEER_EXAMPLE, STEER_MARKERS
+
+    path = EXAMPLES_DIR / "synthetic-steer.csv"
+    assert STEER_COMMENT in path.read_text()
+    log = logs.read_log(path)
+    kart = load_kart("reference").kart
+    clean = drive(kart, **{**STEER_EXAMPLE, "noise": 0.0})  # type: ignore[arg-type]
+    noise = np.degrees(log.data["steering"] - clean["steering"])
+    assert abs(noise.mean()) < 0.05 and 0.45 < noise.std() < 0.55
+    np.testing.assert_allclose(log.data["speed"], clean["speed"], rtol=1e-6)
+    assert [lap.end for lap in log.laps] == list(STEER_MARKERS)
