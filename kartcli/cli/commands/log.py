@@ -255,5 +255,5 @@ def plot(log: Log, size: tuple[float, float]) -> Any:
     grip.set_xlabel("speed, km/h")
     grip.set_ylabel("|a_y|, g")
     grip.set_title("Lateral acceleration")
-    grip.legend(loc="upper left")
+    grip.legend(loc="lower left")
     return fig
