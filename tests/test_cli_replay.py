@@ -248,3 +248,19 @@ def test_the_shipped_steering_example_is_the_models_with_its_noise() -> None:
     assert abs(noise.mean()) < 0.05 and 0.45 < noise.std() < 0.55
     np.testing.assert_allclose(log.data["speed"], clean["speed"], rtol=1e-6)
     assert [lap.end for lap in log.laps] == list(STEER_MARKERS)
+
+
+def test_the_plot_on_the_track_map(cli, tmp_path: Path) -> None:
+    out = tmp_path / "map.png"
+    run = cli("replay", "reference", "narrow-rear", "--log", str(EXCERPT), "--lap", "2,3",
+              "--map", "-o", str(out))  # fmt: skip
+    assert run.exit_code == 0 and run.stdout == ""
+    assert out.read_bytes().startswith(b"\x89PNG")
+
+
+def test_a_lap_alone_keeps_its_samples_places_in_the_log() -> None:
+    log = logs.read_log(EXCERPT)
+    samples = replaying.path(log, log.laps)
+    lap = replaying.lap_only(samples, 3)
+    np.testing.assert_array_equal(log.time[lap.position], lap.time)
+    assert lap.time[0] == pytest.approx(70.75) and lap.laps == (log.laps[2],)

@@ -110,6 +110,7 @@ class Path(NamedTuple):
     """The samples of the laps replayed: where, how fast, how curved (SI)."""
 
     lap: npt.NDArray[np.int64]  #: lap number of each sample
+    position: npt.NDArray[np.intp]  #: each sample's index in the log
     time: Array  #: s, from the log
     distance: Array  #: m, along each lap from its start
     speed: Array  #: u, m/s, smoothed
@@ -144,6 +145,7 @@ def path(log: Log, laps: Sequence[Lap], smooth: float = DEFAULT_SMOOTH) -> Path:
     steering = log.data.get("steering")
     return Path(
         lap.astype(np.int64),
+        index,
         log.time[index],
         distance,
         u,
@@ -161,7 +163,7 @@ def path(log: Log, laps: Sequence[Lap], smooth: float = DEFAULT_SMOOTH) -> Path:
 def lap_only(samples: Path, number: int) -> Path:
     """The samples of lap ``number`` alone."""
     mine = samples.lap == number
-    arrays = ("lap", "time", "distance", "speed", "curvature", "radius")
+    arrays = ("lap", "position", "time", "distance", "speed", "curvature", "radius")
     cut = {name: getattr(samples, name)[mine] for name in arrays}
     steering = None if samples.steering is None else samples.steering[mine]
     return samples._replace(

@@ -126,6 +126,14 @@ def command(
             "--plot", metavar="COLUMN", help="The sample column -o FILE.png draws over distance."
         ),
     ] = "axle_scrub_power",
+    on_map: Annotated[
+        bool,
+        typer.Option(
+            "--map",
+            help="-o FILE.png draws the --plot column on the track map (GPS, else speed and "
+            "yaw rate integrated), a map per lap and config, rather than over distance.",
+        ),
+    ] = False,
     samples_out: Annotated[
         Path | None,
         typer.Option(
@@ -192,7 +200,10 @@ def command(
         raise InputError(
             f"-o {output}: a plot draws at most {MAX_PLOTTED_LAPS} laps; pick fewer with --lap"
         )
-    found.drawing = lambda: plot(karts, samples, turns, plot_column, inches, scatter)
+    if on_map:
+        found.drawing = lambda: plot_map(log, karts, samples, turns, plot_column, inches)
+    else:
+        found.drawing = lambda: plot(karts, samples, turns, plot_column, inches, scatter)
     if samples_out is not None:
         write_samples(karts, samples, turns, samples_out, samples_format)
     emit(found, out, configs=karts)
@@ -534,4 +545,54 @@ def plot(
     if measured:
         axes[-1, 1].set_xlabel("logged a_y, g")
     axes[0, 0].legend(loc="upper right")
+    return fig
+
+
+def plot_map(
+    log: Log,
+    configs: list[KartConfig],
+    samples: replaying.Path,
+    turns: list[dynamics.Turn],
+    column: str,
+    size: tuple[float, float],
+) -> Any:
+    """The chosen sample column on the track map: a map per lap (rows) and config
+    (columns), one colour scale for all."""
+    import numpy as np
+
+    from kartcli.analysis import replay as replaying
+    from kartcli.cli.commands.compare import _unique
+    from kartcli.cli.plotting import figure
+    from kartcli.inputs.columns import COLUMNS
+    from kartcli.inputs.logs import track
+
+    x, y, source = track(log)
+    declared = COLUMNS[column]
+    shown = [
+        np.asarray(replaying.sample_columns(samples, turn)[column]) * declared.scale
+        for turn in turns
+    ]
+    finite = np.concatenate([values[np.isfinite(values)] for values in shown] or [np.zeros(1)])
+    low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    fig, axes = figure(size, PLOT_SIZE, nrows=len(samples.laps), ncols=len(configs), squeeze=False)
+    points = None
+    for row, lap in enumerate(samples.laps):
+        mine = samples.lap == lap.number
+        where = samples.position[mine]
+        for col, (setup, values) in enumerate(
+            zip(_unique([c.label for c in configs]), shown, strict=True)
+        ):
+            axis = axes[row, col]
+            points = axis.scatter(
+                x[where], y[where], c=values[mine], s=2, cmap="viridis", vmin=low, vmax=high
+            )
+            axis.set_aspect("equal", adjustable="datalim")
+            axis.set_title(f"{setup}, lap {lap.number}", fontsize="small")
+            axis.set_xticks([])
+            axis.set_yticks([])
+    fig.colorbar(
+        points,
+        ax=axes,
+        label=f"{column.replace('_', ' ')}, {declared.table_unit} (track: {source})",
+    )
     return fig
