@@ -20,7 +20,18 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 if TYPE_CHECKING:
-    from kartcli.api import Kart, Stability, check, load, montecarlo, sensitivity, sweep, target
+    from kartcli.api import (
+        Kart,
+        Log,
+        Stability,
+        check,
+        load,
+        montecarlo,
+        read_log,
+        sensitivity,
+        sweep,
+        target,
+    )
     from kartcli.errors import InputError, KartcliError, ModelWarning, NotComputableError
     from kartcli.manoeuvre import Manoeuvre
 
@@ -32,6 +43,8 @@ _PUBLIC = {
     "load": "kartcli.api",
     "montecarlo": "kartcli.api",
     "sensitivity": "kartcli.api",
+    "Log": "kartcli.api",
+    "read_log": "kartcli.api",
     "sweep": "kartcli.api",
     "target": "kartcli.api",
     "Manoeuvre": "kartcli.manoeuvre",
@@ -45,6 +58,7 @@ __all__ = [
     "InputError",
     "Kart",
     "KartcliError",
+    "Log",
     "Manoeuvre",
     "ModelWarning",
     "NotComputableError",
@@ -53,6 +67,7 @@ __all__ = [
     "check",
     "load",
     "montecarlo",
+    "read_log",
     "sensitivity",
     "sweep",
     "target",
