@@ -71,7 +71,11 @@ def _check(args: list[str]) -> None:
                     assert cell.strip().lower().lstrip("+-") not in ("nan", "inf", "infinity")
     else:
         assert result.exit_code in (1, 2, 4), (args, result.exit_code, result.stderr)
-        assert len(result.stderr.splitlines()) in (1, 2), result.stderr
+        # one line per problem (a kart file reports all of them), each a whole message
+        lines = result.stderr.splitlines()
+        assert 1 <= len(lines) <= 8, result.stderr
+        assert all(line.startswith(("kartcli: error: ", "kartcli: warning: ")) for line in lines)
+        assert any(line.startswith("kartcli: error: ") for line in lines) or result.exit_code == 4
         if result.exit_code != 4:
             assert result.stdout == ""
 
