@@ -60,7 +60,8 @@ CASES: dict[str, Case] = {
         "refrence",
         says="refrence: no such file, and no shipped config is called that; did you mean "
         "'reference'? (shipped: "
-        "formula-clutch, formula-viscous, narrow-rear, oversteer, reference, seat-forward)",
+        "formula-clutch, formula-viscous, lot-kart-2016, narrow-rear, oversteer, reference, "
+        "seat-forward)",
     ),
     "directory": case(None, "critical-speed", "{dir}", says="is a directory"),
     "empty file": case("", says="kart.yaml: file is empty; expected a mapping"),

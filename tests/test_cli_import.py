@@ -27,14 +27,42 @@ def test_import_writes_every_key_with_where_it_came_from(cli, club: str) -> None
     run = cli("import", club)
     assert run.exit_code == 0 and run.stderr == ""
     lines = run.stdout.splitlines()
-    assert lines[:4] == [
+    assert lines[:6] == [
         "# Kart file written by kartcli import from the fastest-lap vehicle club-kart.xml.",
         "# Values in SI, as fastest-lap keeps them; each comment says where a value came from.",
         "# Tyre stiffnesses: the Magic Formula slope at zero slip at each tyre's static load,",
         "# the axle's share of m g (g = 9.81 m/s², fastest-lap's) halved; an axle's is twice "
         "a tyre's.",
+        "# The tyre blocks are the whole Magic Formula tyres of the nonlinear model (limit,",
+        "# handling, turn --model nonlinear); the linear model takes the stiffnesses above.",
     ]
-    exact = [line for line in lines[4:] if not STIFFNESS_LINE.fullmatch(line)]
+    blocks = lines.index(
+        "front_tyre:                                          # vehicle/front-tire: "
+        "Magic Formula, the nonlinear model's front tyre"
+    )
+    share = lines[blocks - 3]
+    assert share.startswith("rear_roll_share: 0.73632645331632")
+    assert share.endswith(
+        "# k2 t2² / (k1 t1² + k2 t2²) = 0.7363, k = kt (kc + 2 ka) / (kc + 2 ka + kt) per "
+        "wheel: vehicle/*-axle/stiffness/chassis, antiroll, vehicle/*-tire/radial-stiffness"
+    )
+    assert lines[blocks - 2 : blocks] == [
+        "drag_area: 0.4675 m²                                 # vehicle/chassis/aerodynamics: "
+        "cd × area = 0.85 × 0.55 m²",
+        "air_density: 1.225 kg/m³                             # vehicle/chassis/aerodynamics/rho",
+    ]
+    assert lines[blocks + 1 : blocks + 4] == [
+        "  nominal_load: 480.0 N                              # "
+        "vehicle/front-tire/nominal-vertical-load",
+        "  lambda_Fz0: 1.5                                    # vehicle/front-tire/lambdaFz0",
+        "  pCy1: 1.7                                          # vehicle/front-tire/lateral/pure/pCy1",
+    ]
+    assert lines[blocks + 9] == (
+        "rear_tyre:                                           # vehicle/rear-tire: Magic Formula, "
+        "the nonlinear model's rear tyres"
+    )
+    assert len(lines) == blocks + 9 + 1 + 18
+    exact = [line for line in lines[6 : blocks - 3] if not STIFFNESS_LINE.fullmatch(line)]
     assert exact == [
         'name: "club-kart"                                    # the file name',
         'description: "fastest-lap vehicle club-kart.xml; tyre stiffnesses linearised at the '
@@ -101,7 +129,11 @@ def test_a_file_name_cannot_write_keys_into_the_kart_file(cli, tmp_path: Path) -
     vehicle = write_vehicle(tmp_path, CLUB_KART, name)
     run = cli("import", vehicle)
     assert run.exit_code == 0, run.stderr
-    header = [line for line in run.stdout.splitlines() if line.split(":")[0] not in KEYS]
+    header = [
+        line
+        for line in run.stdout.splitlines()
+        if line.split(":")[0] not in KEYS and not line.startswith("  ")  # a tyre's coefficient
+    ]
     assert all(line.startswith("# ") for line in header), header
     assert "kart\\nsteering_ratio: 99\\n\\u2028mass: 1\\n#.xml" in run.stdout
     written = tmp_path / "kart.yaml"
@@ -148,6 +180,12 @@ def test_compare_reference_with_the_vehicle_file(cli, club: str) -> None:
         **expected_stiffnesses(CLUB_KART),
         "front_track": 1.07,
         "cg_height": 0.27,
+        # 1/k = 1/kc + 1/kt per wheel, chassis and tyre springs in series; λ = k2 t2² / Σ k t²
+        "rear_roll_share": 1.18**2
+        / (1 / 52e3 + 1 / 58e3)
+        / (1.07**2 / (1 / 15.5e3 + 1 / 52e3) + 1.18**2 / (1 / 52e3 + 1 / 58e3)),
+        "drag_area": 0.85 * 0.55,
+        "air_density": 1.225,
         "rolling_radius": 0.14,
     }
     shipped = load_kart("reference")
@@ -157,6 +195,8 @@ def test_compare_reference_with_the_vehicle_file(cli, club: str) -> None:
     assert [f for f in imported if f in KEYS] == list(expected)
     for key, value in expected.items():
         assert float(imported[key]["value"]) == pytest.approx(value, rel=1e-12), key
+        if key not in reference:  # reference gives no nonlinear model
+            continue
         delta = float(imported[key]["delta"])
         assert delta == pytest.approx(value - reference[key], rel=1e-9, abs=1e-15), key
 

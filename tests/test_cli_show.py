@@ -23,7 +23,7 @@ def test_show_lists_si_values_and_derived_split(cli) -> None:
     assert float(by_key["cg_to_front_axle"]["value"]) == 1.045 - 0.4
     assert by_key["front_cornering_stiffness"]["engineering"] == "436.332 N/deg"
     assert by_key["rear_weight_fraction"]["engineering"] == "61.7225 %"
-    assert by_key["cg_height"]["source"] == "file (unused by the model)"
+    assert by_key["cg_height"]["source"] == "file (nonlinear model)"
 
 
 def test_show_table(cli) -> None:

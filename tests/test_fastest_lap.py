@@ -142,7 +142,15 @@ def test_elements_kartcli_does_not_use_may_be_absent() -> None:
             "chassis/inertia/Ixx": None,
         }
     )
-    assert imported(xml) == imported(CLUB_KART)
+    # without its aerodynamics the kart has no drag: the nonlinear model's defaults
+    nonlinear_only = ("drag_area", "air_density")
+    assert imported(xml) == {
+        k: v for k, v in imported(CLUB_KART).items() if k not in nonlinear_only
+    }
+    springs = vehicle_xml({"front-axle/stiffness": None, "rear-axle/stiffness": None})
+    assert imported(springs) == {
+        k: v for k, v in imported(CLUB_KART).items() if k != "rear_roll_share"
+    }
 
 
 def test_fastest_laps_own_vector_format_comments_and_declared_encodings_are_read() -> None:
@@ -436,3 +444,117 @@ def test_the_python_api_loads_a_vehicle_file(tmp_path: Path) -> None:
         parse_vehicle(CLUB_KART.encode(), "club.xml").values()["front_cornering_stiffness"]
         == kart.model.C1
     )
+
+
+# The nonlinear model's keys ----------------------------------------------------------------
+
+
+def fastest_lap_roll_moment(kc: float, ka: float, kt: float, track: float) -> float:
+    """The roll moment of one fastest-lap axle at a unit roll angle, N m/rad, from the
+    equations its axle_car_6dof.h states (wl = zsym − zasym + sl, wr = zsym + zasym + sr,
+    kc sl + ka (sl − sr) + kt wl = 0, kc sr + ka (sr − sl) + kt wr = 0, zasym = t φ / 2),
+    solved here as a linear system; each tyre pushes kt w, the left one at y = −t/2."""
+    zasym = track / 2  # φ = 1 rad, zsym = 0
+    # unknowns sl, sr: (kc + ka + kt) sl − ka sr = −kt (−zasym), −ka sl + (kc + ka + kt) sr = −kt zasym
+    matrix = np.array([[kc + ka + kt, -ka], [-ka, kc + ka + kt]])
+    sl, sr = np.linalg.solve(matrix, [kt * zasym, -kt * zasym])
+    wl, wr = -zasym + sl, zasym + sr
+    return float(kt * wr * track / 2 - kt * wl * track / 2)
+
+
+@pytest.mark.parametrize("antiroll", ["0.0", "4.0e3"])
+def test_the_rear_roll_share_is_the_rear_axles_share_of_fastest_laps_roll_stiffness(
+    antiroll: str,
+) -> None:
+    xml = vehicle_xml({"front-axle/stiffness/antiroll": antiroll})
+    front = fastest_lap_roll_moment(15.5e3, float(antiroll), 52.0e3, 1.07)
+    rear = fastest_lap_roll_moment(52.0e3, 0.0, 58.0e3, 1.18)
+    assert imported(xml)["rear_roll_share"] == pytest.approx(rear / (front + rear), rel=1e-13)
+
+
+def test_the_lot_karts_roll_share_by_hand() -> None:
+    """fastest-lap's Lot kart (tests/data/roberto-lot-kart-2016.xml): per wheel the tyre's
+    radial spring in series with the chassis one, 1/k = 1/kc + 1/kt; λ = k2 t2² / Σ k t²."""
+    k1 = 1 / (1 / 17.7e3 + 1 / 64.5e3)  # 13,888.7 N/m
+    k2 = 1 / (1 / 60.0e3 + 1 / 61.3e3)  # 30,321.5 N/m
+    share = k2 * 1.2**2 / (k1 * 1.055**2 + k2 * 1.2**2)
+    assert share == pytest.approx(0.73853, abs=1e-5)
+    values = imported(LOT_KART.read_text(encoding="utf-8"))
+    assert values["rear_roll_share"] == pytest.approx(share, rel=1e-14)
+    assert values["drag_area"] == pytest.approx(0.7, rel=1e-15) and values["air_density"] == 1.2
+
+
+LOT_KART = Path(__file__).parent / "data" / "roberto-lot-kart-2016.xml"
+
+
+def test_the_tyre_blocks_are_the_files_magic_formula_element_by_element() -> None:
+    import xml.etree.ElementTree as ET
+
+    root = ET.fromstring(CLUB_KART)
+    vehicle = parse_vehicle(CLUB_KART.encode(), "kart.xml")
+    for block, tyre in (("front_tyre", "front-tire"), ("rear_tyre", "rear-tire")):
+        expected = {
+            "nominal_load": float(root.findtext(f"{tyre}/nominal-vertical-load", "")),
+            "lambda_Fz0": float(root.findtext(f"{tyre}/lambdaFz0", "")),
+        }
+        directions = ["lateral"] + (["longitudinal"] if block == "rear_tyre" else [])
+        kinds = ["pure"] + (["combined"] if block == "rear_tyre" else [])
+        for direction in directions:
+            for kind in kinds:
+                for element in root.findall(f"{tyre}/{direction}/{kind}/*"):
+                    expected[element.tag] = float(element.text or "")
+        got = vehicle.tyres[block]
+        assert {p: i.value for p, i in got.items()} == expected
+        assert got["pCy1"].source == f"vehicle/{tyre}/lateral/pure/pCy1"
+    assert len(vehicle.tyres["rear_tyre"]) == 2 + 6 + 6 + 4
+
+
+def test_drag_is_cd_times_area_at_the_files_air_density() -> None:
+    values = imported(vehicle_xml({"chassis/aerodynamics/cd": "0.9"}))
+    assert values["drag_area"] == pytest.approx(0.9 * 0.55, rel=1e-15)
+    assert values["air_density"] == 1.225
+
+
+NONLINEAR_CASES: dict[str, tuple[dict[str, str | None], str]] = {
+    "lift": (
+        {"chassis/aerodynamics/cl": "-0.3"},
+        "vehicle/chassis/aerodynamics/cl: is -0.3; kartcli's nonlinear model has no "
+        "aerodynamic lift (expected 0)",
+    ),
+    "negative-cd": (
+        {"chassis/aerodynamics/cd": "-0.1"},
+        "vehicle/chassis/aerodynamics/cd: must be zero or greater",
+    ),
+    "no-density": (
+        {"chassis/aerodynamics/rho": "0"},
+        "vehicle/chassis/aerodynamics/rho: is 0; must be greater than zero",
+    ),
+    "curvature": (
+        {"rear-tire/lateral/pure/pEy1": "1.2"},
+        "vehicle/rear-tire/lateral/pure/pEy1: is 1.2; the Magic Formula's E is at most 1",
+    ),
+    "missing-combined": (
+        {"rear-tire/lateral/combined/rCy1": None},
+        "vehicle/rear-tire/lateral/combined: missing element <rCy1>, which kartcli needs",
+    ),
+    "missing-radial-stiffness": (
+        {"front-tire/radial-stiffness": None},
+        "vehicle/front-tire: missing element <radial-stiffness>",
+    ),
+    "zero-chassis-stiffness": (
+        {"rear-axle/stiffness/chassis": "0"},
+        "vehicle/rear-axle/stiffness/chassis: is 0; must be greater than zero",
+    ),
+    "negative-antiroll": (
+        {"rear-axle/stiffness/antiroll": "-1"},
+        "vehicle/rear-axle/stiffness/antiroll: is -1; must be zero or greater",
+    ),
+}
+
+
+@pytest.mark.parametrize("changes, says", NONLINEAR_CASES.values(), ids=NONLINEAR_CASES.keys())
+def test_bad_elements_of_the_nonlinear_model_are_refused_naming_the_element(
+    changes: dict[str, str | None], says: str
+) -> None:
+    message = refusal(vehicle_xml(changes))
+    assert message.startswith("kart.xml:") and says in message, message

@@ -207,7 +207,7 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
                 2,
                 "configs: 'referense': no such file in DIR, and no shipped config is called "
                 "that; did you mean 'reference'? (shipped: formula-clutch, formula-viscous, "
-                "narrow-rear, oversteer, reference, seat-forward)",
+                "lot-kart-2016, narrow-rear, oversteer, reference, seat-forward)",
             ),
             (3, "configs: 'setups/*.yaml' matches no file in DIR"),
             (4, "configs: 'kart.yml': no such file in DIR"),

@@ -55,7 +55,7 @@ FIGURES_AT = [
 ADJUSTABLE = [
     k
     for k, s in KEYS.items()
-    if s.dimension is not None and s.used and not s.required_for and k != "steering_ratio"
+    if s.dimension is not None and s.linear and not s.required_for and k != "steering_ratio"
 ]
 
 

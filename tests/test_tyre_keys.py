@@ -392,12 +392,33 @@ BLOCK_CASES = {
     "not a mapping": (
         {"front_tyre": "31.8"},
         "kart.yaml: front_tyre: expected a mapping of Magic Formula coefficients (pKy1, pKy2, "
-        "pKy4, nominal_load, lambda_Fz0), got str",
+        "pKy4, nominal_load, lambda_Fz0, pCy1, pDy1, pEy1, lambda_muy), got str",
     ),
     "unknown coefficient": (
         {"front_tyre": {**FRONT_TYRE, "pKy3": 0.1}},
         "kart.yaml: front_tyre: unknown coefficient 'pKy3' (did you mean 'pKy4'?); a front_tyre "
-        "block takes pKy1, pKy2, pKy4, nominal_load, lambda_Fz0",
+        "block takes pKy1, pKy2, pKy4, nominal_load, lambda_Fz0, pCy1, pDy1, pEy1, lambda_muy",
+    ),
+    "combined slip at the front": (
+        {"front_tyre": {**FRONT_TYRE, "rBy1": 10.0}},
+        "kart.yaml: front_tyre: unknown coefficient 'rBy1'",
+    ),
+    "zero peak factor": (
+        {"front_tyre": {**FRONT_TYRE, "pDy1": 0}},
+        "kart.yaml: front_tyre: pDy1: must be greater than zero, got 0",
+    ),
+    "negative shape factor": (
+        {"front_tyre": {**FRONT_TYRE, "pCy1": -1.7}},
+        "kart.yaml: front_tyre: pCy1: must be greater than zero, got -1.7",
+    ),
+    "curvature above one": (
+        {"front_tyre": {**FRONT_TYRE, "pEy1": 1.5}},
+        "kart.yaml: front_tyre: pEy1: must be at most 1, got 1.5; the Magic Formula's "
+        "curvature factor E is at most 1",
+    ),
+    "zero friction scale": (
+        {"front_tyre": {**FRONT_TYRE, "lambda_muy": 0}},
+        "kart.yaml: front_tyre: lambda_muy: must be greater than zero, got 0",
     ),
     "longitudinal at the front": (
         {"front_tyre": {**FRONT_TYRE, "pKx1": 22.5}},

@@ -36,14 +36,20 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from kartcli.dynamics.tyres import static_axle_loads
 from kartcli.errors import InputError, printable, suggest
 from kartcli.inputs.shipped import is_vehicle_file, shipped_file
-from kartcli.inputs.tyre_keys import COEFFICIENTS, WHAT, TyreBlock, TyreStiffness
+from kartcli.inputs.tyre_keys import (
+    COEFFICIENTS,
+    TYRE_COEFFICIENTS,
+    WHAT,
+    TyreBlock,
+    TyreStiffness,
+)
 from kartcli.limits import MAX_FILE_BYTES
 
 if TYPE_CHECKING:
@@ -126,10 +132,20 @@ _UNITS = {
     "mass": {"kg"},
     "inertia": {"kg.m2", "kg m2", "kg*m2", "kg.m^2", "kg m^2", "kg*m^2", "kgm2", "kg·m2", "kg·m²"},
     "force": {"N"},
+    "area": {"m2", "m^2", "m²", "m 2"},
+    "density": {"kg/m3", "kg/m^3", "kg/m³", "kg.m-3", "kg m-3"},
     "number": {"", "-", "1"},
 }
 
-_SI_UNIT = {"length": "m", "mass": "kg", "inertia": "kg m²", "force": "N", "number": ""}
+_SI_UNIT = {
+    "length": "m",
+    "mass": "kg",
+    "inertia": "kg m²",
+    "force": "N",
+    "area": "m²",
+    "density": "kg/m³",
+    "number": "",
+}
 
 _NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
@@ -166,11 +182,22 @@ class Vehicle:
         Kart-file key to :class:`Imported`, in the order of a kart file.
     stiffnesses : tuple
         The three :class:`TyreStiffness` linearisations, with their loads.
+    tyres : dict
+        The tyre blocks, each a mapping of Magic Formula coefficient to
+        :class:`Imported`: the nonlinear model's tyres.
     """
 
     source: str
     keys: dict[str, Imported]
     stiffnesses: tuple[TyreStiffness, ...]
+    tyres: dict[str, dict[str, Imported]] = field(default_factory=dict)
+
+    def document(self) -> dict[str, object]:
+        """The kart file's mapping: every key, the tyre blocks as mappings."""
+        document: dict[str, object] = {k: imported.value for k, imported in self.keys.items()}
+        for name, block in self.tyres.items():
+            document[name] = {p: imported.value for p, imported in block.items()}
+        return document
 
     def values(self) -> dict[str, float]:
         """The numeric keys, SI."""
@@ -345,7 +372,7 @@ def kart_yaml(vehicle: Vehicle) -> str:
             dimension = KEYS[key].dimension
             assert dimension is not None
             unit = DIMENSIONS[dimension].si_unit
-            lines[key] = (f"{imported.value!r} {unit}", imported.source)
+            lines[key] = (f"{imported.value!r} {unit}".rstrip(), imported.source)
     numbers = [
         f"{key}: {text}" for key, (text, _) in lines.items() if key not in ("name", "description")
     ]
@@ -357,11 +384,31 @@ def kart_yaml(vehicle: Vehicle) -> str:
         "# Tyre stiffnesses: the Magic Formula slope at zero slip at each tyre's static load,\n"
         f"# the axle's share of m g (g = {FASTEST_LAP_GRAVITY:g} m/s², fastest-lap's) halved; "
         "an axle's is twice a tyre's.\n"
+        "# The tyre blocks are the whole Magic Formula tyres of the nonlinear model (limit,\n"
+        "# handling, turn --model nonlinear); the linear model takes the stiffnesses above.\n"
     )
     body = "".join(
         f"{f'{key}: {text}':<{width - 2}}  # {source}\n" for key, (text, source) in lines.items()
     )
+    for name, block in vehicle.tyres.items():
+        entries = [
+            (f"  {p}: {imported.value!r}{' N' if p == 'nominal_load' else ''}", imported.source)
+            for p, imported in block.items()
+        ]
+        body += f"{f'{name}:':<{width - 2}}  # {_TYRE_SOURCE[name]}\n"
+        body += "".join(f"{text:<{width - 2}}  # {source}\n" for text, source in entries)
     return header + body
+
+
+#: Each tyre block's comment in the kart file.
+_TYRE_SOURCE = {
+    "front_tyre": "vehicle/front-tire: Magic Formula, the nonlinear model's front tyre",
+    "rear_tyre": "vehicle/rear-tire: Magic Formula, the nonlinear model's rear tyres",
+}
+#: The fastest-lap tyre of each tyre block.
+_TYRE_ELEMENT = {"front_tyre": "front-tire", "rear_tyre": "rear-tire"}
+#: The elements of a tyre's nominal load and its scale.
+_NOMINAL = {"nominal_load": "nominal-vertical-load", "lambda_Fz0": "lambdaFz0"}
 
 
 def _from(element: str, value: float) -> Imported:
@@ -484,7 +531,95 @@ class _Reader:
                 rolling_radius, "vehicle/rear-tire/radius (R0)", "vehicle/rear-tire/radius"
             ),
         }
-        return Vehicle(self.spec, keys, (C1, C2, Cx2))
+        front_axle_node, rear_axle_node = (
+            self.child(root, "front-axle"),
+            self.child(root, "rear-axle"),
+        )
+        if "stiffness" in front_axle_node.children or "stiffness" in rear_axle_node.children:
+            keys["rear_roll_share"] = self.roll_share(
+                (front_axle_node, rear_axle_node), (front_tyre, rear_tyre)
+            )
+        aerodynamics = chassis.children.get("aerodynamics")
+        if aerodynamics is not None:
+            keys |= self.drag(aerodynamics)
+        tyres = {name: self.tyre(root, name) for name in TYRE_COEFFICIENTS}
+        return Vehicle(self.spec, keys, (C1, C2, Cx2), tyres)
+
+    # The nonlinear model ----------------------------------------------------------------
+
+    def roll_share(self, axles: tuple[_Node, _Node], tyres: tuple[_Node, _Node]) -> Imported:
+        """λ, the rear axle's share of the roll moment (docs/model.md, "Roll share from
+        fastest-lap's axle stiffnesses"): a wheel's vertical stiffness in roll is its
+        tyre's radial one in series with the chassis and anti-roll springs,
+        ``k = kt (kc + 2 ka) / (kc + 2 ka + kt)``; an axle's roll stiffness ``k t² / 2``
+        about the chassis' one roll angle."""
+        stiffness = []
+        for axle, tyre in zip(axles, tyres, strict=True):
+            springs = self.child(axle, "stiffness")
+            kc = self.positive(springs, "chassis", "number")
+            ka = self.number(springs, "antiroll", "number")
+            if ka < 0:
+                self.fail(springs, "antiroll", f"is {ka:g}; must be zero or greater")
+            kt = self.positive(tyre, "radial-stiffness", "number")
+            track = self.positive(axle, "track", "length")
+            stiffness.append(kt * (kc + 2 * ka) / (kc + 2 * ka + kt) * track**2 / 2)
+        front, rear = stiffness
+        return Imported(
+            rear / (front + rear),
+            f"k2 t2² / (k1 t1² + k2 t2²) = {rear / (front + rear):.4f}, k = kt (kc + 2 ka) / "
+            "(kc + 2 ka + kt) per wheel: vehicle/*-axle/stiffness/chassis, antiroll, "
+            "vehicle/*-tire/radial-stiffness",
+            "vehicle/*-axle/stiffness, vehicle/*-tire/radial-stiffness",
+        )
+
+    def drag(self, aerodynamics: _Node) -> dict[str, Imported]:
+        """CdA and ρ from ``chassis/aerodynamics``; a lift coefficient is refused, as the
+        nonlinear model has no downforce."""
+        lift = self.number(aerodynamics, "cl", "number")
+        if lift != 0:
+            self.fail(
+                aerodynamics,
+                "cl",
+                f"is {lift:g}; kartcli's nonlinear model has no aerodynamic lift (expected 0)",
+            )
+        cd = self.number(aerodynamics, "cd", "number")
+        area = self.number(aerodynamics, "area", "area")
+        if cd < 0 or area < 0:
+            self.fail(aerodynamics, "cd" if cd < 0 else "area", "must be zero or greater")
+        return {
+            "drag_area": Imported(
+                cd * area,
+                f"vehicle/chassis/aerodynamics: cd × area = {cd:g} × {area:g} m²",
+                "vehicle/chassis/aerodynamics/cd, area",
+            ),
+            "air_density": _from(
+                "vehicle/chassis/aerodynamics/rho", self.positive(aerodynamics, "rho", "density")
+            ),
+        }
+
+    def tyre(self, root: _Node, name: str) -> dict[str, Imported]:
+        """A tyre block: the coefficients the nonlinear model takes of a fastest-lap tyre,
+        each from its element (``lateral/pure/pCy1``; a front tyre's lateral ones only)."""
+        tyre = self.child(root, _TYRE_ELEMENT[name])
+        block: dict[str, Imported] = {}
+        for coefficient in (
+            *TYRE_COEFFICIENTS[name][:1],
+            "lambda_Fz0",
+            *TYRE_COEFFICIENTS[name][1:],
+        ):
+            if coefficient in _NOMINAL:
+                parent, leaf = tyre, _NOMINAL[coefficient]
+                dimension = "force" if coefficient == "nominal_load" else "number"
+            else:
+                direction = "longitudinal" if coefficient[2] == "x" else "lateral"
+                kind = "pure" if coefficient[0] == "p" else "combined"
+                parent = self.child(self.child(tyre, direction), kind)
+                leaf, dimension = coefficient, "number"
+            value = self.number(parent, leaf, dimension)
+            if coefficient[:2] == "pE" and value > 1:
+                self.fail(parent, leaf, f"is {value:g}; the Magic Formula's E is at most 1")
+            block[coefficient] = _from(f"{parent.path}/{leaf}", value)
+        return block
 
     # Stiffnesses ---------------------------------------------------------------------------
 

@@ -57,6 +57,8 @@ from kartcli.inputs.shipped import (
 from kartcli.inputs.tyre_keys import (
     BLOCKS,
     GRAVITY,
+    LAMBDA_MUY,
+    LAMBDA_MUY_PLAUSIBLE,
     NAMES,
     PER_TYRE,
     STIFFNESS_KEYS,
@@ -66,6 +68,7 @@ from kartcli.inputs.tyre_keys import (
     TyreStiffness,
     parse_block,
     without_other_ways,
+    yielding,
 )
 from kartcli.inputs.units import (
     DIMENSIONS,
@@ -455,6 +458,14 @@ def implausible(config: KartConfig) -> list[str]:
             if meant:
                 message += f"; did you mean {' or '.join(meant)}?"
         found.append(message)
+    for name, tyre in config.tyres.items():
+        scale = tyre.coefficients.get(LAMBDA_MUY)
+        low, high = LAMBDA_MUY_PLAUSIBLE
+        if scale is not None and not low <= scale <= high:
+            found.append(
+                f"{config.origins[name].where}: {LAMBDA_MUY} {_number(scale)} is outside "
+                f"{_number(low)} to {_number(high)}"
+            )
     for linear in config.linearised:
         block = next((b for b, gives in BLOCKS.items() if linear.key in gives), "")
         low, high = KEYS[linear.key].plausible or (0.0, math.inf)
@@ -821,8 +832,7 @@ def _load_vehicle(spec: str, overrides: Overrides | None, via: str) -> KartConfi
     from kartcli.inputs.fastest_lap import read_vehicle
 
     vehicle = read_vehicle(spec)
-    document = {key: imported.value for key, imported in vehicle.keys.items()}
-    config = from_mapping(document, spec, Path(spec).stem, overrides, via=via)
+    config = from_mapping(vehicle.document(), spec, Path(spec).stem, overrides, via=via)
     elements = {key: i.element for key, i in vehicle.keys.items() if i.element}
     origins = {
         key: origin._replace(where=f"{spec}: {elements[key]}")
@@ -1118,7 +1128,7 @@ def build(
         With every problem, a line each: ``problems``, the keys missing, G placed or a
         stiffness given more or less than once, and every value out of range.
     """
-    tyres = tyres or {}
+    tyres = yielding(values, tyres or {})  # a key gives a stiffness beside a whole tyre
     found = list(problems)
     unread = set(failed)
     given = {
@@ -1291,7 +1301,9 @@ def assembled(
     elements break (in the order :func:`kart_of` reports them) rather than an error, so that
     a sampler can replace the elements that break one and keep the rest. ``differential``
     as for :func:`kart_of` (:attr:`KartConfig.differential`)."""
-    model: dict[str, Any] = {k: v for k, v in values.items() if KEYS[k].used and k not in PER_TYRE}
+    model: dict[str, Any] = {
+        k: v for k, v in values.items() if KEYS[k].linear and k not in PER_TYRE
+    }
     model["differential"] = differential
     for tyre_key, axle in PER_TYRE.items():
         if tyre_key in values:

@@ -44,7 +44,11 @@ class KeySpec(NamedTuple):
     required : bool
         Whether every kart file must give it.
     used : bool
-        Whether the model uses it (``front_track`` and ``cg_height`` are read and shown).
+        Whether a model uses it, the linear or the nonlinear one.
+    linear : bool
+        Whether the linear model (the paper's) uses it; ``front_track``, ``cg_height``,
+        ``rear_roll_share``, ``drag_area`` and ``air_density`` are the nonlinear model's
+        alone (docs/model.md, "Nonlinear steady state").
     plausible : tuple of float or None
         The SI range of any vehicle kartcli models, from a child's kart to a truck
         with a locked axle; a value outside it is computed but warned about, as it is
@@ -72,6 +76,13 @@ class KeySpec(NamedTuple):
     required_for : tuple of str
         The differentials that need the key (and are the only ones that use it): those
         whose own symbols (:data:`kartcli.dynamics.parameters.NEEDED`) hold its symbol.
+    nonlinear : str or None
+        The field of :class:`kartcli.dynamics.nonlinear.NonlinearKart` it gives, for a key
+        of the nonlinear model alone (the fields it shares with the linear model's kart,
+        ``m``, ``J``, ``a``, ``b``, ``t2``, are taken from that).
+    default : float or None
+        The nonlinear model's value of a ``nonlinear`` key the kart does not give; None
+        for one it needs.
     """
 
     dimension: str | None
@@ -88,6 +99,9 @@ class KeySpec(NamedTuple):
     header: str = ""
     rank: int = 2
     required_for: tuple[str, ...] = ()
+    linear: bool = True
+    nonlinear: str | None = None
+    default: float | None = None
 
     @property
     def si_unit(self) -> str:
@@ -230,32 +244,68 @@ KEYS: dict[str, KeySpec] = {
     "front_tyre": KeySpec(
         None,
         "front tyre's Magic Formula coefficients pKy1, pKy2, pKy4, nominal_load, lambda_Fz0: "
-        "gives C1",
+        "gives C1; with pCy1, pDy1, pEy1 (and lambda_muy) the nonlinear model's front tyre",
         required=False,
     ),
     "rear_tyre": KeySpec(
         None,
         "rear tyre's pKy1, pKy2, pKy4 (gives C2) and/or pKx1, pKx2, pKx3 (gives Cx2), "
-        "nominal_load, lambda_Fz0",
+        "nominal_load, lambda_Fz0; with pCy1, pDy1, pEy1, pCx1, pDx1, pEx1, rBx1, rCx1, "
+        "rBy1, rCy1 (and lambda_muy) the nonlinear model's rear tyre",
         required=False,
     ),
     "front_track": KeySpec(
         "length",
-        "front track",
+        "front track (t1)",
         required=False,
-        used=False,
         plausible=_TRACK,
         table_unit="mm",
         header="front track",
+        linear=False,
+        nonlinear="t1",
     ),
     "cg_height": KeySpec(
         "length",
-        "height of G",
+        "height of G (h)",
         required=False,
-        used=False,
         plausible=(0.05, 3.0),
         table_unit="mm",
         header="G height",
+        linear=False,
+        nonlinear="h",
+    ),
+    # Plausible: a rigid frame on equal tyres gives t2²/(t1² + t2²), about 0.56, a kart
+    # with its frame's flex about 0.75; a share outside 5 % to 95 % is most likely a
+    # percentage written as a fraction.
+    "rear_roll_share": KeySpec(
+        "fraction",
+        "share λ of the roll moment the rear axle takes (0 to 1)",
+        required=False,
+        plausible=(0.05, 0.95),
+        table_unit="%",
+        header="rear roll share",
+        linear=False,
+        nonlinear="roll_share",
+    ),
+    "drag_area": KeySpec(
+        "area",
+        "drag coefficient times frontal area (CdA); 0 by default",
+        required=False,
+        plausible=(0.05, 15.0),
+        header="CdA",
+        linear=False,
+        nonlinear="drag_area",
+        default=0.0,
+    ),
+    "air_density": KeySpec(
+        "density",
+        "density of the air (ρ); 1.2 kg/m³ by default",
+        required=False,
+        plausible=(0.5, 1.5),
+        header="air density",
+        linear=False,
+        nonlinear="air_density",
+        default=1.2,
     ),
     "rolling_radius": KeySpec(
         "length",
@@ -318,6 +368,9 @@ CG_PLACEMENTS = tuple(key for key, spec in KEYS.items() if spec.places_g)
 #: The keys that make a kart its ordinary counterpart, no slip stiffness on a locked
 #: axle and an open differential (docs/model.md, "The ordinary vehicle").
 ORDINARY = {key: spec.ordinary for key, spec in KEYS.items() if spec.ordinary is not None}
+
+#: The keys of the nonlinear model alone, by the field of its kart each gives.
+NONLINEAR_KEYS = {spec.nonlinear: key for key, spec in KEYS.items() if spec.nonlinear is not None}
 
 #: The key of the wheelbase, which G's placement is along.
 WHEELBASE = KEY_OF_SYMBOL["l"]

@@ -33,15 +33,18 @@ if TYPE_CHECKING:
 __all__ = [
     "BLOCKS",
     "GRAVITY",
+    "LAMBDA_MUY",
     "NAMES",
     "PER_TYRE",
     "STIFFNESS_KEYS",
+    "TYRE_COEFFICIENTS",
     "TYRE_KEY",
     "WAYS",
     "TyreBlock",
     "TyreStiffness",
     "parse_block",
     "without_other_ways",
+    "yielding",
 ]
 
 #: The model's three axle stiffnesses: the keys a tyre block can give.
@@ -78,6 +81,41 @@ WHAT = {axle: KEYS[axle].dimension or "" for axle in STIFFNESS_KEYS}
 
 #: The coefficients of each stiffness, in a block.
 COEFFICIENTS = {axle: _COEFFICIENTS[WHAT[axle]] for axle in STIFFNESS_KEYS}
+
+#: The shape, peak and curvature factors of the force whose slope each kind of stiffness
+#: is: with them a block is the nonlinear model's tyre (docs/model.md, "Nonlinear steady
+#: state"), whose force is ``D sin(C atan(B s − E (B s − atan(B s))))``.
+_FORCE = {
+    "cornering stiffness": ("pCy1", "pDy1", "pEy1"),
+    "slip stiffness": ("pCx1", "pDx1", "pEx1"),
+}
+#: The combined-slip weights of a tyre with forces both ways, ``cos(rC atan(rB s))``.
+_COMBINED = ("rBx1", "rCx1", "rBy1", "rCy1")
+#: Factors that divide ``B = K / (C D)``, and the peak friction: positive.
+_POSITIVE = ("pCy1", "pDy1", "pCx1", "pDx1")
+#: Curvature factors: the Magic Formula is a single hump for ``E ≤ 1`` (Pacejka 2012, §4.3.2).
+_CURVATURE = ("pEy1", "pEx1")
+#: The optional scale of the lateral peak friction, ``Dy = pDy1 λμy Fz``, and its plausible
+#: range: it leaves the cornering stiffness alone (``By = Kyα / (Cy Dy)``).
+LAMBDA_MUY = "lambda_muy"
+LAMBDA_MUY_PLAUSIBLE = (0.3, 3.0)
+
+
+def _kinds(block: str) -> tuple[str, ...]:
+    return tuple(dict.fromkeys(WHAT[axle] for axle in BLOCKS[block]))
+
+
+#: Each block's coefficients the nonlinear model needs, in the order a kart file gives
+#: them: a front tyre's lateral ones, a rear tyre's both ways and their combined-slip
+#: weights, and the nominal load.
+TYRE_COEFFICIENTS = {
+    block: (
+        "nominal_load",
+        *(p for kind in _kinds(block) for p in (*_FORCE[kind], *_COEFFICIENTS[kind])),
+        *(_COMBINED if len(_kinds(block)) > 1 else ()),
+    )
+    for block in BLOCKS
+}
 
 
 class TyreStiffness(NamedTuple):
@@ -131,10 +169,26 @@ class TyreBlock:
         """``pKy1 38, pKy2 1.55, pKy4 1.9``: the coefficients of one stiffness, for messages."""
         return ", ".join(f"{p} {self.coefficients[p]:g}" for p in COEFFICIENTS[key])
 
+    @property
+    def missing(self) -> tuple[str, ...]:
+        """The coefficients the nonlinear model needs that the block does not give."""
+        return tuple(p for p in TYRE_COEFFICIENTS[self.name] if p not in self.coefficients)
+
+    @property
+    def is_tyre(self) -> bool:
+        """Whether it gives the nonlinear model's tyre: a whole Magic Formula."""
+        return not self.missing
+
+    def magic_formula(self) -> dict[str, float]:
+        """The arguments of :class:`kartcli.dynamics.magic_formula.MagicFormulaTyre`, SI:
+        every coefficient the block gives, ``lambda_muy`` 1 unless given."""
+        return {LAMBDA_MUY: 1.0} | self.coefficients
+
 
 def _allowed(name: str) -> tuple[str, ...]:
     found = [p for key in BLOCKS[name] for p in COEFFICIENTS[key]]
-    return (*dict.fromkeys(found), "nominal_load", "lambda_Fz0")
+    force = [p for p in TYRE_COEFFICIENTS[name] if p not in found and p != "nominal_load"]
+    return (*dict.fromkeys(found), "nominal_load", "lambda_Fz0", *force, LAMBDA_MUY)
 
 
 def parse_block(name: str, raw: object, where: str) -> TyreBlock:
@@ -178,9 +232,15 @@ def parse_block(name: str, raw: object, where: str) -> TyreBlock:
     if "nominal_load" not in coefficients:
         raise InputError(f"{where}: missing nominal_load, the tyre's nominal vertical load Fz0 (N)")
     coefficients.setdefault("lambda_Fz0", 1.0)
-    for key in ("nominal_load", "lambda_Fz0"):
-        if not coefficients[key] > 0:
+    for key in ("nominal_load", "lambda_Fz0", LAMBDA_MUY, *_POSITIVE):
+        if key in coefficients and not coefficients[key] > 0:
             raise InputError(f"{where}: {key}: must be greater than zero, got {raw[key]!r}")
+    for key in _CURVATURE:
+        if key in coefficients and not coefficients[key] <= 1:
+            raise InputError(
+                f"{where}: {key}: must be at most 1, got {raw[key]!r}; the Magic Formula's "
+                "curvature factor E is at most 1"
+            )
     gives = []
     for axle in BLOCKS[name]:
         present = [p for p in COEFFICIENTS[axle] if p in coefficients]
@@ -212,9 +272,31 @@ def without_other_ways(
     if axle not in WAYS:
         return values, tyres
     keep = {k: v for k, v in values.items() if k == key or k not in WAYS[axle]}
+    return keep, _without(tyres, (axle,))
+
+
+def _without(tyres: Mapping[str, TyreBlock], axles: tuple[str, ...]) -> dict[str, TyreBlock]:
+    """``tyres`` giving none of ``axles``: a block left giving nothing is dropped, but for
+    one that is the nonlinear model's tyre."""
     blocks = {}
     for name, block in tyres.items():
-        gives = tuple(g for g in block.gives if g != axle)
-        if gives:
+        gives = tuple(g for g in block.gives if g not in axles)
+        if gives or block.is_tyre:
             blocks[name] = replace(block, gives=gives) if gives != block.gives else block
-    return keep, blocks
+    return blocks
+
+
+def yielding(values: Mapping[str, float], tyres: Mapping[str, TyreBlock]) -> dict[str, TyreBlock]:
+    """``tyres`` with each whole Magic Formula tyre giving no stiffness that a key gives.
+
+    A kart file may give a stiffness by its key beside a tyre block that is the nonlinear
+    model's tyre (``kartcli import`` writes both, the stiffness linearised at fastest-lap's
+    gravity): the key gives the linear model's stiffness, as a ``--set`` of it would. A
+    block that is no such tyre stays one of the ways of giving the stiffness, and giving
+    it twice is refused.
+    """
+    given = tuple(a for a in STIFFNESS_KEYS if a in values or TYRE_KEY[a] in values)
+    return {
+        name: _without({name: block}, given)[name] if block.is_tyre else block
+        for name, block in tyres.items()
+    }

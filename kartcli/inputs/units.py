@@ -64,6 +64,8 @@ FACTORS: dict[str, dict[str, Factor]] = {
     },
     "slip stiffness": {"N": (1, 1), "kN": (1000, 1)},
     "force": {"N": (1, 1), "kN": (1000, 1)},
+    "area": {"m²": (1, 1), "cm²": (1, 10_000)},
+    "density": {"kg/m³": (1, 1), "g/cm³": (1000, 1)},
     "fraction": {"": (1, 1), "%": (1, 100)},
     "speed": {"m/s": (1, 1), "km/h": (1000, 3600), "mph": (1_609_344, 3_600_000)},
     "angle": {"rad": (1, 1), "deg": DEGREE, "mrad": (1, 1000)},
@@ -90,6 +92,8 @@ _ALIASES: dict[str, dict[str, str]] = {
     "angle": {"°": "deg"},
     "acceleration": {"m/s^2": "m/s²", "m/s2": "m/s²"},
     "angular velocity": {"°/s": "deg/s", "dps": "deg/s"},
+    "area": {"m^2": "m²", "m2": "m²"},
+    "density": {"kg/m^3": "kg/m³", "kg/m3": "kg/m³"},
     "ratio": {":1": ""},
 }
 

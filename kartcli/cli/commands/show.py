@@ -62,6 +62,7 @@ def rows(configs: list[KartConfig]) -> Result:
                 given = config.origins[key].override
                 origin = "--set" if given else config.sources.get(key, "file")
                 unused = " (unused by the model)" if config.unused(key) else ""
+                unused = unused or ("" if KEYS[key].linear else " (nonlinear model)")
                 si_unit = KEYS[key].si_unit
                 found.append(_row(config, key, config.values[key], si_unit, origin + unused))
         derived = geometry(config.kart)
