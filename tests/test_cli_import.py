@@ -55,7 +55,8 @@ def test_import_writes_every_key_with_where_it_came_from(cli, club: str) -> None
         "  nominal_load: 480.0 N                              # "
         "vehicle/front-tire/nominal-vertical-load",
         "  lambda_Fz0: 1.5                                    # vehicle/front-tire/lambdaFz0",
-        "  pCy1: 1.7                                          # vehicle/front-tire/lateral/pure/pCy1",
+        "  pCy1: 1.7                                          # "
+        "vehicle/front-tire/lateral/pure/pCy1",
     ]
     assert lines[blocks + 9] == (
         "rear_tyre:                                           # vehicle/rear-tire: Magic Formula, "

@@ -455,7 +455,7 @@ def fastest_lap_roll_moment(kc: float, ka: float, kt: float, track: float) -> fl
     kc sl + ka (sl − sr) + kt wl = 0, kc sr + ka (sr − sl) + kt wr = 0, zasym = t φ / 2),
     solved here as a linear system; each tyre pushes kt w, the left one at y = −t/2."""
     zasym = track / 2  # φ = 1 rad, zsym = 0
-    # unknowns sl, sr: (kc + ka + kt) sl − ka sr = −kt (−zasym), −ka sl + (kc + ka + kt) sr = −kt zasym
+    # in sl, sr: (kc + ka + kt) sl − ka sr = kt zasym, −ka sl + (kc + ka + kt) sr = −kt zasym
     matrix = np.array([[kc + ka + kt, -ka], [-ka, kc + ka + kt]])
     sl, sr = np.linalg.solve(matrix, [kt * zasym, -kt * zasym])
     wl, wr = -zasym + sl, zasym + sr
