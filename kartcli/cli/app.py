@@ -33,6 +33,8 @@ COMMANDS = (
     "understeer",
     "turn",
     "critical-speed",
+    "limit",
+    "handling",
     "stability",
     "step-steer",
     "frequency-response",

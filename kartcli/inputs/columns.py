@@ -58,7 +58,11 @@ COLUMNS: dict[str, Column] = {
         "share a stem",
         rank=KEY,
     ),
-    "model": _text("kart, or ordinary (the same kart with an open differential: no Mz2)", rank=KEY),
+    "model": _text(
+        "kart, or ordinary (the same kart with an open differential: no Mz2); nonlinear for "
+        "the nonlinear model's kart",
+        rank=KEY,
+    ),
     "manoeuvre": _text("constant-speed, constant-radius or constant-steer", rank=SECONDARY),
     "behaviour": _text("understeer, neutral or oversteer (sign of the understeer gradient)"),
     "speed": Column("m/s", "km/h", KMH, "forward speed u", rank=2),
@@ -346,6 +350,60 @@ COLUMNS: dict[str, Column] = {
         "half-width of the measured gradient's 95 % confidence interval",
         header="± 95 %",
     ),
+    # The nonlinear steady state (limit, handling, turn --model nonlinear; docs/model.md,
+    # "Nonlinear steady state").
+    "max_lateral_acceleration": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the largest a_y with a steady turn: the grip limit",
+        header="max a_y",
+    ),
+    "steer_at_limit": Column(
+        "rad", "deg", 1 / DEGREE, "δ of the steady turn at the grip limit", header="steer at limit"
+    ),
+    "limit_behaviour": _text(
+        "what ends the steady turns: tip, unstable, understeer (the front axle limits) or "
+        "oversteer (the rear)",
+        header="at the limit",
+    ),
+    "rear_lift_lateral_acceleration": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "a_y at which the inner rear wheel lifts; null: not before the limit",
+        header="rear lifts at",
+    ),
+    "front_lift_lateral_acceleration": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "a_y at which the inner front wheel lifts; null: not before the limit",
+        header="front lifts at",
+    ),
+    "understeer_gradient_linear": Column(
+        "rad/(m/s²)",
+        "deg/g",
+        STANDARD_GRAVITY / DEGREE,
+        "K at a_y → 0, constant speed: the linear model's",
+        header="K linear",
+        rank=0,
+    ),
+    "front_inner_load": Column("N", "N", 1.0, "vertical load on the inner front tyre"),
+    "front_outer_load": Column("N", "N", 1.0, "vertical load on the outer front tyre"),
+    "rear_inner_load": Column("N", "N", 1.0, "vertical load on the inner rear tyre; 0 lifted"),
+    "rear_outer_load": Column("N", "N", 1.0, "vertical load on the outer rear tyre"),
+    "inner_rear_slip_ratio": Column(
+        "",
+        "%",
+        100.0,
+        "κ = w / Vx − 1 of the inner rear tyre (w: the locked axle's speed)",
+        header="inner κ",
+    ),
+    "outer_rear_slip_ratio": Column("", "%", 100.0, "κ of the outer rear tyre", header="outer κ"),
+    "rear_slip_power": Column("W", "W", 1.0, "Σ Fx (w − Vx) over the rear tyres: lost in slip"),
+    "rear_lift": _text("true when the inner rear wheel is off the ground"),
+    "front_lift": _text("true when the inner front wheel is off the ground"),
     # Kart-file keys, as they appear in sweep columns: declared with the key.
     **{
         key: Column(
