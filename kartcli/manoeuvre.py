@@ -66,3 +66,11 @@ class ModelChoice(StrEnum):
     kart = "kart"
     ordinary = "ordinary"
     both = "both"
+
+
+class TurnModel(StrEnum):
+    """The model ``turn`` solves: the paper's linear one (the kart and its ordinary
+    counterpart) or the nonlinear steady state (docs/model.md, "Nonlinear steady state")."""
+
+    linear = "linear"
+    nonlinear = "nonlinear"

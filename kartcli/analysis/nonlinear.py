@@ -10,6 +10,7 @@ point, never a number.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -219,7 +220,7 @@ def handling_rows(
     for config, kart in karts(configs):
         diagram: Handling = nonlinear.handling(kart, speeds, points)
         status = diagram.equilibrium.status
-        _converged(config, status, lambda i: _handling_point(diagram, speeds, i, points))
+        _converged(config, status, functools.partial(_handling_point, diagram, speeds, points))
         for j, u in enumerate(speeds):
             rows = []
             for k in range(points):
@@ -238,7 +239,7 @@ def handling_rows(
     return Result(title, HANDLING_COLUMNS, found, notes), curves
 
 
-def _handling_point(diagram: Handling, speeds: Any, flat: int, points: int) -> str:
+def _handling_point(diagram: Handling, speeds: Any, points: int, flat: int) -> str:
     j, k = divmod(flat, points)
     a = diagram.limit.max_lateral_acceleration[j] * k / max(points - 1, 1)
     return f"{_speed(speeds[j])}, lateral_acceleration {engineering('lateral_acceleration', a)}"

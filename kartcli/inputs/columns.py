@@ -389,10 +389,18 @@ COLUMNS: dict[str, Column] = {
         header="K linear",
         rank=0,
     ),
-    "front_inner_load": Column("N", "N", 1.0, "vertical load on the inner front tyre"),
-    "front_outer_load": Column("N", "N", 1.0, "vertical load on the outer front tyre"),
-    "rear_inner_load": Column("N", "N", 1.0, "vertical load on the inner rear tyre; 0 lifted"),
-    "rear_outer_load": Column("N", "N", 1.0, "vertical load on the outer rear tyre"),
+    "front_inner_load": Column(
+        "N", "N", 1.0, "vertical load on the inner front tyre", header="Fz front in", rank=1
+    ),
+    "front_outer_load": Column(
+        "N", "N", 1.0, "vertical load on the outer front tyre", header="Fz front out", rank=1
+    ),
+    "rear_inner_load": Column(
+        "N", "N", 1.0, "vertical load on the inner rear tyre; 0 lifted", header="Fz rear in", rank=1
+    ),
+    "rear_outer_load": Column(
+        "N", "N", 1.0, "vertical load on the outer rear tyre", header="Fz rear out", rank=1
+    ),
     "inner_rear_slip_ratio": Column(
         "",
         "%",
@@ -401,7 +409,14 @@ COLUMNS: dict[str, Column] = {
         header="inner κ",
     ),
     "outer_rear_slip_ratio": Column("", "%", 100.0, "κ of the outer rear tyre", header="outer κ"),
-    "rear_slip_power": Column("W", "W", 1.0, "Σ Fx (w − Vx) over the rear tyres: lost in slip"),
+    "rear_slip_power": Column(
+        "W",
+        "W",
+        1.0,
+        "Σ Fx (w − Vx) over the rear tyres: lost in slip",
+        header="slip power",
+        rank=0,
+    ),
     "rear_lift": _text("true when the inner rear wheel is off the ground"),
     "front_lift": _text("true when the inner front wheel is off the ground"),
     # Kart-file keys, as they appear in sweep columns: declared with the key.

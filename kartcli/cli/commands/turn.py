@@ -26,6 +26,7 @@ from kartcli.cli.options import (
     load,
 )
 from kartcli.errors import InputError
+from kartcli.manoeuvre import TurnModel
 
 if TYPE_CHECKING:
     import numpy as np
@@ -79,6 +80,13 @@ def command(
     lateral_acceleration: Annotated[
         str | None, typer.Option(help="Lateral acceleration(s), e.g. 0.8g or 3:9:3 m/s2.")
     ] = None,
+    model: Annotated[
+        TurnModel,
+        typer.Option(
+            help="linear: the paper's model, kart and ordinary vehicle; nonlinear: Magic "
+            "Formula tyres, load transfer and wheel lift, to the grip limit."
+        ),
+    ] = TurnModel.linear,
     sets: Sets = None,
     fmt: FormatOption = None,
     output: Output = None,
@@ -87,7 +95,8 @@ def command(
 ) -> None:
     """One steady turn placed by any two of --speed, --radius, --steer and
     --lateral-acceleration: steer, slip angles, axle forces, the locked axle's moment,
-    the rear tyres' drive and braking, traction and scrubbed power."""
+    the rear tyres' drive and braking, traction and scrubbed power; with --model nonlinear
+    the wheel loads, slip ratios and lift too."""
     from kartcli.cli.writers import emit
 
     out = destination("turn", fmt, output, columns, strict)
@@ -101,6 +110,11 @@ def command(
         {name: text for name, text in given.items() if text is not None}, warn=out.warn
     )
     karts = load(configs, sets, warn=out.warn)
+    if model is TurnModel.nonlinear:
+        from kartcli.analysis.nonlinear import turn_rows
+
+        emit(turn_rows(karts, placed), out, configs=karts)
+        return
     emit(rows(karts, placed), out, configs=karts)
 
 
