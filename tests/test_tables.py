@@ -30,6 +30,8 @@ TABLES = {
     "step-steer": ["step-steer", "reference", "oversteer", "--speed", "80km/h"],
     "frequency-response": ["frequency-response", "reference", "--speed", "30,80km/h"],
     "turn": ["turn", "reference", "--radius", "10", "--lateral-acceleration", "0.5g"],
+    "limit": ["limit", "lot-kart-2016", "--speed", "30,60km/h"],
+    "handling": ["handling", "lot-kart-2016", "--speed", "60km/h", "--points", "4"],
     "montecarlo": [
         "montecarlo",
         "oversteer",
