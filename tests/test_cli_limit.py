@@ -161,7 +161,7 @@ def test_no_convergence_is_an_error_naming_the_config_and_the_point(cli, monkeyp
 
     real = nonlinear.limit
 
-    def stalls(kart, speed):  # noqa: ANN001, ANN202 - stands in for the solver stalling
+    def stalls(kart, speed):
         found = real(kart, speed)
         status = found.status.copy()
         status[-1] = nonlinear.Status.NO_CONVERGENCE

@@ -123,6 +123,8 @@ def keys_table() -> str:
             required = f"for differential {' and '.join(spec.required_for)}"
         if not spec.used:
             required += ", unused by the model"
+        elif not spec.linear:
+            required = "no, nonlinear model" if spec.default is not None else "nonlinear model"
         plausible = plausible_range(key) if spec.plausible else ""
         lines.append(f"| `{key}` | {spec.meaning} | {units} | {required} | {plausible} |")
     return "\n".join(lines)
@@ -144,6 +146,7 @@ def columns_table() -> str:
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
     from kartcli.analysis import target as target_rows
+    from kartcli.analysis import nonlinear
     from kartcli.cli.commands import (
         check,
         compare,
@@ -168,7 +171,10 @@ def command_columns() -> list[tuple[str, str]]:
     return [
         ("`understeer`", listed(understeer.UNDERSTEER_COLUMNS)),
         ("`turn`", listed(turn.TURN_COLUMNS)),
+        ("`turn --model nonlinear`", listed(nonlinear.TURN_COLUMNS)),
         ("`critical-speed`", listed(critical_speed.CRITICAL_SPEED_COLUMNS)),
+        ("`limit`", listed(nonlinear.LIMIT_COLUMNS)),
+        ("`handling`", listed(nonlinear.HANDLING_COLUMNS)),
         ("`stability`", listed(stability.STABILITY_COLUMNS)),
         ("`step-steer`", listed(step_steer.STEP_COLUMNS)),
         ("`step-steer --history`", listed(step_steer.HISTORY_COLUMNS)),
@@ -204,6 +210,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
     from kartcli.analysis import target as target_rows
+    from kartcli.analysis import nonlinear
     from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
         check,
@@ -226,8 +233,10 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     return {
         "show": [("", show.SHOW_COLUMNS)],
         "understeer": [("", understeer.UNDERSTEER_COLUMNS)],
-        "turn": [("", turn.TURN_COLUMNS)],
+        "turn": [("", turn.TURN_COLUMNS), ("--model nonlinear", nonlinear.TURN_COLUMNS)],
         "critical-speed": [("", critical_speed.CRITICAL_SPEED_COLUMNS)],
+        "limit": [("", nonlinear.LIMIT_COLUMNS)],
+        "handling": [("", nonlinear.HANDLING_COLUMNS)],
         "stability": [("", stability.STABILITY_COLUMNS)],
         "step-steer": [("", step_steer.STEP_COLUMNS), ("--history", step_steer.HISTORY_COLUMNS)],
         "frequency-response": [
