@@ -17,13 +17,20 @@ tyres. What kartcli takes from it, and the frame it is measured in
   with, ``κ = ω R0 / vx − 1``: the rolling radius;
 - the three axle stiffnesses are twice the tyre's Magic Formula slopes
   (:mod:`kartcli.dynamics.tyres`) at each tyre's static load: the axle load from
-  m, a, b and fastest-lap's g = 9.81 m/s², shared by the two tyres.
+  m, a, b and fastest-lap's g = 9.81 m/s², shared by the two tyres;
+- for the nonlinear model: each tyre's whole Magic Formula as a tyre block (a
+  front tyre's lateral coefficients only), ``rear_roll_share`` from the axles'
+  chassis and anti-roll springs in series with the tyres' radial ones
+  (docs/model.md, "Roll share from fastest-lap's axle stiffnesses"), and
+  ``drag_area`` = ``cd × area``, ``air_density`` = ``rho`` of the aerodynamics.
 
 fastest-lap reads every number as SI and ignores ``units`` attributes; a
 ``units`` that names another unit is refused, as fastest-lap would silently
 misread it. An element fastest-lap's kart does not read is refused by name, as
 fastest-lap refuses a file with unused parameters; elements kartcli has no use
-for (engine, brakes, aerodynamics, suspension stiffness) may be absent.
+for (engine, brakes, steering jacking) may be absent, and so may the aerodynamics
+(no drag) and the axles' stiffnesses (no ``rear_roll_share``: the nonlinear model
+then asks for it).
 
 The file is parsed by expat with no document type declaration allowed: the
 declaration is refused on sight, before any entity could be declared, so

@@ -83,8 +83,8 @@ WHAT = {axle: KEYS[axle].dimension or "" for axle in STIFFNESS_KEYS}
 COEFFICIENTS = {axle: _COEFFICIENTS[WHAT[axle]] for axle in STIFFNESS_KEYS}
 
 #: The shape, peak and curvature factors of the force whose slope each kind of stiffness
-#: is: with them a block is the nonlinear model's tyre (docs/model.md, "Nonlinear steady
-#: state"), whose force is ``D sin(C atan(B s − E (B s − atan(B s))))``.
+#: is: with them a block is the nonlinear model's tyre, whose force is
+#: ``D sin(C atan(B s − E (B s − atan(B s))))`` (docs/model.md, "Tyres").
 _FORCE = {
     "cornering stiffness": ("pCy1", "pDy1", "pEy1"),
     "slip stiffness": ("pCx1", "pDx1", "pEx1"),
