@@ -43,6 +43,7 @@ if TYPE_CHECKING:
 
     from kartcli.analysis.result import Result
     from kartcli.inputs import logs
+    from kartcli.dynamics.nonlinear import Equilibrium, NonlinearKart
     from kartcli.inputs.values import Values
 
 #: A speed, radius, steer angle or lateral acceleration as the library takes it: numbers in
@@ -205,20 +206,40 @@ class Kart:
         radius: Given | None = None,
         steer_angle: Given | None = None,
         lateral_acceleration: Given | None = None,
-    ) -> dynamics.Turn:
+        model: str = "linear",
+    ) -> dynamics.Turn | Equilibrium:
         """The steady turn placed by two of speed (m/s), radius (m), steer angle (rad) and
         lateral acceleration (m/s²), each a number in SI or text with units
         (``"40 km/h"``); every quantity of the turn in SI, as ``kartcli turn`` gives it;
         NaN where no steady turn can be held.
 
+        ``model="nonlinear"`` solves the nonlinear steady state (``kartcli turn --model
+        nonlinear``; docs/model.md, "Nonlinear steady state") and returns its
+        :class:`~kartcli.dynamics.nonlinear.Equilibrium`, whose ``status`` says where a
+        point is beyond the grip limit or the kart tips.
+
         Raises
         ------
         ValueError
-            Unless exactly two are given.
+            Unless exactly two are given, or for another ``model``.
+        InputError
+            For the nonlinear model, when the kart file lacks what it needs.
         """
         speed, radius, steer_angle, lateral_acceleration = _operating(
             speed, radius, steer_angle, lateral_acceleration
         )
+        if model == "nonlinear":
+            from kartcli.dynamics import nonlinear
+
+            return nonlinear.steady_turn(
+                self.nonlinear_model,
+                speed=speed,
+                radius=radius,
+                steer_angle=steer_angle,
+                lateral_acceleration=lateral_acceleration,
+            )
+        if model != "linear":
+            raise ValueError(f"unknown model {model!r}; expected 'linear' or 'nonlinear'")
         return dynamics.turn(
             self.model,
             speed=speed,
@@ -226,6 +247,53 @@ class Kart:
             steer_angle=steer_angle,
             lateral_acceleration=lateral_acceleration,
         )
+
+    @property
+    def nonlinear_model(self) -> NonlinearKart:
+        """The nonlinear model's kart (docs/model.md, "Nonlinear steady state"), SI.
+
+        Raises
+        ------
+        InputError
+            When the kart file lacks what the nonlinear model needs (all it lacks, named).
+        """
+        from kartcli.inputs.nonlinear_kart import nonlinear_kart
+
+        return nonlinear_kart(self._config)
+
+    def limit(self, speed: ArrayLike) -> pl.DataFrame:
+        """The grip limit at each speed (m/s), as ``kartcli limit`` gives it: one row per
+        speed, the columns of its output in SI, null where a figure does not exist.
+
+        Raises
+        ------
+        InputError
+            When the kart file lacks what the nonlinear model needs.
+        NotComputableError
+            Where the solver does not converge.
+        """
+        from kartcli.analysis.nonlinear import limit_rows
+
+        result, _ = limit_rows([self._config], np.atleast_1d(_speed(speed)))
+        return _frame(result.rows, result.columns)
+
+    def handling(self, speed: ArrayLike, points: int = 50) -> pl.DataFrame:
+        """The nonlinear handling diagram at each speed (m/s): ``points`` steady turns from
+        straight running to the grip limit, as ``kartcli handling`` gives them (SI).
+
+        Raises
+        ------
+        InputError
+            When the kart file lacks what the nonlinear model needs.
+        NotComputableError
+            Where the solver does not converge.
+        """
+        from kartcli.analysis.nonlinear import handling_rows
+
+        if isinstance(points, bool) or not isinstance(points, int) or points < 2:
+            raise InputError(f"points {points!r}: expected a whole number of at least 2")
+        result, _ = handling_rows([self._config], np.atleast_1d(_speed(speed)), points)
+        return _frame(result.rows, result.columns)
 
     def intercept(
         self,
@@ -828,6 +896,13 @@ def _configs(
     named = [load(c).config for c in listed if not isinstance(c, Kart)]
     labelled = iter(distinct_labels(named))
     return [c.config if isinstance(c, Kart) else next(labelled) for c in listed]
+
+
+def _frame(rows: list[dict[str, Any]], columns: Sequence[str]) -> pl.DataFrame:
+    """Rows of SI values as a DataFrame with ``columns`` in order; None is null."""
+    import polars as pl
+
+    return pl.DataFrame({c: [row.get(c) for row in rows] for c in columns}, strict=False)
 
 
 def _axis(name: str, values: str | Sequence[float] | ArrayLike, max_points: int) -> Values:

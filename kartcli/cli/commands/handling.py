@@ -105,9 +105,9 @@ def handling_diagram(
         colour = colours[index % len(colours)]
         if not curve.rows:
             continue
-        ay = np.array([float(r["lateral_acceleration"] or 0.0) for r in curve.rows])  # type: ignore[arg-type]
-        diff = np.array([float(r["slip_angle_difference"] or 0.0) for r in curve.rows])  # type: ignore[arg-type]
-        steer = np.array([float(r["steer_angle"] or 0.0) for r in curve.rows])  # type: ignore[arg-type]
+        ay = np.array([float(r["lateral_acceleration"] or 0.0) for r in curve.rows])
+        diff = np.array([float(r["slip_angle_difference"] or 0.0) for r in curve.rows])
+        steer = np.array([float(r["steer_angle"] or 0.0) for r in curve.rows])
         g = ay / STANDARD_GRAVITY
         top = max(top, float(g.max()))
         label = f"{names.get(curve.label, curve.label)}, {curve.speed * KMH:.4g} km/h"
@@ -132,11 +132,11 @@ def handling_diagram(
                 xytext=(2, 3 + 9 * index),
                 textcoords="offset points",
             )
-        for key, marker in (
+        for lifted, marker in (
             ("rear_lift_lateral_acceleration", "^"),
             ("front_lift_lateral_acceleration", "v"),
         ):
-            lift = float(curve.limit[key])
+            lift = float(curve.limit[lifted])
             if np.isfinite(lift):
                 at = float(np.interp(lift, ay, diff))
                 axes.plot(
