@@ -27,7 +27,7 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
-from typing import TYPE_CHECKING, Any, NamedTuple, TypeAlias, cast
+from typing import TYPE_CHECKING, Any, Literal, NamedTuple, TypeAlias, cast, overload
 
 import numpy as np
 
@@ -198,6 +198,28 @@ class Kart:
         self._warn_beyond("understeer gradients", speed, radius)
         self._warn_nonlinear(steer_angle, lateral_acceleration)
         return _array_like(K)
+
+    @overload
+    def turn(
+        self,
+        *,
+        speed: Given | None = None,
+        radius: Given | None = None,
+        steer_angle: Given | None = None,
+        lateral_acceleration: Given | None = None,
+        model: Literal["linear"] = "linear",
+    ) -> dynamics.Turn: ...
+
+    @overload
+    def turn(
+        self,
+        *,
+        speed: Given | None = None,
+        radius: Given | None = None,
+        steer_angle: Given | None = None,
+        lateral_acceleration: Given | None = None,
+        model: Literal["nonlinear"],
+    ) -> Equilibrium: ...
 
     def turn(
         self,

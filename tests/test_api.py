@@ -385,13 +385,13 @@ def test_the_nonlinear_figures_are_the_command_lines(cli) -> None:
     """Kart.limit, Kart.handling and Kart.turn(model="nonlinear") give what limit, handling
     and turn --model nonlinear write, as DataFrames (limit, handling) in SI."""
     kart = kartcli.load("lot-kart-2016")
-    limit = kart.limit([40 / 3.6, 60 / 3.6])
+    limit = kart.limit(np.array([40 / 3.6, 60 / 3.6]))
     assert limit.to_dicts() == cli_json(cli, "limit", "lot-kart-2016", "--speed", "40,60km/h")
     handling = kart.handling(60 / 3.6, points=4)
     assert handling.to_dicts() == cli_json(
         cli, "handling", "lot-kart-2016", "--speed", "60km/h", "--points", "4"
     )
-    turn = kart.turn(speed=60 / 3.6, lateral_acceleration=[5.0, 30.0], model="nonlinear")
+    turn = kart.turn(speed=60 / 3.6, lateral_acceleration=np.array([5.0, 30.0]), model="nonlinear")
     (held, beyond) = cli_json(
         cli, "turn", "lot-kart-2016", "--model", "nonlinear", "--speed", "60km/h",
         "--lateral-acceleration", "5,30m/s2",
@@ -403,9 +403,9 @@ def test_the_nonlinear_figures_are_the_command_lines(cli) -> None:
 
 def test_the_nonlinear_model_of_a_kart_without_its_keys_is_refused() -> None:
     kart = kartcli.load("reference")
-    with pytest.raises(kartcli.InputError, match="^reference: the nonlinear model needs"):
+    with pytest.raises(kartcli.InputError, match=r"^reference: the nonlinear model needs"):
         kart.limit(15.0)
     with pytest.raises(ValueError, match="unknown model 'nonlinar'"):
-        kart.turn(speed=15.0, radius=30.0, model="nonlinar")
+        kart.turn(speed=15.0, radius=30.0, model="nonlinar")  # type: ignore[call-overload]
     with pytest.raises(kartcli.InputError, match="points 1: expected a whole number"):
         kartcli.load("lot-kart-2016").handling(15.0, points=1)

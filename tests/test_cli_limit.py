@@ -180,3 +180,41 @@ def test_a_bad_speed_is_refused(cli) -> None:
     run = cli("limit", "lot-kart-2016", "--speed", "-10km/h")
     assert run.exit_code == ExitStatus.USAGE and run.stdout == ""
     assert run.stderr.startswith("kartcli: error: --speed")
+
+
+def test_sweep_takes_the_limit_figures_as_limit_gives_them(cli) -> None:
+    run = cli(
+        "sweep", "lot-kart-2016", "--vary", "speed=40,60km/h", "--vary",
+        "rear_roll_share=0.74,0.95", "--vary", "cg_height=330mm", "--figures",
+        "max_lateral_acceleration,steer_at_limit,rear_lift_lateral_acceleration", "-f", "json",
+    )  # fmt: skip
+    assert run.exit_code == 0, run.stderr
+    rows = [r for r in json.loads(run.stdout) if r["model"] == "kart"]
+    ordinary = [r for r in json.loads(run.stdout) if r["model"] == "ordinary"]
+    assert all(r["max_lateral_acceleration"] is None for r in ordinary)
+    for row in rows:
+        share = row["rear_roll_share"]
+        (limit,) = json.loads(
+            cli(
+                "limit", "lot-kart-2016", "--speed", f"{row['speed']!r}", "--set",
+                f"rear_roll_share={share!r}", "--set", "cg_height=330mm", "-f", "json",
+            ).stdout
+        )  # fmt: skip
+        for name in ("max_lateral_acceleration", "steer_at_limit"):
+            assert row[name] == pytest.approx(limit[name], rel=1e-9), name
+        lift = limit["rear_lift_lateral_acceleration"]
+        assert (row["rear_lift_lateral_acceleration"] is None) == (lift is None)
+        if lift is not None:
+            assert row["rear_lift_lateral_acceleration"] == pytest.approx(lift, rel=1e-9)
+    assert any(r["rear_lift_lateral_acceleration"] is not None for r in rows)
+
+
+def test_a_sweep_of_a_limit_figure_needs_the_nonlinear_keys_and_is_not_taken_by_default(
+    cli,
+) -> None:
+    run = cli("sweep", "reference", "--vary", "speed=40km/h", "--figures",
+              "max_lateral_acceleration")  # fmt: skip
+    assert run.exit_code == ExitStatus.USAGE and run.stdout == ""
+    assert run.stderr.startswith("kartcli: error: reference: the nonlinear model needs")
+    default = cli("sweep", "lot-kart-2016", "--vary", "speed=40km/h", "-f", "csv")
+    assert default.exit_code == 0 and "max_lateral_acceleration" not in default.stdout

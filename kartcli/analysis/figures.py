@@ -38,6 +38,8 @@ from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 if TYPE_CHECKING:
     import numpy.typing as npt
 
+    from kartcli.dynamics.nonlinear import Limit, NonlinearKart
+
 Array: TypeAlias = "npt.NDArray[Any]"
 
 
@@ -63,11 +65,40 @@ class Evaluation:
         grid: dict[str, Array],
         manoeuvre: Manoeuvre | str,
         test: Transient = DEFAULT_TEST,
+        nonlinear: NonlinearKart | None = None,
     ) -> None:
         self.kart = kart
         self.grid = grid
         self.manoeuvre = Manoeuvre.parse(manoeuvre)
         self.test = test
+        #: The nonlinear model's kart of the same keys, for the limit figures; None for
+        #: the ordinary counterpart, which has none.
+        self.nonlinear = nonlinear
+
+    @functools.cached_property
+    def limit(self) -> Limit:
+        """The grip limit at the grid's speeds (:func:`kartcli.dynamics.nonlinear.limit`).
+
+        Raises
+        ------
+        NotComputableError
+            Without a nonlinear kart, or where the nonlinear solver does not converge.
+        """
+        from kartcli.dynamics import nonlinear
+        from kartcli.errors import NotComputableError
+
+        speed = np.asarray(self.grid["speed"], dtype=float)
+        if self.nonlinear is None:
+            raise NotComputableError("the limit figures need the nonlinear model's kart")
+        found = nonlinear.limit(self.nonlinear, speed)
+        stalled = np.asarray(found.status) == nonlinear.Status.NO_CONVERGENCE
+        if stalled.any():
+            at = float(np.broadcast_to(speed, stalled.shape)[stalled].flat[0])
+            raise NotComputableError(
+                f"the nonlinear steady state did not converge at speed {at:g} m/s (away from "
+                "the grip limit); kartcli gives no value rather than a wrong one"
+            )
+        return found
 
     @functools.cached_property
     def modes(self) -> dynamics.Modes:
@@ -190,6 +221,10 @@ class Figure:
         when asked for by name (each point solves a step-steer test).
     aliases : tuple of Alias
         Other names of the figure under a manoeuvre.
+    nonlinear : bool
+        A figure of the nonlinear steady state (the grip limit): its evaluation needs the
+        kart's nonlinear model (:attr:`Evaluation.nonlinear`), which the kart file must
+        give the keys of.
     """
 
     name: str
@@ -204,6 +239,7 @@ class Figure:
     absent: tuple[Absence, ...] = ()
     transient: bool = False
     aliases: tuple[Alias, ...] = ()
+    nonlinear: bool = False
 
     @property
     def column(self) -> Column:
@@ -378,6 +414,48 @@ def _of_frequency(output: str, metric: str) -> Figure:
     )
 
 
+def _no_nonlinear(e: Evaluation) -> Array:
+    return np.full(np.shape(e.grid["speed"]), e.nonlinear is None)
+
+
+#: The ordinary counterpart (an open differential) has no nonlinear model, and only a
+#: sweep builds the kart's so far.
+_NO_NONLINEAR = Absence(
+    "no nonlinear model: the ordinary counterpart has none, and of the commands that take "
+    "figures only sweep evaluates the limit figures so far",
+    _no_nonlinear,
+)
+
+
+def _not_lifted(wheel: str) -> Absence:
+    """A wheel that does not lift before the limit lifts at no a_y a turn can hold: +inf,
+    above every minimum."""
+
+    def where(e: Evaluation) -> Array:
+        if e.nonlinear is None:
+            return np.zeros(np.shape(e.grid["speed"]), dtype=bool)
+        lift = np.asarray(getattr(e.limit, f"{wheel}_lift_lateral_acceleration"), dtype=float)
+        reached = np.asarray(e.limit.status) == 0  # a limit, and no lift before it
+        missing: Array = np.isnan(lift) & reached
+        return missing
+
+    return Absence(f"the inner {wheel} wheel does not lift before the grip limit", where, math.inf)
+
+
+def _of_limit(name: str, description: str, si_unit: str, *absent: Absence) -> Figure:
+    """A figure of the grip limit at a speed (docs/model.md, "The limit"): the nonlinear
+    steady state of the kart; NaN for the ordinary counterpart."""
+
+    def compute(e: Evaluation) -> Any:
+        if e.nonlinear is None:
+            return np.full(np.shape(e.grid["speed"]), np.nan)
+        return getattr(e.limit, name)
+
+    return Figure(
+        name, description, si_unit, compute, SPEED, absent=(_NO_NONLINEAR, *absent), nonlinear=True
+    )
+
+
 def _of_modes(name: str, description: str, si_unit: str, **declared: Any) -> Figure:
     """A property of the state matrix of straight running at a speed (docs/model.md,
     "Stability of straight running")."""
@@ -522,6 +600,22 @@ _REGISTRY = (
         transient=True,
     ),
     *(_of_frequency(output, metric) for output in _OUTPUTS for metric in _FREQUENCY_METRICS),
+    _of_limit(
+        "max_lateral_acceleration", "the grip limit: the largest a_y with a steady turn", "m/s²"
+    ),
+    _of_limit("steer_at_limit", "steer angle of the steady turn at the grip limit", "rad"),
+    _of_limit(
+        "rear_lift_lateral_acceleration",
+        "a_y at which the inner rear wheel lifts",
+        "m/s²",
+        _not_lifted("rear"),
+    ),
+    _of_limit(
+        "front_lift_lateral_acceleration",
+        "a_y at which the inner front wheel lifts",
+        "m/s²",
+        _not_lifted("front"),
+    ),
 )
 #: Where a message that cuts the list of figures sends the reader for all of them.
 FIGURE_LIST = "`kartcli figures`"

@@ -18,6 +18,8 @@ import numpy as np
 if TYPE_CHECKING:
     import numpy.typing as npt
 
+    from kartcli.dynamics.nonlinear import NonlinearKart
+
 from kartcli import dynamics
 from kartcli.analysis.figures import (
     DEFAULT_TEST,
@@ -42,7 +44,7 @@ from kartcli.inputs.karts import (
     kart_of,
     without_alternatives,
 )
-from kartcli.inputs.tyre_keys import TYRE_KEY
+from kartcli.inputs.tyre_keys import TYRE_KEY, TyreBlock
 from kartcli.inputs.values import LinearRange, Values, unknown_variable
 from kartcli.interrupts import raise_if_stopped, stops_deferred
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
@@ -206,9 +208,12 @@ def _figures(
     names: Sequence[str] | None, varied: set[str], manoeuvre: Manoeuvre, spelling: Spelling
 ) -> tuple[str, ...]:
     if names is None:
-        # a transient figure solves a step-steer test per point: only when named
+        # a transient figure solves a step-steer test per point, a limit figure follows
+        # the nonlinear branch to its fold: only when named
         names = [
-            n for n, f in FIGURES.items() if not f.transient and set(f.needs(manoeuvre)) <= varied
+            n
+            for n, f in FIGURES.items()
+            if not (f.transient or f.nonlinear) and set(f.needs(manoeuvre)) <= varied
         ]
         return tuple(names)
     if not names:
@@ -246,12 +251,39 @@ def _figures(
     return tuple(names)
 
 
-def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[str, dynamics.Kart]:
-    """The kart (and ordinary) arrays for one chunk of grid points."""
+def _keys(
+    plan: Plan, config: KartConfig, columns: dict[str, Array]
+) -> tuple[dict[str, Any], dict[str, TyreBlock]]:
+    """The key values (arrays for the varied ones) and tyre blocks of one chunk."""
     values, tyres = config.values, config.tyres
     for axis in plan.axes:  # a varied key replaces the way the file gives what it gives
         values, tyres = without_alternatives(axis.name, values, tyres)
-    used: dict[str, Any] = {**values, **{k: v for k, v in columns.items() if k in KEYS}}
+    return {**values, **{k: v for k, v in columns.items() if k in KEYS}}, tyres
+
+
+def _nonlinear(
+    plan: Plan, config: KartConfig, columns: dict[str, Array], kart: dynamics.Kart
+) -> NonlinearKart | None:
+    """The nonlinear model's kart of one chunk, when a figure of the plan needs it.
+
+    Raises
+    ------
+    InputError
+        When the config lacks what the nonlinear model needs, naming all it lacks.
+    """
+    if not any(FIGURES[name].nonlinear for name in plan.figures):
+        return None
+    from kartcli.inputs.nonlinear_kart import nonlinear_kart_of
+
+    used, tyres = _keys(plan, config, columns)
+    where = {key: origin.where for key, origin in config.origins.items()}
+    where |= {a.name: plan.spelling("vary", key=a.name) for a in plan.axes if a.name in KEYS}
+    return nonlinear_kart_of(kart, used, tyres, config.source, where)
+
+
+def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[str, dynamics.Kart]:
+    """The kart (and ordinary) arrays for one chunk of grid points."""
+    used, tyres = _keys(plan, config, columns)
     try:
         kart, _ = kart_of(used, tyres, config.differential)
     except dynamics.ParameterError as error:
@@ -320,7 +352,12 @@ def chunks(plan: Plan, config: KartConfig, tally: Tally) -> Iterator[dict[str, A
             name: np.repeat(values, n_models) for name, values in grid.items()
         }
         columns["model"] = np.tile(np.arange(n_models, dtype=np.uint8), len(flat))
-        evaluations = [Evaluation(kart, grid, plan.manoeuvre, plan.test) for kart in karts.values()]
+        # the ordinary counterpart has no nonlinear model
+        nonlinear = _nonlinear(plan, config, grid, karts["kart"]) if "kart" in karts else None
+        evaluations = [
+            Evaluation(kart, grid, plan.manoeuvre, plan.test, nonlinear if m == "kart" else None)
+            for m, kart in karts.items()
+        ]
         for name in plan.figures:
             per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
             column = per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
@@ -372,8 +409,13 @@ def fit(plan: Plan, configs: list[KartConfig]) -> Plan:
 
 
 def _cannot(plan: Plan, name: str, config: KartConfig, first: dict[str, Array]) -> str | None:
-    """Why a figure cannot be computed for a config on this grid; None when it can."""
-    for kart in _karts(plan, config, first).values():
+    """Why a figure cannot be computed for a config on this grid; None when it can. A
+    config that lacks the nonlinear model's keys for a limit figure is refused here,
+    before any work."""
+    karts = _karts(plan, config, first)
+    if FIGURES[name].nonlinear and "kart" in karts:
+        _nonlinear(plan, config, first, karts["kart"])
+    for kart in karts.values():
         try:
             FIGURES[name].compute(Evaluation(kart, first, plan.manoeuvre))
         except dynamics.OperatingPointError as error:
