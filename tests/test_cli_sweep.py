@@ -63,8 +63,11 @@ def test_every_figure_against_the_core(cli) -> None:
     run = cli("sweep", "oversteer", "--vary", "speed=5,25,45", "--model", "kart", "-f", "csv")
     header, rows = read_csv(run.stdout)
     assert header[:3] == ["config", "speed", "model"]
-    # the transient figures solve a step test per point: only when named (below)
-    assert header[3:] == [name for name, figure in FIGURES.items() if not figure.transient]
+    # the transient figures solve a step test per point, the limit figures the nonlinear
+    # model's branch to its fold: only when named (below; tests/test_cli_limit.py)
+    assert header[3:] == [
+        name for name, figure in FIGURES.items() if not (figure.transient or figure.nonlinear)
+    ]
     kart = load_kart("oversteer").kart
     for row in rows:
         u = number(row["speed"])
