@@ -218,3 +218,36 @@ def test_a_sweep_of_a_limit_figure_needs_the_nonlinear_keys_and_is_not_taken_by_
     assert run.stderr.startswith("kartcli: error: reference: the nonlinear model needs")
     default = cli("sweep", "lot-kart-2016", "--vary", "speed=40km/h", "-f", "csv")
     assert default.exit_code == 0 and "max_lateral_acceleration" not in default.stdout
+
+
+def test_check_judges_the_limit_figures_of_configs_together(cli, tmp_path: Path) -> None:
+    """Two configs stacked as check stacks them: each judged on its own limit (as `limit`
+    gives it), a wheel that does not lift counting as +∞, and a miss exits 4."""
+    club = tmp_path / "club.yaml"
+    assert cli("import", "club-kart.xml", "-o", str(club)).exit_code == 0
+    spec = tmp_path / "limits.yaml"
+    spec.write_text(
+        "configs: [lot-kart-2016, club.yaml]\nrequirements:\n"
+        "  - figure: max_lateral_acceleration\n    speed: 40,60km/h\n    min: 1.35 g\n"
+        "  - figure: rear_lift_lateral_acceleration\n    speed: 60km/h\n    min: 1.2 g\n"
+    )
+    run = cli("check", str(spec), "-f", "csv")
+    assert run.exit_code == ExitStatus.CHECK_FAILED
+    _, rows = read_csv(run.stdout)
+    for config, name in (("lot-kart-2016", "lot-kart-2016"), ("club", str(club))):
+        limits = limit_csv(cli, name, "--speed", "40,60km/h")
+        judged = [r for r in rows if r["config"] == config]
+        for row, limit in zip(judged[:2], limits, strict=True):
+            assert number(row["value"]) == pytest.approx(
+                number(limit["max_lateral_acceleration"]), rel=1e-6
+            )
+            assert row["passed"] == ("true" if number(row["value"]) >= 1.35 * G else "false")
+        lift = judged[2]
+        assert lift["value"] == "" and lift["passed"] == "true"
+        assert lift["note"] == (
+            "none (the inner rear wheel does not lift before the grip limit): counts as +∞"
+        )
+    spec.write_text(spec.read_text().replace("club.yaml", "reference"))
+    refused = cli("check", str(spec))
+    assert refused.exit_code == ExitStatus.USAGE and refused.stdout == ""
+    assert "reference: the nonlinear model needs" in refused.stderr

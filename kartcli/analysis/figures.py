@@ -90,7 +90,7 @@ class Evaluation:
         speed = np.asarray(self.grid["speed"], dtype=float)
         if self.nonlinear is None:
             raise NotComputableError("the limit figures need the nonlinear model's kart")
-        found = nonlinear.limit(self.nonlinear, speed)
+        found = _limit_of(self.nonlinear, speed)
         stalled = np.asarray(found.status) == nonlinear.Status.NO_CONVERGENCE
         if stalled.any():
             at = float(np.broadcast_to(speed, stalled.shape)[stalled].flat[0])
@@ -126,6 +126,41 @@ class Evaluation:
         """The frequency-response metrics of the yaw rate and lateral acceleration at the
         grid's speeds."""
         return transient.frequency_response(self.kart, self.grid["speed"])
+
+
+def _limit_of(kart: NonlinearKart, speed: Array) -> Limit:
+    """:func:`kartcli.dynamics.nonlinear.limit` of a kart whose fields (and its tyres')
+    broadcast against ``speed`` in any number of dimensions (``check`` stacks configs
+    along the first): solved flat, one lane per point, and shaped back."""
+    import dataclasses
+
+    from kartcli.dynamics import nonlinear
+
+    def leaves(obj: Any) -> Iterator[Any]:
+        for f in dataclasses.fields(obj):
+            value = getattr(obj, f.name)
+            yield from leaves(value) if dataclasses.is_dataclass(value) else (value,)
+
+    shape = np.broadcast_shapes(np.shape(speed), *(np.shape(v) for v in leaves(kart)))
+
+    def flat(obj: Any) -> Any:
+        if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+            return dataclasses.replace(
+                obj, **{f.name: flat(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+            )
+        return np.broadcast_to(np.asarray(obj, dtype=float), shape).ravel()
+
+    found = nonlinear.limit(flat(kart), np.broadcast_to(speed, shape).ravel())
+
+    def shaped(value: Any) -> Any:
+        if isinstance(value, tuple):  # the equilibrium at the limit
+            named: Any = type(value)
+            return named._make(shaped(v) for v in value)
+        array = np.asarray(value)
+        return array.reshape(shape + array.shape[1:])
+
+    limit: Limit = shaped(found)
+    return limit
 
 
 @dataclass(frozen=True)

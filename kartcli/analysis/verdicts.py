@@ -22,6 +22,7 @@ if TYPE_CHECKING:
 
     from kartcli.analysis.requirements import Requirement, Spec
     from kartcli.dynamics import Kart
+    from kartcli.dynamics.nonlinear import NonlinearKart
     from kartcli.inputs.karts import KartConfig
 
 #: The operating variables come from kartcli.manoeuvre, so that one added there
@@ -172,9 +173,16 @@ def _judged_group(
     """:func:`_judged` for configs of one differential; a figure their differential cannot
     give without a point on its handling line is a one-line error naming them."""
     from kartcli import dynamics
+    from kartcli.analysis.figures import FIGURES
 
+    nonlinear = None  # the limit figures' nonlinear karts: the kart's, none for the ordinary
+    if model == "kart" and FIGURES[requirement.figure].nonlinear:
+        from kartcli.inputs.nonlinear_kart import nonlinear_kart, stacked
+
+        nonlinear = stacked([nonlinear_kart(config) for config in configs])
     try:
-        return _judged(requirement, kart if model == "kart" else kart.ordinary(), len(configs))
+        vehicle = kart if model == "kart" else kart.ordinary()
+        return _judged(requirement, vehicle, len(configs), nonlinear)
     except dynamics.OperatingPointError as error:
         names = ", ".join(c.label for c in configs)
         raise InputError(
@@ -212,7 +220,9 @@ class _Points:
     notes: npt.NDArray[np.object_]
 
 
-def _judged(requirement: Requirement, kart: Kart, n_configs: int) -> _Points:
+def _judged(
+    requirement: Requirement, kart: Kart, n_configs: int, nonlinear: NonlinearKart | None = None
+) -> _Points:
     import numpy as np
 
     from kartcli import dynamics
@@ -223,7 +233,10 @@ def _judged(requirement: Requirement, kart: Kart, n_configs: int) -> _Points:
     figure = FIGURES[requirement.figure]
     grid = requirement.grid()
     evaluation = Evaluation(
-        kart, {k: v[np.newaxis, :] for k, v in grid.items()}, requirement.manoeuvre
+        kart,
+        {k: v[np.newaxis, :] for k, v in grid.items()},
+        requirement.manoeuvre,
+        nonlinear=nonlinear,
     )
     shape = (n_configs, requirement.points)
     computed = np.broadcast_to(np.asarray(figure.compute(evaluation)), shape)

@@ -159,3 +159,22 @@ def nonlinear_kart(config: KartConfig) -> NonlinearKart:
     """
     where = {key: origin.where for key, origin in config.origins.items()}
     return nonlinear_kart_of(config.kart, config.values, config.tyres, config.source, where)
+
+
+def stacked(karts: list[NonlinearKart]) -> NonlinearKart:
+    """The karts as one kart of column arrays (kart i in row i, each field of it and of its
+    tyres ``(n, 1)``), broadcasting over points: as ``check`` judges configs together."""
+    import dataclasses
+
+    def stack(items: list[Any]) -> Any:
+        first = items[0]
+        if dataclasses.is_dataclass(first) and not isinstance(first, type):
+            fields = {
+                f.name: stack([getattr(i, f.name) for i in items])
+                for f in dataclasses.fields(first)
+            }
+            return dataclasses.replace(first, **fields)
+        return np.array([float(item) for item in items])[:, np.newaxis]
+
+    found: NonlinearKart = stack(karts)
+    return found
