@@ -208,7 +208,8 @@ class Kart:
         steer_angle: Given | None = None,
         lateral_acceleration: Given | None = None,
         model: Literal["linear"] = "linear",
-    ) -> dynamics.Turn: ...
+    ) -> dynamics.Turn:
+        """The linear model's steady turn."""
 
     @overload
     def turn(
@@ -219,7 +220,8 @@ class Kart:
         steer_angle: Given | None = None,
         lateral_acceleration: Given | None = None,
         model: Literal["nonlinear"],
-    ) -> Equilibrium: ...
+    ) -> Equilibrium:
+        """The nonlinear model's steady turn."""
 
     def turn(
         self,
@@ -922,9 +924,12 @@ def _configs(
 
 def _frame(rows: list[dict[str, Any]], columns: Sequence[str]) -> pl.DataFrame:
     """Rows of SI values as a DataFrame with ``columns`` in order; None is null."""
-    import polars as pl
+    from kartcli.interrupts import stops_deferred
 
-    return pl.DataFrame({c: [row.get(c) for row in rows] for c in columns}, strict=False)
+    with stops_deferred():  # a signal there makes polars panic
+        import polars as pl
+
+        return pl.DataFrame({c: [row.get(c) for row in rows] for c in columns}, strict=False)
 
 
 def _axis(name: str, values: str | Sequence[float] | ArrayLike, max_points: int) -> Values:

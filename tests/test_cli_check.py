@@ -364,7 +364,12 @@ def test_every_figure_of_the_registry_can_be_checked(cli, tmp_path, name, manoeu
         f"  - figure: {name}\n    manoeuvre: {manoeuvre.value}\n    model: both\n"
         f"{fields}    {condition}\n"
     )
-    run, rows = check_csv(cli, spec(tmp_path, body))
+    configs = "[reference, oversteer]"
+    if figure.nonlinear:  # karts with the nonlinear model's keys
+        copy = tmp_path / "lot-copy.yaml"
+        copy.write_text((SHIPPED_DIR / "lot-kart-2016.yaml").read_text(encoding="utf-8"))
+        configs = "[lot-kart-2016, lot-copy.yaml]"
+    run, rows = check_csv(cli, spec(tmp_path, body, configs))
     counts = {"speed": 3, "radius": 2, "steer_angle": 1}  # the values of ``point``
     points = math.prod(counts[v] for v in figure.needs(manoeuvre))
     assert len(rows) == 2 * 2 * points  # two configs, two models
