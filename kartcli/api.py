@@ -723,7 +723,7 @@ def target(
         written,
         warn=lambda message: _warn_user([message]),
     )
-    analysis_target.check_keys(keys)
+    analysis_target.check_keys(keys, nonlinear=any(g.figure.figure.nonlinear for g in goals))
     found = analysis_target.rows(_config(config), goals, keys, ranges)
     _warn_user(found.warnings)
     return _frame(found)

@@ -251,3 +251,29 @@ def test_check_judges_the_limit_figures_of_configs_together(cli, tmp_path: Path)
     refused = cli("check", str(spec))
     assert refused.exit_code == ExitStatus.USAGE and refused.stdout == ""
     assert "reference: the nonlinear model needs" in refused.stderr
+
+
+def test_target_finds_the_roll_share_that_lifts_the_inner_rear_wheel_at_an_acceleration(
+    cli,
+) -> None:
+    """The issue's question, "what rear_roll_share makes it lift at 1.3 g": the share found
+    gives that lift acceleration when `limit` is run with it."""
+    sets = ("--set", "cg_height=330mm")
+    run = cli(
+        "target", "lot-kart-2016", "--figure", "rear_lift_lateral_acceleration", "--speed",
+        "60km/h", "--value", "1.3g", "--adjust", "rear_roll_share", *sets, "-f", "json",
+    )  # fmt: skip
+    assert run.exit_code == 0, run.stderr
+    (solution,) = json.loads(run.stdout)
+    share = solution["value"]
+    assert 0.74 < share < 0.95 and solution["parameter"] == "rear_roll_share"
+    (row,) = limit_csv(
+        cli, "lot-kart-2016", "--speed", "60km/h", *sets, "--set", f"rear_roll_share={share!r}"
+    )
+    assert number(row["rear_lift_lateral_acceleration"]) == pytest.approx(1.3 * G, rel=1e-6)
+    refused = cli(
+        "target", "lot-kart-2016", "--figure", "critical_speed", "--value", "30",
+        "--adjust", "rear_roll_share",
+    )  # fmt: skip
+    assert refused.exit_code == ExitStatus.USAGE
+    assert refused.stderr.startswith("kartcli: error: --adjust rear_roll_share: the model does")

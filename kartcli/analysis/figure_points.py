@@ -38,6 +38,7 @@ from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
 if TYPE_CHECKING:
     from kartcli import dynamics
     from kartcli.dynamics import OperatingPointError
+    from kartcli.dynamics.nonlinear import NonlinearKart
 
 __all__ = [
     "FigureAt",
@@ -106,13 +107,14 @@ class FigureAt:
         """The speed it is taken at, m/s; None for a figure that needs none."""
         return dict(self.point).get("speed")
 
-    def compute(self, kart: dynamics.Kart) -> Any:
-        """The figure of ``kart`` (arrays allowed), SI; NaN where it does not exist."""
+    def compute(self, kart: dynamics.Kart, nonlinear: NonlinearKart | None = None) -> Any:
+        """The figure of ``kart`` (arrays allowed), SI; NaN where it does not exist.
+        ``nonlinear`` is the nonlinear model's kart of the same keys, for a limit figure."""
         if self.label in ALIASES:
             # an alias with no point written in has its own value (K0 itself)
             return ALIASES[self.label][1].compute(kart)
         grid: dict[str, Any] = dict(self.point)
-        return self.figure.compute(Evaluation(kart, grid, self.manoeuvre))
+        return self.figure.compute(Evaluation(kart, grid, self.manoeuvre, nonlinear=nonlinear))
 
 
 def distinct(

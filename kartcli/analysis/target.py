@@ -139,8 +139,17 @@ class Setup:
         bad = np.zeros(shape, dtype=bool)
         for violation in violations:
             bad |= np.broadcast_to(violation.where, shape)
+        nonlinear = None
+        if figure.figure.nonlinear:  # the limit figures: the nonlinear model of the keys
+            from kartcli.inputs.nonlinear_kart import lenient_nonlinear_kart_of
+
+            nonlinear, outside = lenient_nonlinear_kart_of(
+                kart, values, self.tyres, self.config.source
+            )
+            bad |= np.broadcast_to(outside, shape)
         with np.errstate(all="ignore"):
-            found = np.broadcast_to(np.asarray(figure.compute(kart), dtype=float), shape)
+            computed = figure.compute(kart, nonlinear)
+            found = np.broadcast_to(np.asarray(computed, dtype=float), shape)
         return np.where(bad | ~np.isfinite(found), np.nan, found)
 
 
@@ -850,12 +859,19 @@ def bare_target(
     return implausible(text, np.array([si]), dimension, spelling("value"))
 
 
-def check_keys(keys: Sequence[str], spelling: Spelling = PYTHON) -> None:
-    """Refuse a key that is not a numeric key the model uses, or one given twice."""
+def check_keys(
+    keys: Sequence[str], spelling: Spelling = PYTHON, *, nonlinear: bool = False
+) -> None:
+    """Refuse a key that is not a numeric key the model uses, or one given twice: one of
+    the nonlinear model alone only with a limit figure among the goals (``nonlinear``)."""
     from kartcli.errors import choices, suggest
     from kartcli.inputs.keys import KEY_LIST
 
-    numeric = [k for k, s in KEYS.items() if s.dimension is not None and s.used]
+    numeric = [
+        k
+        for k, s in KEYS.items()
+        if s.dimension is not None and (s.linear or (nonlinear and s.nonlinear is not None))
+    ]
     for key in keys:
         if key not in numeric:
             hint = suggest(key, numeric)

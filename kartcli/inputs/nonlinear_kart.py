@@ -124,6 +124,33 @@ def nonlinear_parameters(
     return found
 
 
+def lenient_nonlinear_kart_of(
+    kart: Kart, values: Mapping[str, ArrayLike], tyres: Mapping[str, TyreBlock], source: str
+) -> tuple[NonlinearKart, Any]:
+    """As :func:`nonlinear_kart_of` for a solver or a sampler, whose values may leave the
+    nonlinear keys' ranges: the kart with each such element replaced by a valid value,
+    and a boolean array marking them (their figures are to be discarded).
+
+    Raises
+    ------
+    InputError
+        When the kart lacks what the nonlinear model needs.
+    """
+    bad: Any = False
+    fixed = dict(values)
+    for key in NONLINEAR_KEYS.values():
+        spec = KEYS[key]
+        if key not in values:
+            continue
+        rule, _ = _RULES.get(spec.dimension or "", _POSITIVE)
+        value = np.asarray(values[key], dtype=float)
+        with np.errstate(invalid="ignore"):
+            outside = ~(np.isfinite(value) & rule(value))
+        bad = bad | outside
+        fixed[key] = np.where(outside, 0.5 if spec.dimension == "fraction" else 1.0, value)
+    return nonlinear_kart_of(kart, fixed, tyres, source), bad
+
+
 def nonlinear_kart_of(
     kart: Kart,
     values: Mapping[str, ArrayLike],

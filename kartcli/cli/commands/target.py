@@ -105,7 +105,7 @@ def command(
     if ranges and len(ranges) != len(keys):
         raise InputError("--within: give one range per --adjust, in the same order, or none")
     goals = plan(figures, values, manoeuvre, speed, radius, steer, warn=out.warn)
-    check_keys(keys, SPELLING)
+    check_keys(keys, SPELLING, nonlinear=any(goal.figure.figure.nonlinear for goal in goals))
     (kart,) = load([config], sets, warn=out.warn)
     emit(rows(kart, goals, keys, ranges), out, configs=[kart])
 
