@@ -277,3 +277,33 @@ def test_target_finds_the_roll_share_that_lifts_the_inner_rear_wheel_at_an_accel
     )  # fmt: skip
     assert refused.exit_code == ExitStatus.USAGE
     assert refused.stderr.startswith("kartcli: error: --adjust rear_roll_share: the model does")
+
+
+def test_montecarlo_samples_the_limit_figures_as_limit_gives_them(cli, tmp_path) -> None:
+    """Each sample's max_lateral_acceleration is the limit of the kart with that sample's
+    values, as `limit --set` gives it; a key of the nonlinear model alone is refused
+    without a limit figure."""
+    samples = tmp_path / "samples.csv"
+    run = cli(
+        "montecarlo", "lot-kart-2016", "--tolerance", "rear_roll_share=±0.05", "--tolerance",
+        "cg_height=±20mm", "--figures", "max_lateral_acceleration", "--speed", "60km/h",
+        "--samples", "4", "--seed", "7", "--model", "kart", "--samples-out", str(samples),
+        "-f", "csv",
+    )  # fmt: skip
+    assert run.exit_code == 0, run.stderr
+    _, drawn = read_csv(samples.read_text())
+    assert len(drawn) == 4
+    column = next(c for c in drawn[0] if c.startswith("max_lateral_acceleration"))
+    for sample in drawn[:2]:
+        sets = [f"rear_roll_share={sample['rear_roll_share']}", f"cg_height={sample['cg_height']}"]
+        (row,) = limit_csv(cli, "lot-kart-2016", "--speed", "60km/h", "--set", sets[0],
+                           "--set", sets[1])  # fmt: skip
+        assert number(sample[column]) == pytest.approx(
+            number(row["max_lateral_acceleration"]), rel=1e-6
+        )
+    refused = cli("montecarlo", "lot-kart-2016", "--tolerance", "cg_height=±20mm")
+    assert refused.exit_code == ExitStatus.USAGE
+    assert refused.stderr == (
+        "kartcli: error: --tolerance cg_height: the model does not use cg_height; varying it "
+        "changes nothing (it is the nonlinear model's: ask for a limit figure)\n"
+    )

@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 import zlib
 from collections.abc import Callable, Iterator, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING, Any, TypeAlias
 
 import numpy as np
@@ -53,6 +53,7 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
     from kartcli.analysis.figures import Units
+    from kartcli.dynamics.nonlinear import NonlinearKart
 
 Array: TypeAlias = "npt.NDArray[Any]"
 
@@ -324,11 +325,27 @@ def models(kart: dynamics.Kart, names: tuple[str, ...]) -> dict[str, dynamics.Ka
     return {name: both[name] for name in names}
 
 
-def figure_values(figure: FigureAt, kart: dynamics.Kart, n: int) -> Array:
+def figure_values(
+    figure: FigureAt, kart: dynamics.Kart, n: int, nonlinear: NonlinearKart | None = None
+) -> Array:
     """A figure of a block of karts as a float array of length n; NaN where it does not
-    exist or overflows."""
-    values = np.broadcast_to(np.asarray(figure.compute(kart), dtype=float), (n,))
+    exist or overflows. ``nonlinear`` is the block's nonlinear model, for a limit figure."""
+    values = np.broadcast_to(np.asarray(figure.compute(kart, nonlinear), dtype=float), (n,))
     return np.where(np.isfinite(values), values, np.nan)
+
+
+def _nonlinear(draws: Draws, block: Block, wanted: list[FigureAt]) -> NonlinearKart | None:
+    """The block's nonlinear kart when a limit figure is wanted; a sample outside the
+    nonlinear keys' ranges makes the kart's ``m`` NaN there, so its figures are NaN."""
+    if not any(figure.figure.nonlinear for figure in wanted):
+        return None
+    from kartcli.inputs.nonlinear_kart import lenient_nonlinear_kart_of
+
+    values: dict[str, Any] = {**draws.base, **block.values}
+    kart, outside = lenient_nonlinear_kart_of(block.kart, values, draws.tyres, draws.config.source)
+    if not np.any(outside):
+        return kart
+    return replace(kart, m=np.where(outside, np.nan, kart.m))
 
 
 # ---- statistics ---------------------------------------------------------------------------
@@ -746,16 +763,19 @@ def _blocks(
         block = draws.block(index)
         n = study.block_size(index)
         figures: dict[tuple[str, str], Array] = {}
+        underlying = [*wanted.values(), *(t.event.figure for t in tallies)]
+        limit_kart = _nonlinear(draws, block, underlying) if "kart" in names else None
         for model, kart in models(block.kart, names).items():
+            nonlinear = limit_kart if model == "kart" else None
             for label, figure in wanted.items():
-                figures[model, label] = figure_values(figure, kart, n)
+                figures[model, label] = figure_values(figure, kart, n, nonlinear)
             for tally in tallies:
                 if tally.model != model:
                     continue
-                underlying = tally.event.figure
-                values = figures.get((model, underlying.label))
+                event = tally.event.figure
+                values = figures.get((model, event.label))
                 if values is None:
-                    values = np.broadcast_to(np.asarray(underlying.compute(kart)), (n,))
+                    values = np.broadcast_to(np.asarray(event.compute(kart, nonlinear)), (n,))
                 figures[model, tally.event.label] = tally.event.happens(values)
         yield block, figures
 
@@ -1014,6 +1034,14 @@ def plan(
     same += [(*e.figure.identity, e.label.split("@")[0], e.threshold) for e in events]
     if len(set(same)) != len(same):
         raise InputError(f"{spelling('figures')}: a figure is listed twice")
+    nonlinear = any(f.figure.nonlinear for f in [*chosen, *(e.figure for e in events)])
+    for tolerance in parsed:  # a key of the nonlinear model alone moves only a limit figure
+        if not KEYS[tolerance.key].linear and not nonlinear:
+            raise InputError(
+                f"{spelling('tolerances', key=tolerance.key)}: the model does not use "
+                f"{tolerance.key}; varying it changes nothing (it is the nonlinear model's: "
+                "ask for a limit figure)"
+            )
     return Study(
         parsed,
         distribution,
