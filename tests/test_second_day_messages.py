@@ -11,7 +11,10 @@ import pytest
 from kartcli.inputs.units import STANDARD_GRAVITY
 from tests.conftest import kart_yaml, read_csv
 
-SHIPPED = "formula-clutch, formula-viscous, narrow-rear, oversteer, reference, seat-forward"
+SHIPPED = (
+    "formula-clutch, formula-viscous, lot-kart-2016, narrow-rear, oversteer, reference, "
+    "seat-forward"
+)
 #: What a value written with a decimal comma or thousands separators is told.
 SEPARATORS = "use a decimal point and no separators"
 SLIP = "a slip stiffness (N, kN; a bare number is N)"
