@@ -58,9 +58,9 @@ def test_a_misspelt_config_name_gets_did_you_mean(cli, name: str) -> None:
 
 
 def test_a_name_like_no_config_gets_the_list_only(cli) -> None:
-    run = cli("critical-speed", "go-kart")
+    run = cli("critical-speed", "trolley")
     assert run.stderr == (
-        "kartcli: error: go-kart: no such file, and no shipped config is called that "
+        "kartcli: error: trolley: no such file, and no shipped config is called that "
         f"(shipped: {SHIPPED})\n"
     )
 
