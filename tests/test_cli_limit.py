@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from kartcli.errors import ExitStatus
@@ -306,4 +307,24 @@ def test_montecarlo_samples_the_limit_figures_as_limit_gives_them(cli, tmp_path)
     assert refused.stderr == (
         "kartcli: error: --tolerance cg_height: the model does not use cg_height; varying it "
         "changes nothing (it is the nonlinear model's: ask for a limit figure)\n"
+    )
+
+
+def test_a_sweep_where_the_solver_stalls_names_the_config_and_the_point(cli, monkeypatch) -> None:
+    from kartcli.dynamics import nonlinear
+
+    real = nonlinear.limit
+
+    def stalls(kart, speed):
+        found = real(kart, speed)
+        return found._replace(status=np.full_like(found.status, nonlinear.Status.NO_CONVERGENCE))
+
+    monkeypatch.setattr(nonlinear, "limit", stalls)
+    run = cli("sweep", "lot-kart-2016", "--vary", "speed=60km/h", "--figures",
+              "max_lateral_acceleration", "-f", "csv")  # fmt: skip
+    assert run.exit_code == ExitStatus.NOT_COMPUTABLE
+    assert run.stderr == (
+        "kartcli: error: lot-kart-2016: max_lateral_acceleration: the nonlinear steady state "
+        "did not converge at speed 16.6667 m/s (away from the grip limit); kartcli gives no "
+        "value rather than a wrong one\n"
     )

@@ -359,7 +359,12 @@ def chunks(plan: Plan, config: KartConfig, tally: Tally) -> Iterator[dict[str, A
             for m, kart in karts.items()
         ]
         for name in plan.figures:
-            per_model = [np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations]
+            try:
+                per_model = [
+                    np.broadcast_to(FIGURES[name].compute(e), flat.shape) for e in evaluations
+                ]
+            except NotComputableError as error:  # the nonlinear solver stalled: say where
+                raise NotComputableError(f"{config.source}: {name}: {error}") from None
             column = per_model[0] if n_models == 1 else np.stack(per_model, axis=1).reshape(-1)
             if column.dtype.kind == "f" and not np.isfinite(column).all():
                 # a figure that overflows for an extreme kart is missing, like one
