@@ -42,8 +42,8 @@ if TYPE_CHECKING:
     import polars as pl
 
     from kartcli.analysis.result import Result
-    from kartcli.inputs import logs
     from kartcli.dynamics.nonlinear import Equilibrium, NonlinearKart
+    from kartcli.inputs import logs
     from kartcli.inputs.values import Values
 
 #: A speed, radius, steer angle or lateral acceleration as the library takes it: numbers in
@@ -299,7 +299,7 @@ class Kart:
         from kartcli.analysis.nonlinear import limit_rows
 
         result, _ = limit_rows([self._config], np.atleast_1d(_speed(speed)))
-        return _frame(result.rows, result.columns)
+        return _frame(result)
 
     def handling(self, speed: ArrayLike, points: int = 50) -> pl.DataFrame:
         """The nonlinear handling diagram at each speed (m/s): ``points`` steady turns from
@@ -317,7 +317,7 @@ class Kart:
         if isinstance(points, bool) or not isinstance(points, int) or points < 2:
             raise InputError(f"points {points!r}: expected a whole number of at least 2")
         result, _ = handling_rows([self._config], np.atleast_1d(_speed(speed)), points)
-        return _frame(result.rows, result.columns)
+        return _frame(result)
 
     def intercept(
         self,
@@ -920,16 +920,6 @@ def _configs(
     named = [load(c).config for c in listed if not isinstance(c, Kart)]
     labelled = iter(distinct_labels(named))
     return [c.config if isinstance(c, Kart) else next(labelled) for c in listed]
-
-
-def _frame(rows: list[dict[str, Any]], columns: Sequence[str]) -> pl.DataFrame:
-    """Rows of SI values as a DataFrame with ``columns`` in order; None is null."""
-    from kartcli.interrupts import stops_deferred
-
-    with stops_deferred():  # a signal there makes polars panic
-        import polars as pl
-
-        return pl.DataFrame({c: [row.get(c) for row in rows] for c in columns}, strict=False)
 
 
 def _axis(name: str, values: str | Sequence[float] | ArrayLike, max_points: int) -> Values:

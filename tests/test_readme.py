@@ -145,8 +145,8 @@ def columns_table() -> str:
 
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
-    from kartcli.analysis import target as target_rows
     from kartcli.analysis import nonlinear
+    from kartcli.analysis import target as target_rows
     from kartcli.cli.commands import (
         check,
         compare,
@@ -209,8 +209,8 @@ def command_columns_table() -> str:
 def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
-    from kartcli.analysis import target as target_rows
     from kartcli.analysis import nonlinear
+    from kartcli.analysis import target as target_rows
     from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
         check,
@@ -474,7 +474,7 @@ def test_images_the_pages_show_exist() -> None:
         for path in pages()
         for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", path.read_text())
     ]
-    assert len(images) == 7
+    assert len(images) == 8
     for image in images:
         data = image.read_bytes()
         assert data.startswith(b"\x89PNG") and 5_000 < len(data) < 200_000, image
