@@ -388,3 +388,18 @@ def test_a_vectorised_sweep_of_setups_is_each_setup_alone() -> None:
         assert_allclose(
             swept.rear_lift_lateral_acceleration[i], one.rear_lift_lateral_acceleration, rtol=1e-12
         )
+
+
+def test_kart_fields_of_any_shape_broadcast_with_the_speeds() -> None:
+    shares = np.array([[0.6, 0.7], [0.8, 0.95]])
+    speeds = np.array([12.0, 20.0])
+    grid = limit(replace(LIFTER, roll_share=shares), speeds)
+    assert grid.max_lateral_acceleration.shape == (2, 2)
+    for i in range(2):
+        for j in range(2):
+            one = limit(replace(LIFTER, roll_share=float(shares[i, j])), speeds[j])
+            assert_allclose(
+                grid.max_lateral_acceleration[i, j], one.max_lateral_acceleration, rtol=1e-12
+            )
+    turns = steady_turn(replace(LIFTER, roll_share=shares), speed=speeds, lateral_acceleration=5.0)
+    assert turns.steer_angle.shape == (2, 2)

@@ -23,7 +23,6 @@ call.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, fields, replace
 from enum import IntEnum, StrEnum
 from typing import TYPE_CHECKING, Any, NamedTuple
@@ -223,8 +222,9 @@ class Handling(NamedTuple):
 # --- lanes: every numeric field as an array over the points ---------------------
 
 
-def _lanes(kart: NonlinearKart, n: int) -> NonlinearKart:
-    """The kart with every numeric field (tyres' too) broadcast to shape ``(n,)``."""
+def _lanes(kart: NonlinearKart, shape: tuple[int, ...]) -> NonlinearKart:
+    """The kart with every numeric field (tyres' too) broadcast to ``shape`` and flattened:
+    one lane per point."""
 
     def spread(obj: Any) -> Any:
         values = {}
@@ -233,7 +233,7 @@ def _lanes(kart: NonlinearKart, n: int) -> NonlinearKart:
             if isinstance(value, MagicFormulaTyre):
                 values[f.name] = spread(value)
             else:
-                values[f.name] = np.broadcast_to(np.asarray(value, dtype=float), (n,)).copy()
+                values[f.name] = np.broadcast_to(np.asarray(value, dtype=float), shape).reshape(-1)
         return replace(obj, **values)
 
     return spread(kart)  # type: ignore[no-any-return]
@@ -867,8 +867,7 @@ def steady_turn(
         )
     kinds: tuple[str, str] = tuple(given)  # type: ignore[assignment]
     shape = tuple(np.broadcast_shapes(_kart_shape(kart), *(np.shape(v) for v in given.values())))
-    n = math.prod(shape)
-    lanes = _lanes(kart, n)
+    lanes = _lanes(kart, shape)
     end = np.stack([_flat(value, shape) for value in given.values()])
     if "speed" in kinds:
         z, status = _along_branches(lanes, kinds, end)
@@ -955,8 +954,7 @@ def _speed_lanes(
     kart: NonlinearKart, speed: ArrayLike
 ) -> tuple[tuple[int, ...], NonlinearKart, Any]:
     shape = tuple(np.broadcast_shapes(_kart_shape(kart), np.shape(speed)))
-    n = math.prod(shape)
-    return shape, _lanes(kart, n), _flat(speed, shape)
+    return shape, _lanes(kart, shape), _flat(speed, shape)
 
 
 def _limit_lanes(kart: NonlinearKart, u: Any) -> tuple[Limit, _Path]:
