@@ -43,9 +43,10 @@ def test_every_form_gives_the_registry_figure_where_it_exists(
     for name, figure in FIGURES.items():
         form = rational_form(name, manoeuvre, point, symbols(kart))
         # stable is a boolean; a transient metric is a crossing or a root of exponentials;
-        # the steering ratio is not a symbol here, nor are the differential's own values
+        # the steering ratio is not a symbol here, nor are the differential's own values;
+        # a limit figure is the fold of the nonlinear model's branch, no rational function
         differential = ("steering_wheel_angle_gradient", "locking_factor", "lock_radius")
-        if name == "stable" or figure.transient or name in differential:
+        if name == "stable" or figure.transient or figure.nonlinear or name in differential:
             assert form is None
             continue
         assert form is not None, name
