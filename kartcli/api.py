@@ -510,24 +510,50 @@ class Kart:
         return _frame(found)
 
     def replay(
-        self, log: Log, *, lap: str | int | Sequence[int] = "best", smooth: float = 0.3
+        self,
+        log: Log,
+        *,
+        lap: str | int | Sequence[int] = "best",
+        smooth: float = 0.3,
+        model: str = "linear",
     ) -> pl.DataFrame:
         """Logged laps driven by this kart, as ``kartcli replay`` does: every sample the
         steady turn at its speed and path curvature (speed and yaw rate smoothed over
         ``smooth`` s). A row per lap (``"best"``, ``"all"``, a lap number or numbers) with
-        ``lap`` and the figures of :data:`kartcli.analysis.replay.LAP_FIGURES`, SI."""
+        ``lap`` and the figures of :data:`kartcli.analysis.replay.LAP_FIGURES`, SI;
+        ``model="nonlinear"`` replays through the nonlinear steady state (``kartcli
+        replay --model nonlinear``), with those of
+        :data:`kartcli.analysis.replay.NONLINEAR_LAP_FIGURES`.
+
+        Raises
+        ------
+        ValueError
+            For another ``model``.
+        InputError
+            For the nonlinear model, when the kart file lacks what it needs.
+        """
         from kartcli.analysis import replay as replaying
         from kartcli.interrupts import stops_deferred
 
         with stops_deferred():  # a signal there makes polars panic
             import polars as pl
 
+        if model not in ("linear", "nonlinear"):
+            raise ValueError(f"unknown model {model!r}; expected 'linear' or 'nonlinear'")
+        kart = self.nonlinear_model if model == "nonlinear" else None
         laps = log.chosen(lap)
         samples = replaying.path(log.source, laps, smooth)
-        figures = replaying.lap_figures(samples, replaying.replay(self.model, samples))
-        beyond = max(values["beyond_linear_share"] for values in figures.values())
+        if kart is not None:
+            figures = replaying.nonlinear_lap_figures(
+                samples, replaying.nonlinear_replay(kart, samples)
+            )
+            share, said = "grip_limit_share", "beyond the grip limit"
+        else:
+            figures = replaying.lap_figures(samples, replaying.replay(self.model, samples))
+            share, said = "beyond_linear_share", "beyond the linear model's range"
+        beyond = max(values[share] for values in figures.values())
         if beyond > 0:
-            _warn([f"up to {beyond:.0%} of a lap's samples are beyond the linear model's range"])
+            _warn([f"up to {beyond:.0%} of a lap's samples are {said}"])
         return pl.DataFrame([{"lap": n, **values} for n, values in figures.items()])
 
     def __repr__(self) -> str:

@@ -15,10 +15,13 @@ interval ``dt`` (a log's samples are evenly spaced; kartcli.inputs.logs checks i
 ``cornering_drag_energy = Σ Fx2 u dt`` over the corners, the samples with
 ``|a_y| ≥`` :data:`CORNER_LATERAL_ACCELERATION`.
 
-The nonlinear steady state of issue 22 (:func:`nonlinear_figures`, for a
-:class:`kartcli.dynamics.nonlinear.NonlinearKart`) gives the shares of a lap beyond
-the kart's own grip limit and with its inner rear wheel lifted; the command line and
-``Kart.replay`` offer it once a kart file can describe a NonlinearKart.
+The nonlinear steady state (docs/model.md, "Nonlinear steady state";
+:func:`nonlinear_replay`, for a :class:`kartcli.dynamics.nonlinear.NonlinearKart`)
+places each sample the same way, by :func:`kartcli.dynamics.nonlinear.steady_turn` at
+``speed=u, radius=1/κ`` as ``kartcli turn --model nonlinear`` does; a sample beyond the
+kart's own grip limit at its speed, or tipping, has no values and is counted
+(:func:`nonlinear_lap_figures`: the shares of a lap beyond the limit and with the inner
+rear wheel lifted, and the energy the rear tyres' slips dissipate).
 
 The understeer measured from a steering channel (:func:`measured_understeer`) is
 ``δ − l κ`` against the logged a_y, fitted over the quasi-steady samples per
@@ -45,7 +48,7 @@ from kartcli.inputs.units import KMH, STANDARD_GRAVITY
 if TYPE_CHECKING:
     import numpy.typing as npt
 
-    from kartcli.dynamics.nonlinear import NonlinearKart
+    from kartcli.dynamics.nonlinear import Equilibrium, NonlinearKart
     from kartcli.inputs.logs import Lap, Log
 
     Array = npt.NDArray[np.float64]
@@ -221,64 +224,206 @@ def beyond_linear(turn: dynamics.Turn) -> npt.NDArray[np.bool_]:
 
 def lap_figures(samples: Path, turn: dynamics.Turn) -> dict[int, dict[str, float]]:
     """The figures of :data:`LAP_FIGURES` for each lap, SI (NaN where none exists)."""
-    dt = samples.interval
     exists = np.asarray(turn.exists) & samples.used
-    power = np.where(exists, np.asarray(turn.axle_scrub_power), 0.0)
-    a_y = np.asarray(turn.lateral_acceleration)
+    return _figures(
+        samples,
+        exists,
+        np.asarray(turn.axle_scrub_power),
+        np.asarray(turn.lateral_acceleration),
+        np.asarray(turn.tractive_force),
+        np.asarray(turn.steer_angle),
+        {"beyond_linear_share": (beyond_linear(turn) & exists, None)},
+    )
+
+
+def _figures(
+    samples: Path,
+    exists: npt.NDArray[np.bool_],
+    scrub_power: Array,
+    lateral_acceleration: Array,
+    tractive_force: Array,
+    steer_angle: Array,
+    shares: dict[str, tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_] | None]],
+    energy_names: tuple[str, str, str] = (
+        "rear_scrub_energy",
+        "mean_scrub_power",
+        "peak_scrub_power",
+    ),
+) -> dict[int, dict[str, float]]:
+    """Each lap's figures from its samples' turns (``exists``: a turn is held there):
+    those of :data:`LAP_FIGURES` but the linear model's share, the energy of
+    ``scrub_power`` and its mean and peak named by ``energy_names``, then each of
+    ``shares`` (name → (the samples counted, the samples they are a share of; None: all
+    the lap's)), then ``skipped_share``."""
+    dt = samples.interval
+    power = np.where(exists, scrub_power, 0.0)
     with np.errstate(invalid="ignore"):
-        corner = exists & (np.abs(a_y) >= CORNER_LATERAL_ACCELERATION)
-    drag = np.where(corner, np.asarray(turn.tractive_force) * samples.speed, 0.0)
-    steer = np.where(exists, np.abs(np.asarray(turn.steer_angle)), np.nan)
-    beyond = beyond_linear(turn) & exists
+        corner = exists & (np.abs(lateral_acceleration) >= CORNER_LATERAL_ACCELERATION)
+    drag = np.where(corner, tractive_force * samples.speed, 0.0)
+    steer = np.where(exists, np.abs(steer_angle), np.nan)
     found: dict[int, dict[str, float]] = {}
     for lap in samples.laps:
         mine = samples.lap == lap.number
         count = int(mine.sum())
         energy = float(power[mine].sum() * dt)
         held = exists[mine]
-        found[lap.number] = {
+        total_name, mean_name, peak_name = energy_names
+        figures = {
             "lap_time": lap.time,
             "distance": float(samples.speed[mine].sum() * dt) if count else math.nan,
-            "rear_scrub_energy": energy,
-            "mean_scrub_power": energy / lap.time,
-            "peak_scrub_power": float(power[mine].max()) if held.any() else math.nan,
+            total_name: energy,
+            mean_name: energy / lap.time,
+            peak_name: float(power[mine].max()) if held.any() else math.nan,
             "cornering_drag_energy": float(drag[mine].sum() * dt),
             "peak_steer_angle": float(np.nanmax(steer[mine])) if held.any() else math.nan,
-            "beyond_linear_share": float(beyond[mine].sum() / count) if count else math.nan,
-            "skipped_share": float((~held).sum() / count) if count else math.nan,
         }
+        for name, (counted, among) in shares.items():
+            of = mine if among is None else mine & among
+            total = int(of.sum())
+            figures[name] = float((counted & of).sum() / total) if total else math.nan
+        figures["skipped_share"] = float((~held).sum() / count) if count else math.nan
+        found[lap.number] = figures
     return found
 
 
 # ---- the nonlinear model (issue 22): the grip limit and the inner rear wheel ----------
 
-#: The per-lap figures of the nonlinear model.
+#: The per-lap figures of the nonlinear model's shares.
 NONLINEAR_FIGURES = ("grip_limit_share", "inner_rear_lift_share")
+#: The energy a nonlinear replay's rear tyres dissipate in longitudinal slip, its mean and
+#: its peak power: all of ``rear_slip_power``, ``Σ Fx (w − Vx)``. Not the linear model's
+#: ``rear_scrub_energy``: there the axle's ``−Mz2 r`` is all the slip power; here drag
+#: and load transfer add a mean drive slip, and ``−Mz2 r`` alone may change sign.
+SLIP_ENERGY = ("rear_slip_energy", "mean_slip_power", "peak_slip_power")
+#: The per-lap figures of a nonlinear replay, in the order they are given.
+NONLINEAR_LAP_FIGURES = (
+    *LAP_FIGURES[:2],
+    *SLIP_ENERGY,
+    *LAP_FIGURES[5:7],
+    *NONLINEAR_FIGURES,
+    "skipped_share",
+)
+#: The equilibrium's fields a nonlinear sample carries under their own names.
+_EQUILIBRIUM_COLUMNS = (
+    "lateral_acceleration",
+    "steer_angle",
+    "yaw_rate",
+    "sideslip",
+    "front_slip_angle",
+    "rear_slip_angle",
+    "front_lateral_force",
+    "rear_lateral_force",
+    "locked_axle_moment",
+    "front_inner_load",
+    "front_outer_load",
+    "rear_inner_load",
+    "rear_outer_load",
+    "inner_rear_slip_ratio",
+    "outer_rear_slip_ratio",
+    "inner_rear_longitudinal_force",
+    "outer_rear_longitudinal_force",
+    "tractive_force",
+)
+#: The true-or-false columns of a nonlinear sample.
+NONLINEAR_FLAGS = ("rear_lift", "front_lift", "stable")
+#: The columns of a sample replayed through the nonlinear model, SI: the path's and the
+#: equilibrium's (those of ``kartcli turn --model nonlinear``).
+NONLINEAR_SAMPLE_COLUMNS = (
+    *SAMPLE_COLUMNS[:7],
+    *_EQUILIBRIUM_COLUMNS,
+    "rear_slip_power",
+    *NONLINEAR_FLAGS,
+)
 
 
-def nonlinear_figures(kart: NonlinearKart, samples: Path) -> dict[int, dict[str, float]]:
-    """For each lap, the shares of its samples (at or above the speed floor) that are
-    beyond the kart's own grip limit at their speed and curvature (no equilibrium on the
-    branch from straight running, or tipping) and that lift the inner rear wheel, by the
-    nonlinear steady state (:func:`kartcli.dynamics.nonlinear.steady_turn`) at each
-    sample's speed and radius."""
+def nonlinear_replay(kart: NonlinearKart, samples: Path) -> Equilibrium:
+    """Every sample as the kart's nonlinear steady turn at its speed and radius, the call
+    ``kartcli turn --model nonlinear --speed U --radius R`` makes (NaN speed where
+    skipped). Samples at distinct speeds lie on distinct branches from straight running,
+    each followed once."""
     from kartcli.dynamics import nonlinear
 
     u = np.where(samples.used, samples.speed, np.nan)
     with np.errstate(invalid="ignore"):
-        equilibrium = nonlinear.steady_turn(kart, speed=u, radius=samples.radius)
+        return nonlinear.steady_turn(kart, speed=u, radius=samples.radius)
+
+
+def held(samples: Path, equilibrium: Equilibrium) -> npt.NDArray[np.bool_]:
+    """The samples at or above the speed floor with an equilibrium (status OK)."""
+    from kartcli.dynamics import nonlinear
+
+    return np.asarray(samples.used & (np.asarray(equilibrium.status) == nonlinear.Status.OK))
+
+
+def unconverged(samples: Path, equilibrium: Equilibrium) -> int:
+    """How many samples the solver stalled at away from any fold (skipped, never a value)."""
+    from kartcli.dynamics import nonlinear
+
+    status = np.asarray(equilibrium.status)
+    return int((samples.used & (status == nonlinear.Status.NO_CONVERGENCE)).sum())
+
+
+def nonlinear_sample_columns(samples: Path, equilibrium: Equilibrium) -> dict[str, Array]:
+    """The columns of :data:`NONLINEAR_SAMPLE_COLUMNS` of every sample replayed, SI (NaN:
+    skipped, beyond the grip limit, tipping or not converged; the flags as 1 and 0)."""
+    ok = held(samples, equilibrium)
+
+    def of(values: object) -> Array:
+        return np.where(ok, np.asarray(values, dtype=float), np.nan)
+
+    found = {name: getattr(samples, name) for name in SAMPLE_COLUMNS[1:7]}
+    found = {"lap": samples.lap.astype(float), **found}
+    found["logged_lateral_acceleration"] = samples.logged_lateral_acceleration
+    for name in _EQUILIBRIUM_COLUMNS:
+        found[name] = of(getattr(equilibrium, name))
+    found["rear_slip_power"] = of(equilibrium.rear_slip_power)
+    for name in NONLINEAR_FLAGS:
+        found[name] = of(getattr(equilibrium, name))
+    return found
+
+
+def nonlinear_shares(
+    samples: Path, equilibrium: Equilibrium
+) -> dict[str, tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_] | None]]:
+    """The samples beyond the grip limit (no equilibrium on the branch from straight
+    running, or tipping) and with the inner rear wheel lifted, each as a share of the
+    samples at or above the speed floor (for :func:`_figures`)."""
+    from kartcli.dynamics import nonlinear
+
     status = np.asarray(equilibrium.status)
     beyond = samples.used & np.isin(status, [nonlinear.Status.BEYOND_LIMIT, nonlinear.Status.TIP])
-    lifted = samples.used & (status == nonlinear.Status.OK) & np.asarray(equilibrium.rear_lift)
-    found: dict[int, dict[str, float]] = {}
-    for lap in samples.laps:
-        mine = (samples.lap == lap.number) & samples.used
-        count = int(mine.sum())
-        found[lap.number] = {
-            "grip_limit_share": float(beyond[mine].sum() / count) if count else math.nan,
-            "inner_rear_lift_share": float(lifted[mine].sum() / count) if count else math.nan,
-        }
-    return found
+    lifted = held(samples, equilibrium) & np.asarray(equilibrium.rear_lift)
+    return {
+        "grip_limit_share": (np.asarray(beyond), samples.used),
+        "inner_rear_lift_share": (np.asarray(lifted), samples.used),
+    }
+
+
+def nonlinear_lap_figures(samples: Path, equilibrium: Equilibrium) -> dict[int, dict[str, float]]:
+    """The figures of :data:`NONLINEAR_LAP_FIGURES` for each lap, SI: those of
+    :func:`lap_figures` from the equilibria within the grip limit, the energy that of
+    their ``rear_slip_power`` (:data:`SLIP_ENERGY`), and the shares of
+    :func:`nonlinear_shares`."""
+    columns = nonlinear_sample_columns(samples, equilibrium)
+    return _figures(
+        samples,
+        held(samples, equilibrium),
+        columns["rear_slip_power"],
+        columns["lateral_acceleration"],
+        columns["tractive_force"],
+        columns["steer_angle"],
+        nonlinear_shares(samples, equilibrium),
+        SLIP_ENERGY,
+    )
+
+
+def nonlinear_figures(kart: NonlinearKart, samples: Path) -> dict[int, dict[str, float]]:
+    """For each lap, the shares of :data:`NONLINEAR_FIGURES` of its samples (at or above
+    the speed floor): beyond the kart's own grip limit at their speed and curvature (no
+    equilibrium on the branch from straight running, or tipping) and with the inner rear
+    wheel lifted, by the nonlinear steady state at each sample's speed and radius."""
+    figures = nonlinear_lap_figures(samples, nonlinear_replay(kart, samples))
+    return {n: {k: v[k] for k in NONLINEAR_FIGURES} for n, v in figures.items()}
 
 
 # ---- the understeer measured from a steering channel ---------------------------------

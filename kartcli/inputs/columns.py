@@ -330,6 +330,13 @@ COLUMNS: dict[str, Column] = {
     "skipped_share": Column(
         "", "%", 100.0, "share of the lap's samples skipped: below the speed floor, or no turn"
     ),
+    "rear_slip_energy": Column(
+        "J", "kJ", 1e-3, "Σ rear_slip_power dt over the lap: lost in rear slip (nonlinear)"
+    ),
+    "mean_slip_power": Column("W", "W", 1.0, "rear_slip_energy / lap_time (nonlinear model)"),
+    "peak_slip_power": Column(
+        "W", "W", 1.0, "the largest rear_slip_power Σ Fx (w − Vx) of the lap (nonlinear model)"
+    ),
     "grip_limit_share": Column(
         "", "%", 100.0, "share of the lap's samples beyond the kart's grip limit (nonlinear model)"
     ),

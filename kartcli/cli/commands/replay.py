@@ -6,7 +6,9 @@ speed and path curvature ``κ = r / u`` (kartcli.analysis.replay; the turn is
 (``lap, setup, figure, value, delta, unit``), SI, the delta against the first
 config; the table pivots each lap into a column per setup. With a steering
 channel the understeer measured from the log is fitted per speed band beside the
-model's K.
+model's K. ``--model nonlinear`` replays through the nonlinear steady state
+(``kartcli turn --model nonlinear``'s), with the shares of each lap beyond the grip
+limit and with the inner rear wheel lifted; the linear model unless asked, as ``turn``.
 """
 
 from __future__ import annotations
@@ -33,9 +35,9 @@ from kartcli.cli.options import (
     load,
 )
 from kartcli.errors import InputError, printable
+from kartcli.manoeuvre import TurnModel
 
 if TYPE_CHECKING:
-    from kartcli import dynamics
     from kartcli.analysis import replay as replaying
     from kartcli.analysis.replay import Array
     from kartcli.inputs.karts import KartConfig
@@ -70,9 +72,14 @@ DIRECTIONS: dict[str, tuple[str, str] | None] = {
     "rear_scrub_energy": ("more scrub", "less scrub"),
     "mean_scrub_power": ("more scrub", "less scrub"),
     "peak_scrub_power": ("more scrub", "less scrub"),
+    "rear_slip_energy": ("more slip", "less slip"),
+    "mean_slip_power": ("more slip", "less slip"),
+    "peak_slip_power": ("more slip", "less slip"),
     "cornering_drag_energy": ("more drag", "less drag"),
     "peak_steer_angle": ("more steer", "less steer"),
     "beyond_linear_share": ("more beyond", "less beyond"),
+    "grip_limit_share": ("more beyond", "less beyond"),
+    "inner_rear_lift_share": ("more lifted", "less lifted"),
 }
 #: How the table names each lap figure.
 LABELS = {
@@ -81,9 +88,14 @@ LABELS = {
     "rear_scrub_energy": "rear scrub energy",
     "mean_scrub_power": "mean scrub power",
     "peak_scrub_power": "peak scrub power",
+    "rear_slip_energy": "rear slip energy",
+    "mean_slip_power": "mean slip power",
+    "peak_slip_power": "peak slip power",
     "cornering_drag_energy": "cornering drag energy",
     "peak_steer_angle": "peak steer angle",
     "beyond_linear_share": "beyond the linear range",
+    "grip_limit_share": "beyond the grip limit",
+    "inner_rear_lift_share": "inner rear wheel lifted",
     "skipped_share": "samples skipped",
 }
 
@@ -121,11 +133,15 @@ def command(
         ),
     ] = None,
     plot_column: Annotated[
-        str,
+        str | None,
         typer.Option(
-            "--plot", metavar="COLUMN", help="The sample column -o FILE.png draws over distance."
+            "--plot",
+            metavar="COLUMN",
+            help="The sample column -o FILE.png draws over distance (default: "
+            "axle_scrub_power; with --model nonlinear, rear_slip_power).",
+            show_default=False,
         ),
-    ] = "axle_scrub_power",
+    ] = None,
     on_map: Annotated[
         bool,
         typer.Option(
@@ -134,6 +150,13 @@ def command(
             "yaw rate integrated), a map per lap and config, rather than over distance.",
         ),
     ] = False,
+    model: Annotated[
+        TurnModel,
+        typer.Option(
+            help="linear: the paper's model; nonlinear: Magic Formula tyres, load transfer "
+            "and wheel lift, with the shares of a lap beyond the grip limit and lifting."
+        ),
+    ] = TurnModel.linear,
     samples_out: Annotated[
         Path | None,
         typer.Option(
@@ -178,34 +201,57 @@ def command(
     if samples_out is not None:
         check_output_path(samples_out, "--samples-out")
         check_distinct(("-o", output), ("--samples-out", samples_out))
-    if plot_column not in replaying.SAMPLE_COLUMNS[3:]:
+    nonlinear = model is TurnModel.nonlinear
+    if plot_column is None:
+        plot_column = "rear_slip_power" if nonlinear else "axle_scrub_power"
+    plottable = (replaying.NONLINEAR_SAMPLE_COLUMNS if nonlinear else replaying.SAMPLE_COLUMNS)[3:]
+    if plot_column not in plottable:
         from kartcli.errors import suggest
 
         raise InputError(
-            f"--plot {printable(plot_column)}: not a sample column"
-            f"{suggest(plot_column, list(replaying.SAMPLE_COLUMNS))}; they are "
-            f"{', '.join(replaying.SAMPLE_COLUMNS[3:])}"
+            f"--plot {printable(plot_column)}: not a sample column of the {model.value} "
+            f"model{suggest(plot_column, list(plottable))}; they are {', '.join(plottable)}"
         )
     window = _smooth(smooth, out.warn)
     ratio = _ratio(steering_ratio)
     karts = load(configs, sets, warn=out.warn)
+    if nonlinear:
+        from kartcli.analysis.nonlinear import karts as nonlinear_karts
+
+        # every kart built before any work: one lacking what the model needs stops the run
+        built = [kart for _, kart in nonlinear_karts(karts)]
     log = read(log_file, channel, lap_times, lap_distance, warn=out.warn)
     laps = chosen_laps(log, lap)
     samples = replaying.path(log, laps, window)
-    turns = [replaying.replay(config.kart, samples) for config in karts]
+    if nonlinear:
+        replayed = [replaying.nonlinear_replay(kart, samples) for kart in built]
+        sampled = [replaying.nonlinear_sample_columns(samples, eq) for eq in replayed]
+        figures = [replaying.nonlinear_lap_figures(samples, eq) for eq in replayed]
+        unconverged = [replaying.unconverged(samples, eq) for eq in replayed]
+    else:
+        turns = [replaying.replay(config.kart, samples) for config in karts]
+        sampled = [replaying.sample_columns(samples, turn) for turn in turns]
+        figures = [replaying.lap_figures(samples, turn) for turn in turns]
+        unconverged = [0 for _ in turns]
     scatter: Scatter = {}
-    found = rows(log, karts, samples, turns, ratio, scatter)
+    found = rows(log, karts, samples, sampled, figures, ratio, scatter, model=model)
+    for config, count in zip(karts, unconverged, strict=True):
+        if count:
+            found.warnings.append(
+                f"{config.label}: the nonlinear steady state did not converge at {count:,} "
+                "samples (away from the grip limit); they are skipped, with no value"
+            )
     inches = out.plot.size if out.plot is not None else PLOT_SIZE
     if out.plot is not None and len(laps) > MAX_PLOTTED_LAPS:
         raise InputError(
             f"-o {output}: a plot draws at most {MAX_PLOTTED_LAPS} laps; pick fewer with --lap"
         )
     if on_map:
-        found.drawing = lambda: plot_map(log, karts, samples, turns, plot_column, inches)
+        found.drawing = lambda: plot_map(log, karts, samples, sampled, plot_column, inches)
     else:
-        found.drawing = lambda: plot(karts, samples, turns, plot_column, inches, scatter)
+        found.drawing = lambda: plot(karts, samples, sampled, plot_column, inches, scatter)
     if samples_out is not None:
-        write_samples(karts, samples, turns, samples_out, samples_format)
+        write_samples(karts, sampled, samples_out, samples_format)
     emit(found, out, configs=karts)
 
 
@@ -269,22 +315,25 @@ def rows(
     log: Log,
     configs: list[KartConfig],
     samples: replaying.Path,
-    turns: list[dynamics.Turn],
+    sampled: list[dict[str, Array]],
+    figures: list[dict[int, dict[str, float]]],
     ratio: float | str | None,
     scatter: Scatter | None = None,
+    *,
+    model: TurnModel = TurnModel.linear,
 ) -> Result:
-    """The long-form rows, lap by lap and setup by setup, deltas against the first setup;
-    the table is one pivot per lap (compare's)."""
+    """The long-form rows, lap by lap and setup by setup, deltas against the first setup,
+    from each config's sample columns and lap figures (``model``'s); the table is one
+    pivot per lap (compare's)."""
     from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.inputs.columns import COLUMNS
 
     setups = _unique([c.label for c in configs])
-    figures = [replaying.lap_figures(samples, turn) for turn in turns]
     notes: list[str] = []
     warnings: list[str] = []
     measured = _measured(
-        samples, configs, turns, ratio, notes, {} if scatter is None else scatter, warnings
+        samples, configs, sampled, ratio, notes, {} if scatter is None else scatter, warnings
     )
     found: list[dict[str, Value]] = []
     labels, column_of = dict(LABELS), {name: name for name in LABELS}
@@ -319,11 +368,25 @@ def rows(
             skipped.setdefault(laps, []).append(setup)
     for laps, which in skipped.items():
         who = "every setup" if len(which) == len(setups) > 1 else ", ".join(which)
+        why = (
+            "beyond the grip limit"
+            if model is TurnModel.nonlinear
+            else "no steady turn that can be held"
+        )
         warnings.append(
             f"samples skipped on lap {laps} for {who} (below "
-            f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h, or no steady turn that can be held)"
+            f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h, or {why})"
         )
-    beyond = max((v["beyond_linear_share"] for f in figures for v in f.values()), default=0.0)
+    if model is TurnModel.nonlinear:
+        grip = max((v["grip_limit_share"] for f in figures for v in f.values()), default=0.0)
+        if grip > 0:
+            warnings.append(
+                f"up to {grip:.0%} of a lap's samples are beyond a setup's grip limit: "
+                "their values are null, and the lap's energies and peaks are over the rest"
+            )
+    beyond = max(
+        (v.get("beyond_linear_share", 0.0) for f in figures for v in f.values()), default=0.0
+    )
     if beyond > 0:
         warnings.append(
             f"up to {beyond:.0%} of a lap's samples are beyond the linear model's range "
@@ -337,7 +400,7 @@ def rows(
         f"{', '.join(str(lap.number) for lap in samples.laps)} "
         f"(best: {best.number if best else '—'}); speed and yaw rate "
         f"{_smoothing(samples)}; {int((~samples.used).sum()):,} samples below "
-        f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h skipped.",
+        f"{replaying.SPEED_FLOOR * 3.6:.0f} km/h skipped; the {model.value} model.",
     )
     result = Result("Replay", REPLAY_COLUMNS, found, notes=notes, warnings=warnings)
     result.layout = lambda colour: _table(result, setups, labels, column_of, directions, colour)
@@ -354,7 +417,7 @@ def _smoothing(samples: replaying.Path) -> str:
 def _measured(
     samples: replaying.Path,
     configs: list[KartConfig],
-    turns: list[dynamics.Turn],
+    sampled: list[dict[str, Array]],
     ratio: float | str | None,
     notes: list[str],
     scatter: Scatter,
@@ -364,8 +427,6 @@ def _measured(
     understeer per speed band and the model's K at the band's mean speed; the first
     config's quasi-steady samples and fits, lap by lap, into ``scatter``."""
     import math
-
-    import numpy as np
 
     from kartcli.analysis import replay as replaying
     from kartcli.inputs.units import KMH
@@ -377,12 +438,12 @@ def _measured(
             warnings.append("--steering-ratio: the log has no steering channel to measure with")
         return empty
     found: list[dict[int, dict[str, tuple[float, str, str]]]] = []
-    for config, turn in zip(configs, turns, strict=True):
+    for config, columns in zip(configs, sampled, strict=True):
         kart = config.kart
         l = float(kart.l)  # noqa: E741
         if ratio == "auto":
             try:
-                used, spread, n = replaying.estimate_ratio(samples, np.asarray(turn.steer_angle))
+                used, spread, n = replaying.estimate_ratio(samples, columns["steer_angle"])
             except ValueError as error:
                 raise InputError(f"--steering-ratio auto: {error}") from None
             notes.append(
@@ -469,12 +530,12 @@ def _table(
 
 def write_samples(
     configs: list[KartConfig],
-    samples: replaying.Path,
-    turns: list[dynamics.Turn],
+    sampled: list[dict[str, Array]],
     path: Path,
     fmt: str,
 ) -> None:
-    """Every replayed sample of every config, a row each, SI, whole or not at all."""
+    """Every replayed sample of every config, a row each, SI (the nonlinear model's flags
+    true or false; null where a sample has no value), whole or not at all."""
     from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.cli.writers import write_frame
@@ -484,17 +545,21 @@ def write_samples(
         import polars as pl
 
     frames = []
-    for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
-        columns = replaying.sample_columns(samples, turn)
+    for setup, columns in zip(_unique([c.label for c in configs]), sampled, strict=True):
         frames.append(pl.DataFrame({"setup": setup, **columns}))
-    frame = pl.concat(frames).fill_nan(None).with_columns(pl.col("lap").cast(pl.Int64))
+    flags = [name for name in replaying.NONLINEAR_FLAGS if name in sampled[0]]
+    frame = (
+        pl.concat(frames)
+        .fill_nan(None)
+        .with_columns(pl.col("lap").cast(pl.Int64), *(pl.col(f).cast(pl.Boolean) for f in flags))
+    )
     write_frame(frame, path, fmt, "--samples-out")
 
 
 def plot(
     configs: list[KartConfig],
     samples: replaying.Path,
-    turns: list[dynamics.Turn],
+    sampled: list[dict[str, Array]],
     column: str,
     size: tuple[float, float],
     scatter: Scatter | None = None,
@@ -504,7 +569,6 @@ def plot(
     samples, coloured by speed, with each band's fit."""
     import numpy as np
 
-    from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.cli.plotting import figure
     from kartcli.inputs.columns import COLUMNS
@@ -519,9 +583,8 @@ def plot(
     for row, lap in enumerate(laps):
         axis = axes[row, 0]
         mine = samples.lap == lap.number
-        for setup, turn in zip(_unique([c.label for c in configs]), turns, strict=True):
-            values = replaying.sample_columns(samples, turn)[column]
-            shown = np.asarray(values)[mine] * declared.scale
+        for setup, columns in zip(_unique([c.label for c in configs]), sampled, strict=True):
+            shown = np.asarray(columns[column])[mine] * declared.scale
             axis.plot(samples.distance[mine], shown, label=setup)
         axis.set_ylabel(f"{column.replace('_', ' ')}, {declared.table_unit}")
         axis.set_title(f"lap {lap.number} ({lap.time:.3f} s)")
@@ -552,7 +615,7 @@ def plot_map(
     log: Log,
     configs: list[KartConfig],
     samples: replaying.Path,
-    turns: list[dynamics.Turn],
+    sampled: list[dict[str, Array]],
     column: str,
     size: tuple[float, float],
 ) -> Any:
@@ -560,7 +623,6 @@ def plot_map(
     (columns), one colour scale for all."""
     import numpy as np
 
-    from kartcli.analysis import replay as replaying
     from kartcli.cli.commands.compare import _unique
     from kartcli.cli.plotting import figure
     from kartcli.inputs.columns import COLUMNS
@@ -568,10 +630,7 @@ def plot_map(
 
     x, y, source = track(log)
     declared = COLUMNS[column]
-    shown = [
-        np.asarray(replaying.sample_columns(samples, turn)[column]) * declared.scale
-        for turn in turns
-    ]
+    shown = [np.asarray(columns[column]) * declared.scale for columns in sampled]
     finite = np.concatenate([values[np.isfinite(values)] for values in shown] or [np.zeros(1)])
     low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
     fig, axes = figure(size, PLOT_SIZE, nrows=len(samples.laps), ncols=len(configs), squeeze=False)
