@@ -7,7 +7,12 @@ Three timings, each the median of ``--runs`` runs after one untimed warm-up:
 - ``read``: :func:`kartcli.inputs.logs.read_log` of the log, in this process;
 - ``replay``: its 15 laps through 5 shipped configs (path, turns, lap figures);
 - ``command``: ``kartcli replay ... --lap all -f csv`` in a new process, less
-  ``kartcli --version``'s time (start-up), both medians.
+  ``kartcli --version``'s time (start-up), both medians;
+- ``nonlinear``: the best lap through the nonlinear steady state of 2 configs (the
+  shipped lot-kart-2016, and it with G 0.45 m high), in this process, and as
+  ``kartcli replay ... --model nonlinear -f csv`` beyond start-up. Each sample's speed
+  is its own branch from straight running, followed once (no grid of speeds: a sample
+  is the turn of ``kartcli turn --model nonlinear`` at its own speed).
 
     python benchmarks/replay.py [--log FILE] [--runs N]
 
@@ -22,6 +27,7 @@ import argparse
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -67,10 +73,33 @@ def main() -> None:
     def run(args: list[str]) -> None:
         subprocess.run(args, check=True, capture_output=True)
 
+    from kartcli.inputs.nonlinear_kart import nonlinear_kart
+    from kartcli.inputs.shipped import SHIPPED_DIR
+
+    folder = Path(tempfile.mkdtemp())
+    tall = folder / "tall.yaml"
+    text = (SHIPPED_DIR / "lot-kart-2016.yaml").read_text()
+    tall.write_text(text.replace("\ncg_height: 0.25 m", "\ncg_height: 0.45 m"))
+    nonlinear_configs = ["lot-kart-2016", str(tall)]
+    nonlinear_karts = [nonlinear_kart(load_kart(name)) for name in nonlinear_configs]
+
+    def replay_nonlinear() -> None:
+        best = log.best
+        assert best is not None
+        samples = replay.path(log, [best])
+        for kart in nonlinear_karts:
+            replay.nonlinear_lap_figures(samples, replay.nonlinear_replay(kart, samples))
+
+    nonlinear_command = [
+        *command, "replay", *nonlinear_configs, "--log", str(log_path), "--model", "nonlinear",
+        "-f", "csv",
+    ]  # fmt: skip
     read = timed(lambda: read_log(log_path), args.runs)
     through = timed(replay_all, args.runs)
     started = timed(lambda: run([*command, "--version"]), args.runs)
     total = timed(lambda: run(whole), args.runs)
+    nonlinear = timed(replay_nonlinear, args.runs)
+    nonlinear_total = timed(lambda: run(nonlinear_command), args.runs)
     size = log_path.stat().st_size
     print(
         f"log: {log_path.name}, {size / 1e6:.2f} MB, {len(log.laps)} laps, {len(CONFIGS)} configs"
@@ -80,6 +109,13 @@ def main() -> None:
     print(
         f"command: {total * 1e3:7.1f} ms, start-up {started * 1e3:.1f} ms, "
         f"beyond start-up {(total - started) * 1e3:.1f} ms"
+    )
+    best = log.best
+    assert best is not None
+    print(
+        f"nonlinear: lap {best.number} ({len(range(len(log.time))[log.samples(best)])} "
+        f"samples) x 2 configs: {nonlinear * 1e3:.1f} ms; command beyond start-up "
+        f"{(nonlinear_total - started) * 1e3:.1f} ms"
     )
 
 
