@@ -662,6 +662,64 @@ ALIASES: dict[str, tuple[str, Alias]] = {
 }
 
 
+# ---- the figures of a logged lap (kartcli replay), for kartcli check -----------------------
+
+
+@dataclass(frozen=True)
+class LapFigure:
+    """A figure of a logged lap replayed through a kart (kartcli.analysis.replay): what
+    it is (its column's meaning), its SI unit, and whether the nonlinear replay gives it
+    (the kart file must then give what the nonlinear model needs). A lap's time and
+    distance are the log's, the same for every kart: they are no requirement's figure."""
+
+    name: str
+    nonlinear: bool = False
+
+    @property
+    def column(self) -> Column:
+        """Its column of :data:`kartcli.inputs.columns.COLUMNS`: unit, scale, meaning."""
+        return COLUMNS[self.name]
+
+    @property
+    def si_unit(self) -> str:
+        """Its unit in rows (CSV, JSON)."""
+        return self.column.si_unit
+
+    @property
+    def description(self) -> str:
+        """One line: what the figure is."""
+        return self.column.meaning
+
+
+#: The figures of a logged lap a requirement may name (``log: FILE``, ``lap: best|N``).
+LAP_FIGURES: dict[str, LapFigure] = {
+    figure.name: figure
+    for figure in (
+        *(
+            LapFigure(name)
+            for name in (
+                "rear_scrub_energy",
+                "mean_scrub_power",
+                "peak_scrub_power",
+                "cornering_drag_energy",
+                "peak_steer_angle",
+                "beyond_linear_share",
+            )
+        ),
+        *(
+            LapFigure(name, nonlinear=True)
+            for name in (
+                "rear_slip_energy",
+                "mean_slip_power",
+                "peak_slip_power",
+                "grip_limit_share",
+                "inner_rear_lift_share",
+            )
+        ),
+    )
+}
+
+
 # ---- the label grammar: how rows name a figure at a point ---------------------------------
 
 #: Row names of the operating variables: ``damping_ratio@u=15``, ``intercept@R=20``,

@@ -11,6 +11,10 @@ must meet::
         equals: true
       - figure: critical_speed
         min: 140 km/h
+      - figure: rear_scrub_energy         # a figure of a logged lap (kartcli replay) …
+        log: laps.csv                     # … of this log, relative to this file
+        lap: best                         # best (default) or a lap number
+        max: 12 kJ
 
 Values are read as written, the way the command line reads them: the YAML is
 composed into nodes and each scalar's own text is parsed, so ``5:40:1`` is a
@@ -29,7 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from kartcli.analysis.figures import FIGURE_LIST, FIGURES, SUFFIXES
+from kartcli.analysis.figures import FIGURE_LIST, FIGURES, LAP_FIGURES, SUFFIXES
 from kartcli.errors import InputError, ModelWarning, choices, printable, suggest
 from kartcli.inputs.columns import COLUMNS, parse_value, scaled
 from kartcli.inputs.karts import (
@@ -50,6 +54,8 @@ if TYPE_CHECKING:
     import numpy as np
     import numpy.typing as npt
 
+    from kartcli.inputs.logs import Log
+
 #: Every field a requirement may have, with what it is.
 FIELDS = {
     "name": "how results name it (default: made from its fields)",
@@ -63,7 +69,11 @@ FIELDS = {
     "min": "the least value allowed (inclusive), units allowed",
     "max": "the greatest value allowed (inclusive), units allowed",
     "equals": "the value required: true or false for a yes/no figure",
+    "log": "a data-logger export, relative to this file: a lap figure's log",
+    "lap": "best (default) or a lap number: a lap figure's lap of log",
 }
+#: The fields a lap figure takes (its speeds and curvatures are the log's).
+LAP_FIELDS = ("name", "figure", "log", "lap", *("min", "max", "equals"))
 #: The top-level keys of a requirements file.
 SECTIONS = ("configs", "requirements")
 CONDITIONS = ("min", "max", "equals")
@@ -123,6 +133,10 @@ class Requirement:
     #: whether the manoeuvre matters to the figure or was given (the ``manoeuvre`` column)
     shows_manoeuvre: bool = False
     written: dict[str, str] = field(default_factory=dict)
+    #: a lap figure's log (kartcli.analysis.figures.LAP_FIGURES), read; None for the others
+    log: Log | None = field(default=None, compare=False, repr=False)
+    #: the number of the lap of ``log`` (``best`` resolved)
+    lap: int | None = None
 
     def grid(self) -> dict[str, npt.NDArray[np.float64]]:
         """The operating points: each variable flattened over the cartesian product."""
@@ -190,6 +204,7 @@ class _Reader:
         self.path = path
         self.warn = warn
         self.problems: list[Problem] = []
+        self.logs: dict[str, Log] = {}  #: the logs read, by their real path
 
     def problem(self, node: Any, message: str) -> None:
         self.problems.append(Problem(_line(node) if node is not None else None, message))
@@ -385,16 +400,26 @@ class _Reader:
             # a row name of another command (damping_ratio@u=60km/h): fields give the point
             self.problem(fields["figure"][1], f"{where}: {at_a_point(figure)}")
             figure = None
-        elif figure is not None and figure not in FIGURES:
-            hint = suggest(figure, list(FIGURES))
+        elif figure is not None and figure not in FIGURES and figure not in LAP_FIGURES:
+            known = [*FIGURES, *LAP_FIGURES]
+            hint = suggest(figure, known)
             self.problem(
                 fields["figure"][1],
                 f"{where}: unknown figure '{printable(figure)}'{hint}; expected one of "
-                f"{choices(list(FIGURES), FIGURE_LIST)}",
+                f"{choices(known, FIGURE_LIST)}",
             )
             figure = None
         if figure is not None:
             where = f"{where} ({figure})"
+        if figure in LAP_FIGURES:
+            return self._lap_requirement(index, node, fields, text, figure, where, before)
+        for name in ("log", "lap"):
+            if name in fields:
+                self.problem(
+                    fields[name][0],
+                    f"{where}: {name}: only a figure of a logged lap takes a log and a lap "
+                    f"({', '.join(LAP_FIGURES)})",
+                )
         models = self._models(fields, text, where)
         manoeuvre = self._manoeuvre(fields, text, where)
         operating: dict[str, npt.NDArray[np.float64]] = {}
@@ -427,6 +452,101 @@ class _Reader:
         if not requirement.name:
             requirement = _renamed(requirement, default_name(requirement))
         return requirement
+
+    def _lap_requirement(
+        self,
+        index: int,
+        node: Any,
+        fields: dict[str, tuple[Any, Any]],
+        text: dict[str, str | None],
+        figure: str,
+        where: str,
+        before: int,
+    ) -> Requirement | None:
+        """A requirement on a figure of a logged lap: ``log`` and ``lap`` instead of an
+        operating point, a model or a manoeuvre (the log gives the speeds and curvatures)."""
+        for name in fields:
+            if name not in LAP_FIELDS:
+                self.problem(
+                    fields[name][0],
+                    f"{where}: {figure} is a figure of a logged lap, whose speeds and "
+                    f"curvatures are the log's: no {name}; it takes {', '.join(LAP_FIELDS)}",
+                )
+        log = None
+        if "log" not in fields:
+            self.problem(
+                node, f"{where}: {figure} is a figure of a logged lap; give log: FILE (and lap)"
+            )
+        else:
+            log = self._log(fields["log"][1], where)
+        lap = None
+        if log is not None:
+            lap = self._lap(fields["lap"][1] if "lap" in fields else None, log, where)
+        elif "lap" in fields:
+            self._text(fields["lap"][1], f"{where}: lap")
+        conditions = self._conditions(node, fields, figure, where)
+        if len(self.problems) > before or log is None or lap is None:
+            return None
+        assert conditions is not None
+        written = {name: self._written(value) for name, (_key, value) in fields.items()}
+        requirement = Requirement(
+            index,
+            _line(node),
+            text.get("name") or "",
+            figure,
+            ("kart",),
+            Manoeuvre.CONSTANT_SPEED,
+            {},
+            *conditions,
+            written=written,
+            log=log,
+            lap=lap,
+        )
+        if not requirement.name:
+            requirement = _renamed(requirement, default_name(requirement))
+        return requirement
+
+    def _log(self, node: Any, where: str) -> Log | None:
+        """The log a lap figure names, relative to this file (else a shipped example), read
+        as ``kartcli log FILE`` reads it; once for all the requirements naming it."""
+        from kartcli.inputs.logs import read_log
+
+        text = self._text(node, f"{where}: log")
+        if text is None:
+            return None
+        path = self.path.parent / text
+        if not path.exists():
+            path = shipped_file(text) or path
+        key = os.path.realpath(path)
+        if key not in self.logs:
+            try:
+                log = read_log(path)
+            except InputError as error:
+                self.problem(node, f"{where}: log: {printable(str(error), 300)}")
+                return None
+            log.path = text
+            self.logs[key] = log
+        return self.logs[key]
+
+    def _lap(self, node: Any, log: Log, where: str) -> int | None:
+        """``lap``: ``best`` (also when not given) or a lap number of ``log``."""
+        text = "best" if node is None else self._text(node, f"{where}: lap")
+        if text is None:
+            return None
+        if text.lower() == "best":
+            best = log.best
+            if best is None:
+                self.problem(node, f"{where}: lap: {log.path} has no lap")
+                return None
+            return best.number
+        if not text.isdigit() or not 1 <= int(text) <= len(log.laps):
+            self.problem(
+                node,
+                f"{where}: lap: '{printable(text)}': expected best or a lap number of "
+                f"{log.path}, 1 to {len(log.laps)}",
+            )
+            return None
+        return int(text)
 
     def _models(
         self, fields: dict[str, tuple[Any, Any]], text: dict[str, str | None], where: str
@@ -533,7 +653,7 @@ class _Reader:
             return None
         if figure is None:
             return None
-        boolean = FIGURES[figure].boolean
+        boolean = figure in FIGURES and FIGURES[figure].boolean
         parsed: dict[str, float | bool] = {}
         for name in given:
             key, value = fields[name]
@@ -600,6 +720,10 @@ def default_name(requirement: Requirement) -> str:
     ``understeer_gradient (constant-speed) between 0.2 deg/g and 1.5 deg/g at speed 15``."""
     written = requirement.written
     name = requirement.figure
+    if requirement.log is not None:
+        best = "best" in written.get("lap", "best").lower()
+        lap = f"lap {requirement.lap}{' (the best)' if best else ''}"
+        return f"{name} {condition(requirement, written=True)} on {lap} of {written['log']}"
     if requirement.shows_manoeuvre:
         name += f" ({requirement.manoeuvre.value})"
     if "model" in written and written["model"] != "kart":
@@ -640,7 +764,8 @@ def _as_written(requirement: Requirement, name: str) -> str | None:
     if isinstance(requirement.equals, bool) and name == "equals":
         return str(requirement.equals).lower()
     text = requirement.written[name]
-    si_unit = FIGURES[requirement.figure].si_unit
+    figure = requirement.figure
+    si_unit = (FIGURES[figure] if figure in FIGURES else LAP_FIGURES[figure]).si_unit
     return f"{text} {si_unit}" if si_unit and not _has_unit(text) else text
 
 

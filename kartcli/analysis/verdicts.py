@@ -4,7 +4,10 @@
 requirement (:mod:`kartcli.analysis.requirements`) is evaluated once for all the
 configs together (their karts stacked into one array kart, over all its operating
 values), for each model it names. A figure that does not exist is judged by what its
-absence means (:class:`kartcli.analysis.figures.Absence`).
+absence means (:class:`kartcli.analysis.figures.Absence`). A figure of a logged lap
+(:data:`kartcli.analysis.figures.LAP_FIGURES`) is each config's replay of the lap
+(:mod:`kartcli.analysis.replay`, as ``kartcli replay`` gives it), one point, each lap
+replayed once per config and model however many requirements name it.
 """
 
 from __future__ import annotations
@@ -100,18 +103,27 @@ def judge(spec: Spec, configs: list[KartConfig]) -> Checked:
         groups.setdefault(config.kart.differential.value, []).append(i)
     stacks = {kind: _stacked([configs[i].kart for i in at]) for kind, at in groups.items()}
     by_config: list[list[Verdict]] = [[] for _ in configs]
+    replayed: dict[tuple[int, int, bool, int], dict[str, float]] = {}
     for requirement in spec.requirements:
         started = time.perf_counter()
-        judged = {
-            model: _merged(
-                [
-                    (at, _judged_group(requirement, stacks[kind], model, [configs[i] for i in at]))
-                    for kind, at in groups.items()
-                ],
-                len(configs),
-            )
-            for model in requirement.models
-        }
+        if requirement.log is not None:
+            judged = {"kart": _lap_points(requirement, configs, replayed)}
+        else:
+            judged = {
+                model: _merged(
+                    [
+                        (
+                            at,
+                            _judged_group(
+                                requirement, stacks[kind], model, [configs[i] for i in at]
+                            ),
+                        )
+                        for kind, at in groups.items()
+                    ],
+                    len(configs),
+                )
+                for model in requirement.models
+            }
         share = (time.perf_counter() - started) / len(configs)
         for c, config in enumerate(configs):
             found: list[dict[str, Value]] = []
@@ -142,7 +154,9 @@ def _beyond_small_angles(rows: list[dict[str, Value]]) -> list[str]:
     from kartcli.analysis.result import largest_magnitude
     from kartcli.analysis.validity import small_angle_warnings
 
-    angles = [r for r in rows if FIGURES[str(r["figure"])].small_angle]
+    angles = [
+        r for r in rows if str(r["figure"]) in FIGURES and FIGURES[str(r["figure"])].small_angle
+    ]
     return small_angle_warnings(
         largest_magnitude(rows, "steer_angle"), largest_magnitude(angles, "value")
     )
@@ -227,7 +241,6 @@ def _judged(
 
     from kartcli import dynamics
     from kartcli.analysis.figures import FIGURES, Evaluation
-    from kartcli.analysis.requirements import EQUALS_RTOL
     from kartcli.inputs.units import KMH
 
     figure = FIGURES[requirement.figure]
@@ -256,19 +269,7 @@ def _judged(
                 notes[hit] = _absent(requirement.figure, absence.reason, absence.counts_as)
                 missing &= ~hit
             notes[missing] = "none (the figure does not exist here)"
-        passed = np.ones(shape, dtype=bool)
-        margin = np.full(shape, np.inf)
-        with np.errstate(invalid="ignore"):
-            if requirement.minimum is not None:
-                passed &= counted >= requirement.minimum
-                margin = np.minimum(margin, counted - requirement.minimum)
-            if requirement.maximum is not None:
-                passed &= counted <= requirement.maximum
-                margin = np.minimum(margin, requirement.maximum - counted)
-            if isinstance(requirement.equals, float):
-                passed &= np.isclose(counted, requirement.equals, rtol=EQUALS_RTOL, atol=0.0)
-                margin = np.where(passed, 0.0, -np.abs(counted - requirement.equals))
-        margin = np.where(np.isnan(margin), np.where(passed, 0.0, -np.inf), margin)
+        passed, margin = _within(requirement, counted)
     if figure.of_steady_turn(requirement.manoeuvre):
         # above the critical speed a steady turn exists on paper only (docs/model.md,
         # "Steady states beyond the critical speed"): nothing of it can be held to a limit
@@ -284,6 +285,71 @@ def _judged(
             passed = passed & ~beyond
             margin = np.where(beyond, -np.inf, margin)
     return _Points(grid, value, passed, margin, notes)
+
+
+def _within(
+    requirement: Requirement, counted: npt.NDArray[np.float64]
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.float64]]:
+    """Whether each value meets the requirement's min, max or equals, and by how much it is
+    inside them (below zero when failing; NaN fails every condition)."""
+    import numpy as np
+
+    from kartcli.analysis.requirements import EQUALS_RTOL
+
+    passed = np.ones(counted.shape, dtype=bool)
+    margin = np.full(counted.shape, np.inf)
+    with np.errstate(invalid="ignore"):
+        if requirement.minimum is not None:
+            passed &= counted >= requirement.minimum
+            margin = np.minimum(margin, counted - requirement.minimum)
+        if requirement.maximum is not None:
+            passed &= counted <= requirement.maximum
+            margin = np.minimum(margin, requirement.maximum - counted)
+        if isinstance(requirement.equals, float):
+            passed &= np.isclose(counted, requirement.equals, rtol=EQUALS_RTOL, atol=0.0)
+            margin = np.where(passed, 0.0, -np.abs(counted - requirement.equals))
+    margin = np.where(np.isnan(margin), np.where(passed, 0.0, -np.inf), margin)
+    return np.asarray(passed), np.asarray(margin, dtype=float)
+
+
+def _lap_points(
+    requirement: Requirement,
+    configs: list[KartConfig],
+    replayed: dict[tuple[int, int, bool, int], dict[str, float]],
+) -> _Points:
+    """A lap figure of each config: its lap of the log replayed (kartcli.analysis.replay,
+    the linear model or, for a nonlinear figure, the nonlinear steady state), one point;
+    ``replayed`` keeps each config's figures of a lap for the requirements after."""
+    import numpy as np
+
+    from kartcli.analysis import replay as replaying
+    from kartcli.analysis.figures import LAP_FIGURES
+
+    log, lap = requirement.log, requirement.lap
+    assert log is not None and lap is not None
+    nonlinear = LAP_FIGURES[requirement.figure].nonlinear
+    samples = None
+    values = []
+    for c, config in enumerate(configs):
+        key = (id(log), lap, nonlinear, c)
+        if key not in replayed:
+            if samples is None:
+                samples = replaying.path(log, [log.lap(lap)])
+            if nonlinear:
+                from kartcli.inputs.nonlinear_kart import nonlinear_kart
+
+                equilibrium = replaying.nonlinear_replay(nonlinear_kart(config), samples)
+                replayed[key] = replaying.nonlinear_lap_figures(samples, equilibrium)[lap]
+            else:
+                turn = replaying.replay(config.kart, samples)
+                replayed[key] = replaying.lap_figures(samples, turn)[lap]
+        values.append(replayed[key][requirement.figure])
+    value = np.array(values, dtype=float)[:, np.newaxis]
+    value = np.where(np.isfinite(value), value, np.nan)
+    notes = np.full(value.shape, None, dtype=object)
+    notes[np.isnan(value)] = "none (no sample of the lap has a steady turn)"
+    passed, margin = _within(requirement, value)
+    return _Points({}, value, passed, margin, notes)
 
 
 def _absent(figure: str, reason: str, counts_as: float) -> str:

@@ -262,6 +262,8 @@ def _table(result: Result, verdicts: list[Verdict], *, colour: bool) -> str:
             at = (
                 _span(model_rows) if isinstance(row["value"], bool) and not failing else _point(row)
             )
+            if verdict.requirement.lap is not None:
+                at = f"lap {verdict.requirement.lap}"
             cells: list[str | Text] = [verdict.config, verdict.requirement.name]
             cells += [model] if models else []
             cells += [condition(verdict.requirement)] if conditions else []
@@ -328,9 +330,11 @@ def message(verdict: Verdict) -> str:
     failed = verdict.failed
     several_models = len(requirement.models) > 1
     got = []
+    lap = requirement.lap
     for row in failed[:LISTED]:
         where = _point(row)
         text = _value(row) + (f" at {where}" if where else "")
+        text += f" on lap {lap}" if lap is not None else ""
         got.append(text + (f" ({row['model']})" if several_models else ""))
     points = len(verdict.rows)
     more = f", and {len(failed) - LISTED} more" if len(failed) > LISTED else ""
@@ -346,8 +350,9 @@ def _details(spec: Spec, verdict: Verdict) -> str:
     from kartcli.analysis.requirements import condition
 
     lines = [f"{spec.source}:{verdict.requirement.line}: {verdict.requirement.name}"]
+    lap = verdict.requirement.lap
     for row in verdict.failed:
-        where = _point(row)
+        where = _point(row) or (f"lap {lap}" if lap is not None else "")
         value = row["value"]
         si = f" ({value!r} {row['unit']})".replace(" )", ")") if isinstance(value, float) else ""
         lines.append(
