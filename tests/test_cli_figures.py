@@ -52,7 +52,7 @@ def test_every_figure_and_alias_is_listed_once_in_the_registrys_order(cli) -> No
     expected = []
     for figure in registry.FIGURES.values():
         expected += [figure.name, *(a.name for a in figure.aliases)]
-    assert names == expected
+    assert names == expected + list(registry.LAP_FIGURES)  # then a logged lap's
     assert len(names) > 30  # the whole registry, not a sample
     for row in rows:
         assert row["meaning"] and "\n" not in row["meaning"]
@@ -70,6 +70,9 @@ def test_every_name_listed_is_taken_at_the_point_it_says_it_needs(cli) -> None:
     rows = read_csv(cli("figures", "-f", "csv").stdout)[1]
     point: dict[str, float | None] = {"speed": 10.0, "radius": 20.0, "steer_angle": 0.02}
     for row in rows:
+        if row["needs"].startswith("a logged lap"):  # check's, with log and lap
+            assert row["figure"] in registry.LAP_FIGURES
+            continue
         at = figure_at(row["figure"], Manoeuvre.CONSTANT_SPEED, point, "--figure")
         if row["needs"] in ("speed", "nothing"):
             assert [v for v, _ in at.point] == ([] if row["needs"] == "nothing" else ["speed"])
@@ -104,7 +107,7 @@ def test_a_figure_declared_in_the_registry_is_listed(cli, monkeypatch) -> None:
     monkeypatch.setitem(COLUMNS, "declared_here", Column("m/s", "km/h", 3.6))
     monkeypatch.setitem(registry.FIGURES, "declared_here", added)
     rows = read_csv(cli("figures", "-f", "csv").stdout)[1]
-    assert rows[-1] == {
+    assert rows[-1 - len(registry.LAP_FIGURES)] == {
         "figure": "declared_here",
         "si_unit": "m/s",
         "table_unit": "km/h",
