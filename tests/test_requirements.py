@@ -224,7 +224,7 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
             (
                 3,
                 "requirement 1: expected a mapping of fields (name, figure, model, manoeuvre, "
-                "speed, radius, steer_angle, lateral_acceleration, min, max, equals)",
+                "speed, radius, steer_angle, lateral_acceleration, min, max, equals, log, lap)",
             )
         ],
     ),
@@ -240,7 +240,7 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
                 4,
                 "requirement 1: unknown field 'mni' (did you mean 'min'?); a requirement has "
                 "name, figure, model, manoeuvre, speed, radius, steer_angle, "
-                "lateral_acceleration, min, max, equals",
+                "lateral_acceleration, min, max, equals, log, lap",
             ),
             (6, "requirement 2: no 'figure'; expected one of FIGURES"),
             (
@@ -394,14 +394,15 @@ BAD: dict[str, tuple[str, list[tuple[int | None, str]]]] = {
 
 @pytest.mark.parametrize("case", list(BAD))
 def test_every_problem_of_a_file_on_its_line(tmp_path, case) -> None:
-    from kartcli.analysis.figures import FIGURES
+    from kartcli.analysis.figures import FIGURES, LAP_FIGURES
 
     text, expected = BAD[case]
     path = tmp_path / "spec.yaml"
     path.write_text(text)
     directory = "the current directory" if path.parent == Path() else f"'{tmp_path}'"
     # the first ten figures, and where the rest are: a line stays readable
-    listed = f"{', '.join(list(FIGURES)[:10])}, … ({len(FIGURES)} in all); see `kartcli figures`"
+    known = len(FIGURES) + len(LAP_FIGURES)  # and those of a logged lap
+    listed = f"{', '.join(list(FIGURES)[:10])}, … ({known} in all); see `kartcli figures`"
     wanted = [
         (line, m.replace("DIR", directory).replace("FIGURES", listed)) for line, m in expected
     ]

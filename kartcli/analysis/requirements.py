@@ -394,7 +394,7 @@ class _Reader:
         }
         figure = text.get("figure")
         if "figure" not in fields:
-            listed = choices(list(FIGURES), FIGURE_LIST)
+            listed = choices([*FIGURES, *LAP_FIGURES], FIGURE_LIST)
             self.problem(node, f"{where}: no 'figure'; expected one of {listed}")
         elif figure is not None and "@" in figure and at_a_point(figure) is not None:
             # a row name of another command (damping_ratio@u=60km/h): fields give the point
