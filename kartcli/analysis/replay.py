@@ -340,7 +340,8 @@ def nonlinear_replay(kart: NonlinearKart, samples: Path) -> Equilibrium:
     """Every sample as the kart's nonlinear steady turn at its speed and radius, the call
     ``kartcli turn --model nonlinear --speed U --radius R`` makes (NaN speed where
     skipped). Samples at distinct speeds lie on distinct branches from straight running,
-    each followed once."""
+    each followed once, and equal that turn exactly; samples at one repeated speed share
+    a branch, and agree with it to the solver's tolerance."""
     from kartcli.dynamics import nonlinear
 
     u = np.where(samples.used, samples.speed, np.nan)
