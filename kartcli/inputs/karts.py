@@ -56,6 +56,8 @@ from kartcli.inputs.shipped import (
 )
 from kartcli.inputs.tyre_keys import (
     BLOCKS,
+    COEFFICIENT_KEYS,
+    COEFFICIENT_SPECS,
     GRAVITY,
     LAMBDA_MUY,
     LAMBDA_MUY_PLAUSIBLE,
@@ -66,7 +68,10 @@ from kartcli.inputs.tyre_keys import (
     WAYS,
     TyreBlock,
     TyreStiffness,
+    coefficient_of,
+    coefficient_rule,
     parse_block,
+    with_coefficients,
     without_other_ways,
     yielding,
 )
@@ -359,6 +364,11 @@ def given_directly(
         values, tyres = without_alternatives(key, values, tyres)
         if key in derived:
             values[key] = derived[key]
+        elif key in COEFFICIENT_KEYS and COEFFICIENT_KEYS[key][0] in tyres:
+            name, coefficient = COEFFICIENT_KEYS[key]
+            given = tyres[name].magic_formula()  # lambda_muy is 1 unless given
+            if coefficient in given:
+                values[key] = given[coefficient]
     return values, tyres
 
 
@@ -375,8 +385,14 @@ def freed(
         does not give, and how to override it (``overrides``: ``--set`` on the command line).
     """
     values, tyres = given_directly(config, keys)
-    used = {key: value for key, value in values.items() if KEYS[key].used}
+    used = {
+        key: value
+        for key, value in values.items()
+        if (key in COEFFICIENT_KEYS and value is not None) or (key in KEYS and KEYS[key].used)
+    }
     for key in keys:
+        if key in COEFFICIENT_KEYS:
+            coefficient_of(key, tyres, config.source, spelling(argument, key=key))
         if key not in used:
             raise InputError(
                 f"{spelling(argument, key=key)}: {config.source} gives no {key}; give it there "
@@ -429,6 +445,8 @@ def implausible(config: KartConfig) -> list[str]:
     """
     found = []
     for key, (where, raw, *_) in config.origins.items():
+        if key not in KEYS:
+            continue  # a tyre coefficient: its block's rules are checked when it is read
         spec, si = KEYS[key], config.values.get(key)
         if spec.plausible is None or spec.dimension is None or si is None:
             continue
@@ -950,8 +968,13 @@ def _override(
     overrides before it give."""
     pairs = overrides.items() if isinstance(overrides, Mapping) else overrides
     for key, value in pairs:
+        if key in COEFFICIENT_KEYS:
+            tyres = _set_coefficient(key, value, via, source, tyres)
+            values, tyres = without_alternatives(key, values, tyres)
+            origins[key] = Origin(f"{via} {key}", value, override=True)
+            continue
         if key not in KEYS:
-            raise InputError(f"{via} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
+            raise InputError(f"{via} {printable(key)}: unknown key{_suggest_key(key)}")
         if key in BLOCKS:
             raise InputError(_no_block_override(via, key))
         origin = Origin(f"{via} {key}", value, override=True)
@@ -965,6 +988,57 @@ def _override(
         values, tyres = without_alternatives(key, values, tyres)
         values[key], origins[key] = changed, origin
     return values, tyres
+
+
+def _set_coefficient(
+    key: str, value: object, via: str, source: str, tyres: dict[str, TyreBlock]
+) -> dict[str, TyreBlock]:
+    """``tyres`` with the coefficient key ``key`` (``rear_tyre.pDy1``) set to ``value`` (a
+    number, or a relative change of the block's), the block checked again.
+
+    Raises
+    ------
+    InputError
+        A block the kart does not give, a coefficient it does not give to change, a value
+        that is no number or breaks the coefficient's rule.
+    """
+    name, coefficient = COEFFICIENT_KEYS[key]
+    dimension = COEFFICIENT_SPECS[key].dimension
+    assert dimension is not None
+    change = relative(value)
+    said = f"{via} {key}{''.join(change) if change else ''}"
+    if name not in tyres:
+        raise InputError(f"{said}: {source} gives no {name} block; give it there first")
+    block = tyres[name]
+    try:
+        if change is None:
+            _refuse_plus(key, value, via)
+            number = parse_quantity(value, dimension)
+        else:
+            current = coefficient_of(key, tyres, source, said)
+            operator, operand = change
+            factor = split_quantity(operand)
+            if operator == "*=":
+                if factor is None or factor[1] or not math.isfinite(factor[0]):
+                    raise InputError(f"{said}: expected a factor such as 1.05, got {operand!r}")
+                number = current * factor[0]
+            else:
+                step = parse_quantity(operand, dimension)
+                number = current + step if operator == "+=" else current - step
+    except UnitError as error:
+        raise InputError(f"{said}: {error}") from None
+    try:
+        checked = parse_block(name, block.coefficients | {coefficient: number}, f"{via} {name}")
+    except InputError as error:  # parse_block names the block, then the coefficient
+        raise InputError(
+            str(error).replace(f"{via} {name}: {coefficient}: ", f"{said}: ")
+        ) from None
+    return {**tyres, name: replace(checked, gives=block.gives)}
+
+
+def _suggest_key(key: str) -> str:
+    """The hint for an unknown key: a kart-file key, or a tyre coefficient for a dotted one."""
+    return suggest(key, list(COEFFICIENT_KEYS) if "." in key else list(KEYS))
 
 
 #: The operators of a relative override: ``--set rear_track+=20mm``, the library's
@@ -1071,14 +1145,17 @@ def assignment_label(key: str, value: str) -> str:
     number, unit = parts
     negative = (operator == "-=") != number.startswith("-")
     shown = f"{'-' if negative else '+'}{number.lstrip('+-')} {unit}".rstrip()
-    if KEYS[key].dimension == "fraction" and unit == "%":
+    if key in KEYS and KEYS[key].dimension == "fraction" and unit == "%":
         shown += " points"
     return f"{key} {shown}"
 
 
 def _no_block_override(via: str, key: str) -> str:
     keys = [TYRE_KEY[axle] for axle in BLOCKS[key]] + list(BLOCKS[key])
-    return f"{via} {key}: a tyre block is given in the kart file; set {' or '.join(keys)} instead"
+    return (
+        f"{via} {key}: a tyre block is given in the kart file; set {' or '.join(keys)}, "
+        f"or a coefficient as {key}.pDy1, instead"
+    )
 
 
 def _store(
@@ -1300,7 +1377,16 @@ def assembled(
     """What :func:`kart_of` builds, element by element: the kart whole, and the rules its
     elements break (in the order :func:`kart_of` reports them) rather than an error, so that
     a sampler can replace the elements that break one and keep the rest. ``differential``
-    as for :func:`kart_of` (:attr:`KartConfig.differential`)."""
+    as for :func:`kart_of` (:attr:`KartConfig.differential`). A coefficient key's values
+    (``rear_tyre.pDy1``, :data:`~kartcli.inputs.tyre_keys.COEFFICIENT_KEYS`) go into
+    their block, and break its rules under that key."""
+    coefficient_rules = [
+        Violation(key, *broken)
+        for key, value in values.items()
+        if key in COEFFICIENT_KEYS
+        and (broken := coefficient_rule(COEFFICIENT_KEYS[key][1], value)) is not None
+    ]
+    values, tyres = with_coefficients(values, tyres)
     model: dict[str, Any] = {
         k: v for k, v in values.items() if KEYS[k].linear and k not in PER_TYRE
     }
@@ -1311,6 +1397,7 @@ def assembled(
     from_blocks = {axle: block for block in tyres.values() for axle in block.gives}
     model.update(dict.fromkeys(from_blocks, 1.0))  # until the loads are known
     kart, violations = assemble(**model)
+    violations = coefficient_rules + violations
     if not from_blocks:
         return Assembled(kart, violations, (), {}, {})
     from kartcli.dynamics.tyres import static_axle_loads
@@ -1380,8 +1467,10 @@ def parse_assignment(item: str, option: str = "--set") -> tuple[str, str]:
             f"{option} {item!r}: expected KEY=VALUE (or KEY+=VALUE, KEY-=VALUE, KEY*=FACTOR), "
             f"e.g. {option} mass=170kg"
         )
+    if key in COEFFICIENT_KEYS:
+        return key, operator + value.strip()
     if key not in KEYS:
-        raise InputError(f"{option} {printable(key)}: unknown key{suggest(key, list(KEYS))}")
+        raise InputError(f"{option} {printable(key)}: unknown key{_suggest_key(key)}")
     if key in BLOCKS:
         raise InputError(_no_block_override(option, key))
     if operator and KEYS[key].dimension is None:

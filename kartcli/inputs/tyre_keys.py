@@ -21,10 +21,10 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from kartcli.errors import InputError, printable
-from kartcli.inputs.keys import KEYS
+from kartcli.inputs.keys import KEYS, KeySpec
 from kartcli.inputs.units import STANDARD_GRAVITY, UnitError, parse_quantity
 
 if TYPE_CHECKING:
@@ -32,6 +32,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "BLOCKS",
+    "COEFFICIENT_KEYS",
+    "COEFFICIENT_SPECS",
     "GRAVITY",
     "LAMBDA_MUY",
     "NAMES",
@@ -42,7 +44,9 @@ __all__ = [
     "WAYS",
     "TyreBlock",
     "TyreStiffness",
+    "coefficient_of",
     "parse_block",
+    "with_coefficients",
     "without_other_ways",
     "yielding",
 ]
@@ -166,8 +170,12 @@ class TyreBlock:
         return cornering_stiffness(load, pKy1=c["pKy1"], pKy2=c["pKy2"], pKy4=c["pKy4"], **nominal)
 
     def describe(self, key: str) -> str:
-        """``pKy1 38, pKy2 1.55, pKy4 1.9``: the coefficients of one stiffness, for messages."""
-        return ", ".join(f"{p} {self.coefficients[p]:g}" for p in COEFFICIENTS[key])
+        """``pKy1 38, pKy2 1.55, pKy4 1.9``: the coefficients of one stiffness, for messages
+        (one varied over an array is named alone)."""
+        return ", ".join(
+            f"{p} {c:g}" if isinstance(c := self.coefficients[p], float | int) else p
+            for p in COEFFICIENTS[key]
+        )
 
     @property
     def missing(self) -> tuple[str, ...]:
@@ -189,6 +197,111 @@ def _allowed(name: str) -> tuple[str, ...]:
     found = [p for key in BLOCKS[name] for p in COEFFICIENTS[key]]
     force = [p for p in TYRE_COEFFICIENTS[name] if p not in found and p != "nominal_load"]
     return (*dict.fromkeys(found), "nominal_load", "lambda_Fz0", *force, LAMBDA_MUY)
+
+
+#: Each coefficient of a tyre block as a value of its own, ``rear_tyre.pDy1``: the block and
+#: the coefficient. ``--set``, ``sweep --vary``, ``montecarlo --tolerance`` and ``target
+#: --adjust`` take them as they take keys; a block's ``gives`` is no key of its own.
+COEFFICIENT_KEYS = {f"{block}.{p}": (block, p) for block in BLOCKS for p in _allowed(block)}
+
+
+def _coefficient_spec(block: str, coefficient: str) -> KeySpec:
+    """What a coefficient is as a key: a pure number (the nominal load a force, N); the
+    linear model uses those its stiffnesses come from."""
+    stiffness = coefficient in ("nominal_load", "lambda_Fz0") or any(
+        coefficient in COEFFICIENTS[axle] for axle in BLOCKS[block]
+    )
+    return KeySpec(
+        "force" if coefficient == "nominal_load" else "ratio",
+        f"the {block.replace('_', ' ')}'s Magic Formula {coefficient}",
+        required=False,
+        header=f"{block}.{coefficient}",
+        linear=stiffness,
+    )
+
+
+#: Each coefficient key's :class:`~kartcli.inputs.keys.KeySpec`, for what reads its values
+#: and shows its column.
+COEFFICIENT_SPECS = {key: _coefficient_spec(*where) for key, where in COEFFICIENT_KEYS.items()}
+
+
+def stiffnesses_of(key: str, block: TyreBlock) -> tuple[str, ...]:
+    """The axle stiffnesses of ``block`` that the coefficient key ``key`` moves: those whose
+    coefficients it is one of, and every one the block has the coefficients of for its
+    nominal load and its scale ``lambda_Fz0``."""
+    _name, coefficient = COEFFICIENT_KEYS[key]
+    complete = [
+        axle
+        for axle in BLOCKS[block.name]
+        if all(p in block.coefficients for p in COEFFICIENTS[axle])
+    ]
+    if coefficient in ("nominal_load", "lambda_Fz0"):
+        return tuple(complete)
+    return tuple(axle for axle in complete if coefficient in COEFFICIENTS[axle])
+
+
+def coefficient_of(key: str, tyres: Mapping[str, TyreBlock], source: str, said: str) -> float:
+    """The value of the coefficient key ``key`` (``rear_tyre.pDy1``) in ``tyres``, SI;
+    ``said`` names the key in messages (``--set rear_tyre.pDy1``), ``source`` the kart.
+
+    Raises
+    ------
+    InputError
+        When the kart gives no such block, or the block no such coefficient.
+    """
+    name, coefficient = COEFFICIENT_KEYS[key]
+    if name not in tyres:
+        raise InputError(f"{said}: {source} gives no {name} block; give it there first")
+    given = tyres[name].magic_formula()  # lambda_muy and lambda_Fz0 are 1 unless given
+    if coefficient not in given:
+        raise InputError(f"{said}: the {name} block of {source} gives no {coefficient}")
+    return given[coefficient]
+
+
+#: The rules of a coefficient's values, as :func:`parse_block` says them.
+_RULES = {
+    **dict.fromkeys(
+        ("nominal_load", "lambda_Fz0", LAMBDA_MUY, *_POSITIVE), "must be greater than zero"
+    ),
+    **dict.fromkeys(_CURVATURE, "must be at most 1"),
+    "pKy2": "must not be zero",
+}
+
+
+def coefficient_rule(coefficient: str, value: ArrayLike) -> tuple[str, Any] | None:
+    """The rule of ``coefficient`` (:func:`parse_block`'s) and where ``value`` (scalar or
+    array) breaks it; None for a coefficient without one."""
+    import numpy as np
+
+    rule = _RULES.get(coefficient)
+    if rule is None:
+        return None
+    x = np.asarray(value, dtype=float)
+    with np.errstate(invalid="ignore"):
+        if rule.startswith("must be greater"):
+            ok = x > 0
+        elif rule.startswith("must be at most"):
+            ok = x <= 1
+        else:
+            ok = x != 0
+    return rule, ~(ok & np.isfinite(x))
+
+
+def with_coefficients(
+    values: Mapping[str, ArrayLike], tyres: Mapping[str, TyreBlock]
+) -> tuple[dict[str, ArrayLike], dict[str, TyreBlock]]:
+    """``values`` less its coefficient keys (:data:`COEFFICIENT_KEYS`), and ``tyres`` with
+    their values (floats or arrays, which then broadcast) in the blocks they name. What a
+    block gives is left as it is: :func:`without_other_ways` has made the block give the
+    stiffnesses a coefficient key moves."""
+    plain = {k: v for k, v in values.items() if k not in COEFFICIENT_KEYS}
+    blocks = dict(tyres)
+    for key, value in values.items():
+        if key in COEFFICIENT_KEYS:
+            name, coefficient = COEFFICIENT_KEYS[key]
+            block = blocks[name]
+            blocks[name] = replace(block, coefficients=block.coefficients | {coefficient: value})  # type: ignore[arg-type]
+    return plain, blocks
 
 
 def parse_block(name: str, raw: object, where: str) -> TyreBlock:
@@ -268,6 +381,17 @@ def without_other_ways(
     For a ``--set`` or ``--vary`` of a stiffness key, which replaces the way the
     file gives it; any other key leaves both as they are.
     """
+    if key in COEFFICIENT_KEYS:
+        block = tyres.get(COEFFICIENT_KEYS[key][0])
+        if block is None:
+            return values, tyres
+        # the block gives again what the coefficient moves, as the mass moves it
+        moved = stiffnesses_of(key, block)
+        ways = {way for axle in moved for way in WAYS[axle][:2]}
+        keep = {k: v for k, v in values.items() if k not in ways}
+        gives = (*block.gives, *(axle for axle in moved if axle not in block.gives))
+        others = _without({n: b for n, b in tyres.items() if n != block.name}, moved)
+        return keep, {**others, block.name: replace(block, gives=gives)}
     axle = PER_TYRE.get(key, key)
     if axle not in WAYS:
         return values, tyres

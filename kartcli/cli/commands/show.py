@@ -95,6 +95,7 @@ def _block_rows(config: KartConfig, key: str) -> list[dict[str, Value]]:
     found = []
     for name, value in config.tyres[key].coefficients.items():
         source = "file" if isinstance(given, dict) and name in given else "default"
+        source = "--set" if f"{key}.{name}" in config.origins else source
         column, unit = (_NEWTON, "N") if name == "nominal_load" else (_NUMBER, "")
         found.append(_row(config, f"{key}.{name}", value, unit, source, column))
     return found
