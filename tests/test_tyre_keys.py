@@ -375,7 +375,8 @@ def test_a_block_cannot_be_set_on_the_command_line(cli) -> None:
     run = cli("show", "reference", "--set", "front_tyre=1")
     assert run.exit_code == 2 and run.stderr == (
         "kartcli: error: --set front_tyre: a tyre block is given in the kart file; set "
-        "front_tyre_cornering_stiffness or front_cornering_stiffness instead\n"
+        "front_tyre_cornering_stiffness or front_cornering_stiffness, or a coefficient as "
+        "front_tyre.pDy1, instead\n"
     )
 
 
