@@ -47,6 +47,7 @@ from kartcli.analysis.study import (
 from kartcli.analysis.validity import UnreachableTurns
 from kartcli.errors import PYTHON, InputError, Spelling
 from kartcli.inputs.karts import KEYS, KartConfig, assembled, check_alternatives, freed
+from kartcli.inputs.tyre_keys import NUMERIC_SPECS
 from kartcli.interrupts import stops_deferred
 
 if TYPE_CHECKING:
@@ -162,9 +163,10 @@ class Study:
 
     @property
     def keys(self) -> tuple[str, ...]:
-        """The toleranced keys, in the order of :data:`kartcli.inputs.karts.KEYS`."""
+        """The toleranced keys, in the order of :data:`kartcli.inputs.karts.KEYS`, then the
+        tyre coefficients'."""
         given = {t.key for t in self.tolerances}
-        return tuple(k for k in KEYS if k in given)
+        return tuple(k for k in NUMERIC_SPECS if k in given)
 
     @property
     def blocks(self) -> int:
@@ -899,12 +901,17 @@ def tolerance(key: str, spec: str | float, spelling: Spelling = PYTHON) -> Toler
 
     said = spelling("tolerances", key=key)
     numeric = [k for k, s in KEYS.items() if s.dimension is not None]
-    if key not in KEYS or KEYS[key].dimension is None:
+    if "." in key and key not in NUMERIC_SPECS:
+        raise InputError(
+            f"{said}: not a tyre coefficient{suggest(key, list(NUMERIC_SPECS))}; expected "
+            "BLOCK.COEFFICIENT such as rear_tyre.pDy1"
+        )
+    if key not in NUMERIC_SPECS:
         raise InputError(
             f"{said}: not a numeric kart-file key{suggest(key, numeric)}; "
             f"expected one of {choices(numeric, KEY_LIST)}"
         )
-    if not KEYS[key].used:
+    if not NUMERIC_SPECS[key].used:
         raise InputError(f"{said}: the model does not use {key}; varying it changes nothing")
     if isinstance(spec, str):
         text = spec.strip()
@@ -916,7 +923,7 @@ def tolerance(key: str, spec: str | float, spelling: Spelling = PYTHON) -> Toler
         if unit.strip() == "%":
             found = Tolerance(key, number / 100, True, text)
         else:
-            dimension = KEYS[key].dimension
+            dimension = NUMERIC_SPECS[key].dimension
             assert dimension is not None
             try:
                 si = parse_quantity(amount, dimension)
@@ -1036,7 +1043,7 @@ def plan(
         raise InputError(f"{spelling('figures')}: a figure is listed twice")
     nonlinear = any(f.figure.nonlinear for f in [*chosen, *(e.figure for e in events)])
     for tolerance in parsed:  # a key of the nonlinear model alone moves only a limit figure
-        if not KEYS[tolerance.key].linear and not nonlinear:
+        if not NUMERIC_SPECS[tolerance.key].linear and not nonlinear:
             raise InputError(
                 f"{spelling('tolerances', key=tolerance.key)}: the model does not use "
                 f"{tolerance.key}; varying it changes nothing (it is the nonlinear model's: "

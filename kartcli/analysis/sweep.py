@@ -38,13 +38,18 @@ from kartcli.analysis.validity import (
 )
 from kartcli.errors import PYTHON, InputError, NotComputableError, Spelling, choices, suggest
 from kartcli.inputs.karts import (
-    KEYS,
     KartConfig,
     check_alternatives,
     kart_of,
     without_alternatives,
 )
-from kartcli.inputs.tyre_keys import TYRE_KEY, TyreBlock
+from kartcli.inputs.tyre_keys import (
+    COEFFICIENT_KEYS,
+    NUMERIC_SPECS,
+    TYRE_KEY,
+    TyreBlock,
+    coefficient_of,
+)
 from kartcli.inputs.values import LinearRange, Values, unknown_variable
 from kartcli.interrupts import raise_if_stopped, stops_deferred
 from kartcli.manoeuvre import OPERATING_DIMENSIONS, Manoeuvre
@@ -258,7 +263,7 @@ def _keys(
     values, tyres = config.values, config.tyres
     for axis in plan.axes:  # a varied key replaces the way the file gives what it gives
         values, tyres = without_alternatives(axis.name, values, tyres)
-    return {**values, **{k: v for k, v in columns.items() if k in KEYS}}, tyres
+    return {**values, **{k: v for k, v in columns.items() if k in NUMERIC_SPECS}}, tyres
 
 
 def _nonlinear(
@@ -277,7 +282,9 @@ def _nonlinear(
 
     used, tyres = _keys(plan, config, columns)
     where = {key: origin.where for key, origin in config.origins.items()}
-    where |= {a.name: plan.spelling("vary", key=a.name) for a in plan.axes if a.name in KEYS}
+    where |= {
+        a.name: plan.spelling("vary", key=a.name) for a in plan.axes if a.name in NUMERIC_SPECS
+    }
     return nonlinear_kart_of(kart, used, tyres, config.source, where)
 
 
@@ -287,7 +294,7 @@ def _karts(plan: Plan, config: KartConfig, columns: dict[str, Array]) -> dict[st
     try:
         kart, _ = kart_of(used, tyres, config.differential)
     except dynamics.ParameterError as error:
-        varied = [a.name for a in plan.axes if a.name in KEYS]
+        varied = [a.name for a in plan.axes if a.name in NUMERIC_SPECS]
         if TYRE_KEY.get(error.key) in varied:
             error = dynamics.ParameterError(TYRE_KEY[error.key], error.rule)
         if error.key in varied:
@@ -442,7 +449,12 @@ def _grid_chunks(plan: Plan) -> Iterator[tuple[Array, dict[str, Array]]]:
 
 def validate(plan: Plan, config: KartConfig) -> None:
     """Build every chunk's karts once, so bad combinations fail before output starts."""
-    if any(a.name in KEYS for a in plan.axes):
+    for axis in plan.axes:  # a coefficient of a block the config gives
+        if axis.name in COEFFICIENT_KEYS:
+            coefficient_of(
+                axis.name, config.tyres, config.source, plan.spelling("vary", key=axis.name)
+            )
+    if any(a.name in NUMERIC_SPECS for a in plan.axes):
         for _flat, grid in _grid_chunks(plan):
             _karts(plan, config, grid)
 

@@ -49,6 +49,12 @@ from kartcli.inputs.karts import (
     freed,
     model_values,
 )
+from kartcli.inputs.tyre_keys import (
+    COEFFICIENT_KEYS,
+    COEFFICIENT_SPECS,
+    NUMERIC_SPECS,
+    coefficient_rule,
+)
 from kartcli.manoeuvre import Manoeuvre
 
 if TYPE_CHECKING:
@@ -157,6 +163,12 @@ def domain(setup: Setup, key: str, keys: list[str]) -> tuple[float, float]:
     """Where ``key`` can make a kart with the other keys held, SI: from 0 (every numeric key
     the model takes is positive or zero), to 1 for the weight fraction and to the wheelbase
     for G's distance from an axle (unless the wheelbase is adjusted too)."""
+    if key in COEFFICIENT_KEYS:  # a tyre coefficient: its rule (parse_block's)
+        rule = coefficient_rule(COEFFICIENT_KEYS[key][1], 1.0)
+        said = rule[0] if rule is not None else ""
+        if said.startswith("must be greater"):
+            return 0.0, math.inf
+        return -math.inf, 1.0 if said.startswith("must be at most") else math.inf
     if key == "rear_weight_fraction":
         return 0.0, 1.0
     if key in CG_PLACEMENTS and "wheelbase" not in keys:
@@ -170,6 +182,10 @@ def default_range(setup: Setup, key: str, keys: list[str]) -> tuple[float, float
     axle when the wheelbase is adjusted too): the model bounds G's place to the wheelbase,
     and a search over all of it finds every solution."""
     current = setup.current(key)
+    if key in COEFFICIENT_KEYS:  # no plausible range: from half to twice the tyre's value
+        bottom, top = domain(setup, key, keys)
+        low, high = sorted((current / 2, current * 2)) if current else (-1.0, 1.0)
+        return max(low, bottom), min(high, top)
     plausible = None if KEYS[key].places_g else KEYS[key].plausible
     low, high = plausible or domain(setup, key, keys)
     if math.isinf(high):
@@ -872,10 +888,11 @@ def check_keys(
         for k, s in KEYS.items()
         if s.dimension is not None and (s.linear or (nonlinear and s.nonlinear is not None))
     ]
+    numeric += [k for k, s in COEFFICIENT_SPECS.items() if s.linear or nonlinear]
     for key in keys:
         if key not in numeric:
             hint = suggest(key, numeric)
-            unused = key in KEYS and KEYS[key].dimension is not None
+            unused = key in NUMERIC_SPECS
             reason = "the model does not use it" if unused else f"not a numeric key{hint}"
             raise InputError(
                 f"{spelling('adjust', value=key)}: {reason}; "
@@ -893,7 +910,7 @@ def within_range(
     from kartcli.inputs.units import UnitError, parse_quantity, split_quantity
 
     option = spelling("within", value=given)
-    dimension = KEYS[key].dimension
+    dimension = NUMERIC_SPECS[key].dimension
     assert dimension is not None
     if isinstance(given, str):
         parts: list[str | float] = [p.strip() for p in given.split(":")]

@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 from kartcli.errors import printable
 from kartcli.inputs.keys import KEYS
+from kartcli.inputs.tyre_keys import COEFFICIENT_SPECS
 from kartcli.inputs.units import (
     DEGREE,
     DIMENSIONS,
@@ -435,7 +436,7 @@ COLUMNS: dict[str, Column] = {
             header=spec.header,
             rank=spec.rank,
         )
-        for key, spec in KEYS.items()
+        for key, spec in {**KEYS, **COEFFICIENT_SPECS}.items()
         if spec.is_column
     },
 }

@@ -306,7 +306,10 @@ class KartConfig:
 
     def unused(self, key: str) -> bool:
         """Whether the model ignores ``key``'s value for this kart (its differential's
-        keys for another differential; ``front_track``, ``cg_height`` always)."""
+        keys for another differential; ``front_track``, ``cg_height`` always). A tyre
+        coefficient is used where the file gives its block (:func:`freed` says so)."""
+        if key not in KEYS:
+            return False
         spec = KEYS[key]
         return not spec.used or (
             bool(spec.required_for) and self.differential not in spec.required_for

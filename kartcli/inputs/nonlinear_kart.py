@@ -25,7 +25,13 @@ import numpy as np
 
 from kartcli.errors import InputError
 from kartcli.inputs.keys import KEYS, NONLINEAR_KEYS
-from kartcli.inputs.tyre_keys import BLOCKS, GRAVITY, TYRE_COEFFICIENTS, TyreBlock
+from kartcli.inputs.tyre_keys import (
+    BLOCKS,
+    GRAVITY,
+    TYRE_COEFFICIENTS,
+    TyreBlock,
+    with_coefficients,
+)
 
 if TYPE_CHECKING:
     from kartcli.dynamics import ArrayLike, Kart
@@ -106,6 +112,7 @@ def nonlinear_parameters(
         One, naming everything missing and how to get it; or a value outside its range,
         naming where it was given.
     """
+    values, tyres = with_coefficients(values, tyres)  # rear_tyre.pDy1 into its block
     problems = missing(values, tyres)
     if problems:
         raise InputError(f"{source}: the nonlinear model needs {'; '.join(problems)}; {HOW}")

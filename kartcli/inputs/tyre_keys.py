@@ -225,6 +225,13 @@ def _coefficient_spec(block: str, coefficient: str) -> KeySpec:
 COEFFICIENT_SPECS = {key: _coefficient_spec(*where) for key, where in COEFFICIENT_KEYS.items()}
 
 
+#: What a value of each key that takes a number is: the kart-file keys and the coefficients.
+NUMERIC_SPECS = {
+    **{key: spec for key, spec in KEYS.items() if spec.dimension is not None},
+    **COEFFICIENT_SPECS,
+}
+
+
 def stiffnesses_of(key: str, block: TyreBlock) -> tuple[str, ...]:
     """The axle stiffnesses of ``block`` that the coefficient key ``key`` moves: those whose
     coefficients it is one of, and every one the block has the coefficients of for its

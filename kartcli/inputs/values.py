@@ -19,7 +19,8 @@ if TYPE_CHECKING:
     import numpy.typing as npt
 
 from kartcli.errors import InputError, suggest
-from kartcli.inputs.keys import KEYS, NUMERIC_KEYS
+from kartcli.inputs.keys import NUMERIC_KEYS
+from kartcli.inputs.tyre_keys import COEFFICIENT_KEYS, NUMERIC_SPECS
 from kartcli.inputs.units import (
     DIMENSIONS,
     FACTORS,
@@ -311,15 +312,16 @@ def _show(x: float) -> str:
 
 
 #: What a grid can vary: the numeric kart-file keys and the operating variables.
-GRID_VARIABLES = (*NUMERIC_KEYS, *OPERATING_DIMENSIONS)
+GRID_VARIABLES = (*NUMERIC_KEYS, *COEFFICIENT_KEYS, *OPERATING_DIMENSIONS)
 
 
 def unknown_variable(name: str, said: str) -> None:
     """Refuse ``name`` unless it is a variable of the grid; ``said`` names it in the message."""
     if name not in GRID_VARIABLES:
         raise InputError(
-            f"{said}: not a variable; expected a numeric kart-file key or "
-            f"speed, radius, steer_angle, lateral_acceleration{suggest(name, list(GRID_VARIABLES))}"
+            f"{said}: not a variable; expected a numeric kart-file key, a tyre coefficient "
+            f"(rear_tyre.pDy1) or speed, radius, steer_angle, lateral_acceleration"
+            f"{suggest(name, list(GRID_VARIABLES))}"
         )
 
 
@@ -335,8 +337,8 @@ def grid_axis(
             spec, OPERATING_DIMENSIONS[name], said, max_points=max_points, limit_option=limit_option
         )
         return values, implausible(spec, values, OPERATING_DIMENSIONS[name], said)
-    dimension = KEYS[name].dimension
+    dimension = NUMERIC_SPECS[name].dimension
     assert dimension is not None
     values = parse_spec(spec, dimension, said, max_points=max_points, limit_option=limit_option)
-    plausible = KEYS[name].plausible
+    plausible = NUMERIC_SPECS[name].plausible
     return values, (plausible and implausible(spec, values, dimension, said, plausible)) or None
