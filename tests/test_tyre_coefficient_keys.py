@@ -261,3 +261,33 @@ def test_a_nonlinear_coefficient_needs_a_limit_figure_to_adjust(cli) -> None:
     assert run.stderr.startswith(
         "kartcli: error: --adjust rear_tyre.pDy1: the model does not use it; expected one of"
     )
+
+
+def test_compare_takes_the_limit_figures_where_a_setup_has_the_nonlinear_keys(
+    cli, tmp_path: Path
+) -> None:
+    path = edited(tmp_path, "rear_tyre", "pDy1", 1.6)
+    run = cli("compare", "lot-kart-2016", path, "reference", "--speed", "60km/h", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    rows = {(r["setup"], r["figure"]): r for r in read_csv(run.stdout)[1]}
+    names = ("max_lateral_acceleration", "steer_at_limit")
+    for setup, config in (("lot-kart-2016", "lot-kart-2016"), ("lot-edited", path)):
+        (limit,) = limit_rows(cli, config)
+        for name in names:
+            row = rows[setup, f"{name}@u=60km/h"]
+            assert float(row["value"]) == float(limit[name])
+    grip = rows["lot-edited", "max_lateral_acceleration@u=60km/h"]
+    base = rows["lot-kart-2016", "max_lateral_acceleration@u=60km/h"]
+    assert float(grip["delta"]) == float(grip["value"]) - float(base["value"])
+    assert grip["unit"] == "m/s²"
+    # the reference kart has no whole tyres: no limit, and no delta to the base
+    assert rows["reference", "max_lateral_acceleration@u=60km/h"]["value"] == ""
+    assert rows["reference", "max_lateral_acceleration@u=60km/h"]["delta"] == ""
+    # the inner wheels of the Lot kart lift at neither end before the limit
+    assert rows["lot-kart-2016", "rear_lift_lateral_acceleration@u=60km/h"]["value"] == ""
+
+
+def test_compare_of_karts_without_the_nonlinear_keys_has_no_limit_rows(cli) -> None:
+    run = cli("compare", "reference", "reference", "--set", "mass=170kg", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    assert not any("max_lateral" in r["figure"] for r in read_csv(run.stdout)[1])

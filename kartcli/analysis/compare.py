@@ -7,7 +7,9 @@ lateral acceleration in m/s². Each :class:`KeyFigure` is a figure of
 name it (:meth:`kartcli.analysis.figures.Figure.label`); where a viscous
 coupling or a clutch bends the handling line, the figures that lie on it
 (:attr:`kartcli.analysis.figures.Figure.on_line`) are taken at the lateral
-acceleration given.
+acceleration given. Where a setup has the nonlinear model's keys, the grip-limit figures
+(:attr:`kartcli.analysis.figures.Figure.nonlinear`) are compared at each speed too, from
+its nonlinear model's kart; a setup without them has none.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from __future__ import annotations
 import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from kartcli import dynamics
 from kartcli.analysis.figures import DEFAULT_TEST, FIGURES, Units, evaluate_at
@@ -22,13 +25,17 @@ from kartcli.analysis.result import Value, clean
 from kartcli.inputs.units import KMH, STANDARD_GRAVITY
 from kartcli.manoeuvre import Manoeuvre
 
+if TYPE_CHECKING:
+    from kartcli.dynamics.nonlinear import NonlinearKart
+
 #: The step-steer ramp of the compared response time and overshoot unless said otherwise, s.
 DEFAULT_RAMP_TIME = 0.1
 #: Differentials whose handling lines are straight, so that no figure needs a point on them.
 STRAIGHT = (dynamics.Differential.LOCKED, dynamics.Differential.OPEN)
 
-#: How a figure of a kart is computed, SI.
-Compute = Callable[[dynamics.Kart], object]
+#: How a figure of a kart is computed, SI: from the kart, and for a limit figure from its
+#: nonlinear model's kart too (None for a setup without one).
+Compute = Callable[..., object]
 #: What an increase and a decrease of a figure mean, in words.
 Direction = tuple[str, str]
 
@@ -72,6 +79,21 @@ OF_THE_KART: tuple[tuple[str, str, Direction], ...] = (
 )
 #: The figure of the ordinary vehicle compared, and how the table names it.
 OF_THE_ORDINARY = ("critical_speed", "critical speed, ordinary vehicle", STABLE)
+#: The grip-limit figures compared at each speed, for setups with the nonlinear model's keys.
+AT_THE_LIMIT: tuple[tuple[str, str, Direction | None], ...] = (
+    ("max_lateral_acceleration", "grip limit at {at}", ("more grip", "less grip")),
+    ("steer_at_limit", "steer at the grip limit at {at}", None),
+    (
+        "rear_lift_lateral_acceleration",
+        "inner rear wheel lifts at {at}",
+        ("lifts later", "lifts earlier"),
+    ),
+    (
+        "front_lift_lateral_acceleration",
+        "inner front wheel lifts at {at}",
+        ("lifts later", "lifts earlier"),
+    ),
+)
 CHARACTERISTIC = (
     "characteristic_speed",
     "characteristic speed",
@@ -88,6 +110,7 @@ class KeyFigure:
     label: str  #: how the table names it
     compute: Compute
     direction: Direction | None = None
+    nonlinear: bool = False  #: a limit figure: computed from the nonlinear model's kart
 
 
 def bends_lines(kart: dynamics.Kart) -> bool:
@@ -118,12 +141,16 @@ def _of(
         at["lateral_acceleration"] = lateral_acceleration
     test = DEFAULT_TEST if ramp is None else DEFAULT_TEST._replace(ramp_time=ramp)
 
-    def compute(kart: dynamics.Kart) -> object:
+    def compute(kart: dynamics.Kart, nonlinear: NonlinearKart | None = None) -> object:
         vehicle = kart.ordinary() if ordinary else kart
+        if figure.nonlinear:
+            from kartcli.analysis.figures import Evaluation
+
+            return figure.compute(Evaluation(vehicle, at, manoeuvre, test, nonlinear))
         return evaluate_at(name, vehicle, manoeuvre, at, test)
 
     row = figure.label(manoeuvre, at, units) + ("_ordinary" if ordinary else "")
-    return KeyFigure(row, name, label, compute, direction)
+    return KeyFigure(row, name, label, compute, direction, figure.nonlinear)
 
 
 def key_figures(
@@ -134,6 +161,7 @@ def key_figures(
     lateral_acceleration: float | None = None,
     at_speeds: bool = False,
     units: Units | None = None,
+    limit: bool = False,
 ) -> list[KeyFigure]:
     """The figures a race engineer compares, at the speeds (m/s) and radii (m) given, the
     step metrics for a steer ramp of ``ramp`` s.
@@ -141,7 +169,8 @@ def key_figures(
     ``at_speeds`` gives the constant-steer gradient and the locked-axle
     coefficient at each speed (a viscous coupling's depend on it), and
     ``lateral_acceleration`` (m/s²) takes every handling-line figure there. Row names
-    give the point in ``units`` (``understeer_gradient@u=60km/h``), else in SI.
+    give the point in ``units`` (``understeer_gradient@u=60km/h``), else in SI. With
+    ``limit``, the grip-limit figures at each speed follow (:data:`AT_THE_LIMIT`).
     """
     of = functools.partial(_of, units=units)
     steer, radius = Manoeuvre.CONSTANT_STEER, Manoeuvre.CONSTANT_RADIUS
@@ -216,11 +245,21 @@ def key_figures(
             of(name, words.format(at=at), direction, point={"speed": u}, ramp=ramp)
             for name, words, direction in AT_EACH_SPEED
         ]
+    if limit:
+        for u in speeds:
+            at = f"{u * KMH:g} km/h"
+            figures += [
+                of(name, words.format(at=at), direction, point={"speed": u})
+                for name, words, direction in AT_THE_LIMIT
+            ]
     return figures
 
 
-def values(figures: list[KeyFigure], kart: dynamics.Kart) -> dict[str, Value]:
-    """Each key figure of ``kart`` by row name, SI, None where it does not exist.
+def values(
+    figures: list[KeyFigure], kart: dynamics.Kart, nonlinear: NonlinearKart | None = None
+) -> dict[str, Value]:
+    """Each key figure of ``kart`` by row name, SI, None where it does not exist; the limit
+    figures from ``nonlinear``, the nonlinear model's kart (None: the setup has none).
 
     Raises
     ------
@@ -228,4 +267,7 @@ def values(figures: list[KeyFigure], kart: dynamics.Kart) -> dict[str, Value]:
         When the kart's differential needs a point on its handling line
         (``lateral_acceleration``) that was not given.
     """
-    return {f.name: clean(f.compute(kart)) for f in figures}
+    return {
+        f.name: clean(f.compute(kart, nonlinear) if f.nonlinear else f.compute(kart))
+        for f in figures
+    }

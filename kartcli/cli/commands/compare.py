@@ -196,7 +196,11 @@ def rows(
     from kartcli import dynamics
     from kartcli.analysis import compare
 
+    from kartcli.inputs.nonlinear_kart import missing, nonlinear_kart
+
     curved = any(compare.bends_lines(c.kart) for c in configs)
+    # the limit figures where a setup has the nonlinear model's keys; none for the others
+    nonlinear = [None if missing(c.values, c.tyres) else nonlinear_kart(c) for c in configs]
     figures = compare.key_figures(
         speeds,
         radii,
@@ -204,12 +208,13 @@ def rows(
         lateral_acceleration=lateral_acceleration,
         at_speeds=curved,
         units=units,
+        limit=any(k is not None for k in nonlinear),
     )
     found: list[dict[str, Value]] = []
-    for setup, config, p in zip(setups, configs, params, strict=True):
+    for setup, config, p, limit in zip(setups, configs, params, nonlinear, strict=True):
         entries: dict[str, Value] = {k: p.get(k) for k in shown}
         try:
-            entries.update(compare.values(figures, config.kart))
+            entries.update(compare.values(figures, config.kart, limit))
         except dynamics.OperatingPointError as error:
             raise InputError(f"{setup}: {error}; give --lateral-acceleration") from None
         base = found[: len(entries)] if found else None
