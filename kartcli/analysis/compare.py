@@ -146,7 +146,10 @@ def _of(
         if figure.nonlinear:
             from kartcli.analysis.figures import Evaluation
 
-            return figure.compute(Evaluation(vehicle, at, manoeuvre, test, nonlinear))
+            import numpy as np
+
+            grid = {k: np.asarray(v, dtype=float) for k, v in at.items()}
+            return figure.compute(Evaluation(vehicle, grid, manoeuvre, test, nonlinear))
         return evaluate_at(name, vehicle, manoeuvre, at, test)
 
     row = figure.label(manoeuvre, at, units) + ("_ordinary" if ordinary else "")

@@ -195,7 +195,6 @@ def rows(
         shown = [k for k in shown if len({p.get(k) for p in params}) > 1]
     from kartcli import dynamics
     from kartcli.analysis import compare
-
     from kartcli.inputs.nonlinear_kart import missing, nonlinear_kart
 
     curved = any(compare.bends_lines(c.kart) for c in configs)
