@@ -291,3 +291,47 @@ def test_compare_of_karts_without_the_nonlinear_keys_has_no_limit_rows(cli) -> N
     run = cli("compare", "reference", "reference", "--set", "mass=170kg", "-f", "csv")
     assert run.exit_code == 0, run.stderr
     assert not any("max_lateral" in r["figure"] for r in read_csv(run.stdout)[1])
+
+
+def test_sensitivity_of_the_limit_against_the_limits_of_edited_files(cli, tmp_path: Path) -> None:
+    """The central difference of ``limit`` itself on kart files edited by ±1 %: the rear
+    peak friction, the rear cornering stiffness (its pKy1, the whole tyre) and the mass."""
+    run = cli("sensitivity", "lot-kart-2016", "--speed", "60km/h", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    rows = {
+        (r["parameter"], r["figure"]): r
+        for r in read_csv(run.stdout)[1]
+        if r["figure"] == "max_lateral_acceleration@u=60km/h"
+    }
+    F = limit_of(cli, str(LOT))
+    for parameter, block, coefficient, nominal in (
+        ("rear_tyre.pDy1", "rear_tyre", "pDy1", 1.5),
+        ("rear_cornering_stiffness", "rear_tyre", "pKy1", 37.6),
+    ):
+        down, up = (
+            limit_of(cli, edited(tmp_path, block, coefficient, nominal * s)) for s in (0.99, 1.01)
+        )
+        row = rows[parameter, "max_lateral_acceleration@u=60km/h"]
+        assert row["method"] == "central difference ±1 %"
+        assert float(row["value"]) == F
+        assert float(row["elasticity"]) == pytest.approx((up - down) / 0.02 / F, abs=1e-6)
+    down, up = (
+        float(
+            limit_rows(cli, "lot-kart-2016", "--set", f"mass={165.0 * s!r}")[0][
+                "max_lateral_acceleration"
+            ]
+        )
+        for s in (0.99, 1.01)
+    )
+    row = rows["mass", "max_lateral_acceleration@u=60km/h"]
+    assert float(row["derivative"]) == pytest.approx((up - down) / (0.02 * 165.0), abs=1e-9)
+    # the peak friction scales the whole lateral force: a 1 % rise is most of 1 % more grip
+    assert (
+        0.5 < float(rows["rear_tyre.pDy1", "max_lateral_acceleration@u=60km/h"]["elasticity"]) < 1
+    )
+
+
+def test_sensitivity_of_a_kart_without_the_nonlinear_keys_has_only_analytic_rows(cli) -> None:
+    run = cli("sensitivity", "reference", "--speed", "60km/h", "-f", "csv")
+    assert run.exit_code == 0, run.stderr
+    assert {r["method"] for r in read_csv(run.stdout)[1]} == {"analytic"}

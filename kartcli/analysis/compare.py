@@ -144,9 +144,9 @@ def _of(
     def compute(kart: dynamics.Kart, nonlinear: NonlinearKart | None = None) -> object:
         vehicle = kart.ordinary() if ordinary else kart
         if figure.nonlinear:
-            from kartcli.analysis.figures import Evaluation
-
             import numpy as np
+
+            from kartcli.analysis.figures import Evaluation
 
             grid = {k: np.asarray(v, dtype=float) for k, v in at.items()}
             return figure.compute(Evaluation(vehicle, grid, manoeuvre, test, nonlinear))

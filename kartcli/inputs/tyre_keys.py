@@ -80,11 +80,22 @@ _COEFFICIENTS = {
     "slip stiffness": ("pKx1", "pKx2", "pKx3"),
 }
 
+#: The coefficients a tyre's stiffness of each kind is proportional to, together:
+#: ``Kyα ∝ pKy1``, ``Kxκ ∝ (pKx1, pKx2)`` (docs/model.md, "Tyres").
+_PROPORTIONAL = {"cornering stiffness": ("pKy1",), "slip stiffness": ("pKx1", "pKx2")}
+
 #: What each axle stiffness is, in words: its dimension.
 WHAT = {axle: KEYS[axle].dimension or "" for axle in STIFFNESS_KEYS}
 
 #: The coefficients of each stiffness, in a block.
 COEFFICIENTS = {axle: _COEFFICIENTS[WHAT[axle]] for axle in STIFFNESS_KEYS}
+
+#: The coefficient keys each axle stiffness is proportional to (``rear_tyre.pKy1``):
+#: scaling them together scales the stiffness at every load.
+PROPORTIONAL = {
+    axle: tuple(f"{KEYS[axle].tyre_block}.{p}" for p in _PROPORTIONAL[WHAT[axle]])
+    for axle in STIFFNESS_KEYS
+}
 
 #: The shape, peak and curvature factors of the force whose slope each kind of stiffness
 #: is: with them a block is the nonlinear model's tyre, whose force is
