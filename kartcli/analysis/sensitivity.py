@@ -218,8 +218,8 @@ def limit_rows(
         for i, (parameter, scaled) in enumerate(moved.items()):
             down, up = F[1 + 2 * i], F[2 + 2 * i]
             change = (up - down) / (2 * LIMIT_STEP)  # dF per relative change of the parameter
-            symbol = KEYS[parameter].symbol if parameter in KEYS else None
-            at = p[symbol] if symbol is not None and symbol in p else values[scaled[0]]
+            own = KEYS[parameter].symbol if parameter in KEYS else None
+            at = p[own] if own is not None and own in p else values[scaled[0]]
             derivative = clean(change / float(at)) if np.isfinite(change) else None
             elasticity = clean(change / F[0] + 0.0) if np.isfinite(change) and F[0] else None
             block.append(
