@@ -26,7 +26,7 @@ from kartcli.cli.render import header
 from kartcli.errors import ExitStatus
 from kartcli.inputs.columns import COLUMNS
 from kartcli.inputs.karts import ALTERNATIVES, KEYS, plausible_range
-from kartcli.inputs.tyre_keys import BLOCKS
+from kartcli.inputs.tyre_keys import BLOCKS, COEFFICIENT_KEYS
 from kartcli.inputs.units import DIMENSIONS
 
 ROOT = Path(__file__).parent.parent
@@ -136,7 +136,7 @@ def columns_table() -> str:
         "|---|---|---|---|",
     ]
     for name, column in COLUMNS.items():
-        if name in KEYS:
+        if name in KEYS or name in COEFFICIENT_KEYS:  # the kart file's, documented there
             continue
         shown = " ".join(header(name).split("\n"))
         lines.append(f"| `{name}` | {column.si_unit} | {shown} | {column.meaning} |")

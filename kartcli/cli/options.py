@@ -129,7 +129,8 @@ Sets = Annotated[
         metavar="KEY=VALUE",
         help="Override a kart-file key for this run, units allowed (repeatable, in order); "
         "KEY+=VALUE, KEY-=VALUE and KEY*=FACTOR change the file's value (+=2% on a fraction "
-        "is 2 percentage points).",
+        "is 2 percentage points); a tyre coefficient is BLOCK.COEFFICIENT "
+        "(rear_tyre.pDy1=1.6).",
         autocompletion=_complete_set,
     ),
 ]

@@ -80,7 +80,8 @@ def command(
         typer.Option(
             metavar="KEY=±SPEC",
             help="A kart-file key and its tolerance, relative (±20%) or absolute in the key's "
-            "units (±500N/rad, ±15mm); repeatable, keys vary independently.",
+            "units (±500N/rad, ±15mm), or a tyre coefficient (rear_tyre.pDy1=±5%); repeatable, "
+            "keys vary independently.",
         ),
     ] = None,
     samples: Annotated[

@@ -48,8 +48,9 @@ def command(
         list[str] | None,
         typer.Option(
             metavar="NAME=SPEC",
-            help="A key, speed, radius or steer_angle and its values: START:STOP:STEP or V1,V2,... "
-            "(repeatable: the grid is the cartesian product).",
+            help="A key, tyre coefficient (rear_tyre.pDy1), speed, radius or steer_angle and "
+            "its values: START:STOP:STEP or V1,V2,... (repeatable: the grid is the cartesian "
+            "product).",
         ),
     ] = None,
     figures: Annotated[

@@ -66,7 +66,11 @@ def command(
     ] = None,
     adjust: Annotated[
         list[str] | None,
-        typer.Option(metavar="KEY", help="The kart-file key to change (one per figure)."),
+        typer.Option(
+            metavar="KEY",
+            help="The kart-file key or tyre coefficient (rear_tyre.pKy1) to change (one per "
+            "figure).",
+        ),
     ] = None,
     speed: Annotated[str | None, typer.Option(help="Speed of figures that need one.")] = None,
     radius: Annotated[str | None, typer.Option(help="Radius for the intercept.")] = None,
