@@ -295,8 +295,9 @@ def test_the_ordinary_counterpart_is_the_same_in_a_sweep_as_in_its_figures(name:
         (
             {"vary": {"sped": [10.0]}},
             kartcli.InputError,
-            r"^vary\['sped'\]: not a variable; expected a numeric kart-file key or speed, "
-            r"radius, steer_angle, lateral_acceleration \(did you mean 'speed'\?\)$",
+            r"^vary\['sped'\]: not a variable; expected a numeric kart-file key, a tyre "
+            r"coefficient \(rear_tyre\.pDy1\) or speed, radius, steer_angle, "
+            r"lateral_acceleration \(did you mean 'speed'\?\)$",
         ),
         ({"vary": {"speed": [10.0]}, "max_points": 0}, ValueError, r"^max_points=0: must be"),
         ({"vary": {"speed": "5:25:5"}, "max_points": 0}, ValueError, r"^max_points=0: must be"),

@@ -216,8 +216,9 @@ def test_point_limit_and_table_limit(cli) -> None:
     [
         (
             ["--vary", "sped=1,2"],
-            "--vary sped: not a variable; expected a numeric kart-file key "
-            "or speed, radius, steer_angle, lateral_acceleration (did you mean 'speed'?)",
+            "--vary sped: not a variable; expected a numeric kart-file key, a tyre coefficient "
+            "(rear_tyre.pDy1) or speed, radius, steer_angle, lateral_acceleration (did you "
+            "mean 'speed'?)",
         ),
         (["--vary", "speed=0:10:1"], "--vary speed: every speed must be greater than zero"),
         (["--vary", "speed=1:10:0"], "--vary speed '1:10:0': the step must not be zero"),
