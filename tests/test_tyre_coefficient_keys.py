@@ -259,7 +259,8 @@ def test_a_nonlinear_coefficient_needs_a_limit_figure_to_adjust(cli) -> None:
     )
     assert run.exit_code == ExitStatus.USAGE
     assert run.stderr.startswith(
-        "kartcli: error: --adjust rear_tyre.pDy1: the model does not use it; expected one of"
+        "kartcli: error: --adjust rear_tyre.pDy1: it moves only the nonlinear model's figures: "
+        "ask for a limit figure; expected one of"
     )
 
 
@@ -280,6 +281,10 @@ def test_compare_takes_the_limit_figures_where_a_setup_has_the_nonlinear_keys(
     base = rows["lot-kart-2016", "max_lateral_acceleration@u=60km/h"]
     assert float(grip["delta"]) == float(grip["value"]) - float(base["value"])
     assert grip["unit"] == "m/s²"
+    # the coefficient that differs is a parameter row, as a key that differs is
+    assert float(rows["lot-edited", "rear_tyre.pDy1"]["value"]) == 1.6
+    assert float(rows["lot-kart-2016", "rear_tyre.pDy1"]["value"]) == 1.5
+    assert rows["reference", "rear_tyre.pDy1"]["value"] == ""  # it has no tyre blocks
     # the reference kart has no whole tyres: no limit, and no delta to the base
     assert rows["reference", "max_lateral_acceleration@u=60km/h"]["value"] == ""
     assert rows["reference", "max_lateral_acceleration@u=60km/h"]["delta"] == ""
@@ -335,3 +340,17 @@ def test_sensitivity_of_a_kart_without_the_nonlinear_keys_has_only_analytic_rows
     run = cli("sensitivity", "reference", "--speed", "60km/h", "-f", "csv")
     assert run.exit_code == 0, run.stderr
     assert {r["method"] for r in read_csv(run.stdout)[1]} == {"analytic"}
+
+
+def test_compare_shows_only_the_coefficients_that_differ(cli) -> None:
+    run = cli(
+        "compare", "lot-kart-2016", "lot-kart-2016", "--set", "rear_tyre.pDy1*=1.1", "-f", "csv"
+    )
+    assert run.exit_code == 0, run.stderr
+    rows = read_csv(run.stdout)[1]
+    differing = [r for r in rows if "_tyre." in r["figure"]]
+    assert [(r["setup"], r["figure"]) for r in differing] == [
+        ("lot-kart-2016", "rear_tyre.pDy1"),
+        ("lot-kart-2016 (rear_tyre.pDy1 ×1.1)", "rear_tyre.pDy1"),
+    ]
+    assert float(differing[1]["value"]) == 1.5 * 1.1

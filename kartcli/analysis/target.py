@@ -894,6 +894,8 @@ def check_keys(
             hint = suggest(key, numeric)
             unused = key in NUMERIC_SPECS
             reason = "the model does not use it" if unused else f"not a numeric key{hint}"
+            if key in COEFFICIENT_SPECS:  # one that shapes the force beyond the linear range
+                reason = "it moves only the nonlinear model's figures: ask for a limit figure"
             raise InputError(
                 f"{spelling('adjust', value=key)}: {reason}; "
                 f"expected one of {choices(numeric, KEY_LIST)}"

@@ -141,8 +141,10 @@ def command(
 
 def parameters(config: KartConfig) -> dict[str, Value]:
     """Every numeric parameter of a setup in SI, the three ways of placing G and the three axle
-    stiffnesses (however the file gave them) included, and the differential."""
+    stiffnesses (however the file gave them) included, the differential, and the tyre
+    blocks' coefficients (``rear_tyre.pDy1``)."""
     from kartcli.inputs.karts import KEYS, geometry, stiffnesses
+    from kartcli.inputs.tyre_keys import COEFFICIENT_KEYS
 
     given: dict[str, Value] = {
         **config.values,
@@ -150,7 +152,11 @@ def parameters(config: KartConfig) -> dict[str, Value]:
         **stiffnesses(config.kart),
         "differential": config.differential,
     }
-    return {key: given[key] for key in KEYS if key in given}
+    found = {key: given[key] for key in KEYS if key in given}
+    for key, (block, coefficient) in COEFFICIENT_KEYS.items():
+        if block in config.tyres and coefficient in config.tyres[block].coefficients:
+            found[key] = config.tyres[block].coefficients[coefficient]
+    return found
 
 
 @dataclass
@@ -190,7 +196,8 @@ def rows(
 
     setups = _unique([c.label for c in configs])
     params = [parameters(c) for c in configs]
-    shown = [k for k in KEYS if k in params[0] or any(k in p for p in params)]
+    shown = list(dict.fromkeys(k for p in params for k in p))
+    shown = [k for k in (*KEYS, *COLUMNS) if k in shown]  # in the key table's order
     if not show_all:
         shown = [k for k in shown if len({p.get(k) for p in params}) > 1]
     from kartcli import dynamics
@@ -224,7 +231,7 @@ def rows(
                 if isinstance(value, float) and isinstance(reference, float)
                 else None
             )
-            unit = COLUMNS[name if name in KEYS else _column(figures, name)].si_unit
+            unit = COLUMNS[name if name in shown else _column(figures, name)].si_unit
             found.append(
                 {
                     "setup": setup,
