@@ -354,3 +354,23 @@ def test_compare_shows_only_the_coefficients_that_differ(cli) -> None:
         ("lot-kart-2016 (rear_tyre.pDy1 ×1.1)", "rear_tyre.pDy1"),
     ]
     assert float(differing[1]["value"]) == 1.5 * 1.1
+
+
+def test_a_stiffness_coefficient_and_its_stiffness_key_are_alternatives(cli) -> None:
+    run = cli(
+        "sweep", "lot-kart-2016", "--vary", "rear_tyre.pKy1=30,40",
+        "--vary", "rear_cornering_stiffness=40000,42000", "--vary", "speed=20",
+    )  # fmt: skip
+    assert run.exit_code == ExitStatus.USAGE
+    assert run.stderr == (
+        "kartcli: error: --vary: rear_tyre.pKy1 and rear_cornering_stiffness both give "
+        "rear_cornering_stiffness; vary only one\n"
+    )
+    # two coefficients of one stiffness are one way of giving it
+    run = cli(
+        "sweep", "lot-kart-2016", "--vary", "rear_tyre.pKy1=30,40",
+        "--vary", "rear_tyre.pKy2=1.5,1.6", "--vary", "speed=20", "--figures",
+        "understeer_gradient", "--model", "kart", "-f", "csv",
+    )  # fmt: skip
+    assert run.exit_code == 0, run.stderr
+    assert len(read_csv(run.stdout)[1]) == 4

@@ -70,6 +70,7 @@ from kartcli.inputs.tyre_keys import (
     TyreStiffness,
     coefficient_of,
     coefficient_rule,
+    moves,
     parse_block,
     with_coefficients,
     without_other_ways,
@@ -341,6 +342,11 @@ def check_alternatives(keys: Iterable[str], option: str, verb: str) -> None:
     for key in keys:
         if key in ALTERNATIVES:
             groups.setdefault(ALTERNATIVES[key], []).append(key)
+        for axle in moves(key) if key in COEFFICIENT_KEYS else ():
+            # a block's coefficients together are one way of giving its stiffness
+            given = groups.setdefault(WAYS[axle], [])
+            if not any(k in COEFFICIENT_KEYS for k in given):
+                given.append(key)
     for group, given in groups.items():
         if len(given) > 1:
             what = "place G" if group == CG_PLACEMENTS else f"give {group[0]}"

@@ -243,6 +243,18 @@ NUMERIC_SPECS = {
 }
 
 
+def moves(key: str) -> tuple[str, ...]:
+    """The axle stiffnesses the coefficient key ``key`` can move, whatever the block gives:
+    a stiffness's own coefficients, and the nominal load and its scale every stiffness of
+    the block."""
+    block, coefficient = COEFFICIENT_KEYS[key]
+    return tuple(
+        axle
+        for axle in BLOCKS[block]
+        if coefficient in ("nominal_load", "lambda_Fz0") or coefficient in COEFFICIENTS[axle]
+    )
+
+
 def stiffnesses_of(key: str, block: TyreBlock) -> tuple[str, ...]:
     """The axle stiffnesses of ``block`` that the coefficient key ``key`` moves: those whose
     coefficients it is one of, and every one the block has the coefficients of for its
