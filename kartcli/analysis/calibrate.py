@@ -34,12 +34,39 @@ from kartcli.dynamics.roots import bracketed_root
 from kartcli.errors import NotComputableError
 
 __all__ = [
+    "CALIBRATE_COLUMNS",
     "FACTOR_RANGE",
     "Band",
     "Calibration",
     "calibrate",
+    "laps_text",
+    "model_limit",
+    "rows",
     "scaled",
 ]
+
+#: The columns of ``kartcli calibrate``: a row per band, then the fit's.
+CALIBRATE_COLUMNS = (
+    "config",
+    "part",
+    "band_low",
+    "band_high",
+    "median_speed",
+    "sample_count",
+    "used",
+    "envelope",
+    "envelope_left",
+    "envelope_right",
+    "grip_factor",
+    "grip_factor_low",
+    "grip_factor_high",
+    "limit_before",
+    "limit_after",
+    "residual_before",
+    "residual_after",
+    "share_above_limit",
+    "note",
+)
 
 #: The factors on λμy the fit searches.
 FACTOR_RANGE = (0.3, 3.0)
@@ -98,8 +125,9 @@ class Calibration:
     seed: int
 
 
-def _limit(kart: NonlinearKart, speed: Any, factor: Any) -> npt.NDArray[np.float64]:
-    """The model's ``max_lateral_acceleration`` at each (speed, factor), m/s²."""
+def model_limit(kart: NonlinearKart, speed: Any, factor: Any) -> npt.NDArray[np.float64]:
+    """The model's ``max_lateral_acceleration`` at each (speed, factor), m/s² (NaN where
+    there is no limit: the kart tips, or the solve stalled)."""
     result = nonlinear.limit(scaled(kart, factor), speed)
     value = np.where(result.status == nonlinear.Status.OK, result.max_lateral_acceleration, np.nan)
     return np.asarray(value, dtype=float)
@@ -190,7 +218,7 @@ def calibrate(
     solved = np.isfinite(factors)
     if not solved.any():
         low, high = FACTOR_RANGE
-        reach = _limit(kart, bands.median[used], high)
+        reach = model_limit(kart, bands.median[used], high)
         worst = int(np.argmax(bands.envelope[used] - reach))
         raise NotComputableError(
             f"no speed band's envelope is within the model's reach for a factor on lambda_muy "
@@ -203,8 +231,8 @@ def calibrate(
 
     # the model before and after at each band's median speed, and each sample's speed
     medians = bands.median
-    before = _limit(kart, medians, 1.0)
-    after = _limit(kart, medians, factor)
+    before = model_limit(kart, medians, 1.0)
+    after = model_limit(kart, medians, factor)
     s_b = np.full(bands.keys.size, np.nan)
     s_b[used] = factors
     residual_before = bands.envelope - before
@@ -266,7 +294,9 @@ def _band_factors(
     step = 1e-3  # relative, for the slope: well above the limit's own ~1e-6
 
     def f(s: npt.NDArray[np.float64]) -> tuple[Any, Any]:
-        both = _limit(kart, np.concatenate([speed, speed]), np.concatenate([s, s * (1 + step)]))
+        both = model_limit(
+            kart, np.concatenate([speed, speed]), np.concatenate([s, s * (1 + step)])
+        )
         value, moved = both[: s.size], both[s.size :]
         return value - envelope, (moved - value) / (s * step)
 
@@ -282,7 +312,7 @@ def _share_above(kart: NonlinearKart, factor: float, bands: _Bands, fitted: Any)
     a_y = np.concatenate([bands.a_y[i] for i in fitted])
     grid = np.round(speeds / SHARE_RESOLUTION)
     levels, where = np.unique(grid, return_inverse=True)
-    limits = _limit(kart, levels * SHARE_RESOLUTION, factor)
+    limits = model_limit(kart, levels * SHARE_RESOLUTION, factor)
     return float(np.mean(np.abs(a_y) > limits[np.reshape(where, -1)]))
 
 
@@ -314,7 +344,7 @@ def _interval(
     speeds = np.concatenate(
         [np.linspace(k * width, (k + 1) * width, TABLE_SPEEDS) for k in used_keys]
     )
-    table = _limit(kart, np.repeat(speeds, factors.size), np.tile(factors, speeds.size))
+    table = model_limit(kart, np.repeat(speeds, factors.size), np.tile(factors, speeds.size))
     table = table.reshape(used_keys.size, TABLE_SPEEDS, factors.size)
 
     rng = np.random.default_rng(seed)
@@ -344,3 +374,85 @@ def _interval(
         return None, f"only {len(refits)} of {resamples} resamples could be refitted"
     low, high = np.percentile(refits, [2.5, 97.5])
     return (float(low), float(high)), ""
+
+
+def laps_text(laps: list[int]) -> str:
+    """``1-3, 5, 7-15``: lap numbers with their runs as ranges."""
+    runs: list[list[int]] = []
+    for n in sorted(laps):
+        if runs and n == runs[-1][-1] + 1:
+            runs[-1].append(n)
+        else:
+            runs.append([n])
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
+
+
+def rows(label: str, fit: Calibration, source: str) -> Any:
+    """The rows of ``kartcli calibrate``: one per band, then the fit's (SI, the columns of
+    :data:`CALIBRATE_COLUMNS`), as a :class:`~kartcli.analysis.result.Result`; ``source``
+    (the log as the user named it) goes in its notes."""
+    from kartcli.analysis.result import Result, Value, clean
+
+    found: list[dict[str, Value]] = []
+    for band in fit.bands:
+        found.append(
+            {
+                "config": label,
+                "part": "band",
+                "band_low": clean(band.low),
+                "band_high": clean(band.high),
+                "median_speed": clean(band.median_speed),
+                "sample_count": band.samples,
+                "used": band.used,
+                "envelope": clean(band.envelope),
+                "envelope_left": clean(band.envelope_left),
+                "envelope_right": clean(band.envelope_right),
+                "grip_factor": clean(band.factor),
+                "grip_factor_low": None,
+                "grip_factor_high": None,
+                "limit_before": clean(band.limit_before),
+                "limit_after": clean(band.limit_after),
+                "residual_before": clean(band.residual_before),
+                "residual_after": clean(band.residual_after),
+                "share_above_limit": None,
+                "note": band.why_not or None,
+            }
+        )
+    used = [band for band in fit.bands if band.used]
+    low, high = fit.interval if fit.interval is not None else (None, None)
+    found.append(
+        {
+            "config": label,
+            "part": "fit",
+            "band_low": None,
+            "band_high": None,
+            "median_speed": None,
+            "sample_count": sum(band.samples for band in used),
+            "used": None,
+            "envelope": None,
+            "envelope_left": None,
+            "envelope_right": None,
+            "grip_factor": clean(fit.factor),
+            "grip_factor_low": clean(low),
+            "grip_factor_high": clean(high),
+            "limit_before": None,
+            "limit_after": None,
+            "residual_before": clean(fit.rms_before),
+            "residual_after": clean(fit.rms_after),
+            "share_above_limit": clean(fit.share_above),
+            "note": f"s: the median of {len(used)} bands' s_b"
+            + (f"; no interval: {fit.interval_note}" if fit.interval is None else ""),
+        }
+    )
+    interval = (
+        f"95 % interval {low:.4g} to {high:.4g} (bootstrap: {fit.resamples} resamples of the "
+        f"laps, seed {fit.seed})"
+        if low is not None and high is not None
+        else f"no interval: {fit.interval_note}"
+    )
+    notes = [
+        f"{source}: laps {laps_text(fit.laps)}; λμy of both tyres × {fit.factor:.4g}, {interval}.",
+        "Front and rear grip cannot be told apart from lateral acceleration alone: one factor "
+        "scales both (a steering channel would tell them apart).",
+    ]
+    return Result("Tyre grip calibrated from a log", CALIBRATE_COLUMNS, found, notes=notes)

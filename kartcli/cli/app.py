@@ -49,6 +49,7 @@ COMMANDS = (
     "figures",
     "log",
     "replay",
+    "calibrate",
 )
 
 SETTINGS: dict[str, Any] = {

@@ -359,6 +359,102 @@ COLUMNS: dict[str, Column] = {
     ),
     # The nonlinear steady state (limit, handling, turn --model nonlinear; docs/model.md,
     # "Nonlinear steady state").
+    "part": _text("band: one speed band of the log; fit: the fit over the used bands", rank=KEY),
+    "band_low": Column(
+        "m/s",
+        "km/h",
+        KMH,
+        "the speed band's lower edge; a band is [low, high)",
+        header="from",
+        rank=KEY,
+    ),
+    "band_high": Column("m/s", "km/h", KMH, "the speed band's upper edge", header="to", rank=KEY),
+    "median_speed": Column(
+        "m/s", "km/h", KMH, "the median speed of the band's samples", header="median", rank=2
+    ),
+    "sample_count": Column(
+        "", "", 1.0, "samples in the band; in the fit row, in the bands fitted", header="samples"
+    ),
+    "used": _text("true when the band is fitted: enough samples and a factor in 0.3 to 3"),
+    "envelope": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the --quantile of |a_y| over the band's samples, both turn directions",
+        rank=2,
+    ),
+    "envelope_left": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the --quantile of a_y over the left turns (a_y > 0)",
+        header="left",
+        rank=SECONDARY,
+    ),
+    "envelope_right": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the --quantile of −a_y over the right turns",
+        header="right",
+        rank=SECONDARY,
+    ),
+    "grip_factor": Column(
+        "",
+        "",
+        1.0,
+        "s_b, the factor on λμy of both tyres at which the model's limit at the median speed "
+        "is the envelope; in the fit row s, the median of the used bands' s_b",
+        header="factor",
+        rank=2,
+    ),
+    "grip_factor_low": Column(
+        "", "", 1.0, "fit row: the 2.5 percentile of s over the bootstrap over laps", header="2.5 %"
+    ),
+    "grip_factor_high": Column(
+        "",
+        "",
+        1.0,
+        "fit row: the 97.5 percentile of s over the bootstrap over laps",
+        header="97.5 %",
+    ),
+    "limit_before": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the model's max_lateral_acceleration at the median speed, λμy as given",
+        header="limit before",
+    ),
+    "limit_after": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "the same with λμy × s (the calibrated kart)",
+        header="limit after",
+    ),
+    "residual_before": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "envelope − limit before; in the fit row the rms over the used bands (unweighted)",
+        header="resid. before",
+        rank=SECONDARY,
+    ),
+    "residual_after": Column(
+        "m/s²",
+        "g",
+        1 / STANDARD_GRAVITY,
+        "envelope − limit after; in the fit row the rms over the used bands (unweighted)",
+        header="resid. after",
+    ),
+    "share_above_limit": Column(
+        "",
+        "%",
+        100.0,
+        "fit row: the share of the used bands' samples whose |a_y| exceeds the calibrated "
+        "limit at their own speed (to 1 km/h)",
+        header="above limit",
+    ),
     "max_lateral_acceleration": Column(
         "m/s²",
         "g",
