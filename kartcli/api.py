@@ -51,6 +51,7 @@ if TYPE_CHECKING:
 Given: TypeAlias = "float | Sequence[float] | npt.NDArray[np.float64] | str"
 
 __all__ = [
+    "Calibrated",
     "Kart",
     "Log",
     "Stability",
@@ -72,6 +73,16 @@ class Stability(NamedTuple):
     natural_frequency: ArrayLike  #: ωn = √det A, rad/s; NaN when det A ≤ 0
     damping_ratio: ArrayLike  #: ζ = −tr A / (2 ωn); above 1 when overdamped, NaN without ωn
     stable: bool | npt.NDArray[np.bool_]  #: both eigenvalues with negative real parts
+
+
+class Calibrated(NamedTuple):
+    """:meth:`Kart.calibrate`'s fit of λμy to a log (docs/commands/calibrate.md)."""
+
+    factor: float  #: s, the factor on λμy of both tyres
+    interval: tuple[float, float] | None  #: its 95 % bootstrap interval; None with the reason
+    interval_note: str  #: why there is no interval ("" when there is one)
+    bands: pl.DataFrame  #: ``kartcli calibrate``'s rows, a band each then the fit's, SI
+    kart: Kart  #: this kart with λμy of both tyres × s, its name marked (calibrated)
 
 
 class Kart:
@@ -555,6 +566,66 @@ class Kart:
         if beyond > 0:
             _warn([f"up to {beyond:.0%} of a lap's samples are {said}"])
         return pl.DataFrame([{"lap": n, **values} for n, values in figures.items()])
+
+    def calibrate(
+        self,
+        log: Log,
+        *,
+        lap: str | int | Sequence[int] = "all",
+        min_speed: float = 20 / 3.6,
+        band_width: float = 10 / 3.6,
+        min_samples: int = 100,
+        quantile: float = 0.99,
+        bootstrap: int = 200,
+        seed: int = 0,
+    ) -> Calibrated:
+        """Fit one factor on λμy of both tyres to the log's lateral-acceleration envelope,
+        as ``kartcli calibrate`` does (its options by the same names, SI: ``min_speed`` and
+        ``band_width`` in m/s; ``lap`` ``"all"``, ``"best"``, a number or numbers).
+
+        Raises
+        ------
+        InputError
+            When the kart file lacks the nonlinear model's tyres.
+        NotComputableError
+            Fewer than two used bands, or no band whose envelope a factor in 0.3 to 3
+            reaches.
+        """
+        from dataclasses import replace
+
+        from kartcli.analysis import calibrate as calibrating
+        from kartcli.inputs.tyre_keys import LAMBDA_MUY
+
+        model = self.nonlinear_model
+        speed, a_y, laps = calibrating.log_samples(log.source, log.chosen(lap))
+        fit = calibrating.calibrate(
+            model,
+            speed,
+            a_y,
+            laps,
+            min_speed=min_speed,
+            band_width=band_width,
+            min_samples=min_samples,
+            quantile=quantile,
+            resamples=bootstrap,
+            seed=seed,
+        )
+        config = self._config
+        given = {"front_tyre": model.front.lambda_muy, "rear_tyre": model.rear.lambda_muy}
+        tyres = {
+            block: replace(
+                tyre,
+                coefficients=tyre.coefficients
+                | {LAMBDA_MUY: float(np.multiply(given[block], fit.factor))},
+            )
+            if block in given
+            else tyre
+            for block, tyre in config.tyres.items()
+        }
+        name = (config.text.get("name") or config.label) + " (calibrated)"
+        calibrated = Kart(replace(config, tyres=tyres, text=config.text | {"name": name}))
+        result = calibrating.rows(config.label, fit, log.source.path)
+        return Calibrated(fit.factor, fit.interval, fit.interval_note, _frame(result), calibrated)
 
     def __repr__(self) -> str:
         return f"kartcli.Kart({self.label!r})"

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -33,6 +33,9 @@ from kartcli.dynamics.nonlinear import NonlinearKart
 from kartcli.dynamics.roots import bracketed_root
 from kartcli.errors import NotComputableError
 
+if TYPE_CHECKING:
+    from kartcli.inputs.logs import Lap, Log
+
 __all__ = [
     "CALIBRATE_COLUMNS",
     "FACTOR_RANGE",
@@ -40,6 +43,7 @@ __all__ = [
     "Calibration",
     "calibrate",
     "laps_text",
+    "log_samples",
     "model_limit",
     "rows",
     "scaled",
@@ -374,6 +378,19 @@ def _interval(
         return None, f"only {len(refits)} of {resamples} resamples could be refitted"
     low, high = np.percentile(refits, [2.5, 97.5])
     return (float(low), float(high)), ""
+
+
+def log_samples(
+    log: Log, laps: list[Lap]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """The raw (not smoothed) speed (m/s) and a_y (m/s²) of the samples of ``laps``, with
+    each sample's lap number."""
+    picks = [log.samples(each) for each in laps]
+    index = np.concatenate([np.arange(p.start, p.stop) for p in picks])
+    lap = np.concatenate(
+        [np.full(p.stop - p.start, each.number) for p, each in zip(picks, laps, strict=True)]
+    )
+    return log.data["speed"][index], log.data["lateral_acceleration"][index], lap
 
 
 def laps_text(laps: list[int]) -> str:

@@ -128,7 +128,6 @@ def command(
     speed band its envelope, s_b, the limit before and after and the residual, then s (the
     median of the s_b) with a bootstrap interval over laps and the rms residuals. Front and
     rear cannot be told apart from a_y alone (a steering channel would tell them apart)."""
-    import numpy as np
 
     from kartcli.analysis import calibrate as calibrating
     from kartcli.analysis.nonlinear import karts as nonlinear_karts
@@ -162,12 +161,7 @@ def command(
     ((_, kart),) = nonlinear_karts([loaded])
     log = read(log_file, channel, lap_times, lap_distance, warn=out.warn)
     laps = chosen(log, lap)
-    index = np.concatenate([np.arange(len(log.time))[log.samples(each)] for each in laps])
-    lap_of = np.concatenate(
-        [np.full(log.samples(each).stop - log.samples(each).start, each.number) for each in laps]
-    )
-    speed = log.data["speed"][index]
-    a_y = log.data["lateral_acceleration"][index]
+    speed, a_y, lap_of = calibrating.log_samples(log, laps)
     try:
         fit = calibrating.calibrate(
             kart,
@@ -200,8 +194,8 @@ def _writable(
     if path is None:
         return None
     from kartcli.cli.destination import check_distinct
-    from kartcli.inputs.shipped import is_vehicle_file
     from kartcli.inputs.karts import STDIN, resolve
+    from kartcli.inputs.shipped import is_vehicle_file
 
     option = f"--write-config {path}"
     if config == STDIN or is_vehicle_file(config):
@@ -317,14 +311,15 @@ def plot(
             label=f"samples, {label}",
             rasterized=True,
         )
-    for i, band in enumerate(fit.bands):
+    labels = {True: "band envelope", False: "band envelope, not fitted"}
+    for band in fit.bands:
         axis.plot(
             [band.low * KMH, band.high * KMH],
             [band.envelope / STANDARD_GRAVITY] * 2,
             color="black",
             linestyle="-" if band.used else ":",
             linewidth=2,
-            label="band envelope (dotted: not fitted)" if i == 0 else None,
+            label=labels.pop(band.used, None),
         )
     low = min(band.low for band in fit.bands)
     high = max(band.high for band in fit.bands)
