@@ -247,7 +247,7 @@ def calibrate(
     share = _share_above(kart, factor, bands, fitted)
 
     interval, note = _interval(
-        kart, u, a_y, laps, bands, band_width, quantile, min_samples, resamples, seed
+        kart, u, a_y, laps, bands, band_width, quantile, min_samples, resamples, seed, factor
     )
     rows = []
     for i, key in enumerate(bands.keys):
@@ -331,8 +331,14 @@ def _interval(
     min_samples: int,
     resamples: int,
     seed: int,
+    factor: float,
 ) -> tuple[tuple[float, float] | None, str]:
-    """The bootstrap's 2.5 and 97.5 percentiles of the refitted factor, or why there are none."""
+    """The bootstrap's 2.5 and 97.5 percentiles of the refitted factor, or why there are none.
+
+    The refits read the tabulated limit; each is shifted by ``factor`` (the exact fit) less
+    the table's fit of all the samples, so that the table's interpolation error (about
+    1e-5 of the factor) does not leave the fit outside an interval as narrow as that.
+    """
     used_keys = bands.keys[bands.used]
     in_used = np.isin(np.floor(u / width).astype(np.int64), used_keys)
     lap_numbers = np.unique(laps[in_used])
@@ -353,10 +359,8 @@ def _interval(
 
     rng = np.random.default_rng(seed)
     per_lap = [np.flatnonzero(laps == n) for n in lap_numbers]
-    refits = []
-    for _ in range(resamples):
-        drawn = rng.integers(0, lap_numbers.size, lap_numbers.size)
-        index = np.concatenate([per_lap[d] for d in drawn])
+
+    def refit(index: npt.NDArray[np.int64]) -> float | None:
         resample = _Bands(u[index], a_y[index], width, quantile, min_samples)
         s_b = []
         for key, median, envelope, ok in zip(
@@ -372,8 +376,16 @@ def _interval(
             )
             if np.all(np.isfinite(at_speed)) and at_speed[0] <= envelope <= at_speed[-1]:
                 s_b.append(float(np.interp(envelope, at_speed, factors)))
-        if s_b:
-            refits.append(float(np.median(s_b)))
+        return float(np.median(s_b)) if s_b else None
+
+    whole = refit(np.arange(u.size))
+    shift = factor - whole if whole is not None else 0.0
+    refits = []
+    for _ in range(resamples):
+        drawn = rng.integers(0, lap_numbers.size, lap_numbers.size)
+        found = refit(np.concatenate([per_lap[d] for d in drawn]))
+        if found is not None:
+            refits.append(found + shift)
     if len(refits) < resamples // 2:
         return None, f"only {len(refits)} of {resamples} resamples could be refitted"
     low, high = np.percentile(refits, [2.5, 97.5])
