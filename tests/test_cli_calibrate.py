@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Any
 from pathlib import Path
 
 import numpy as np
@@ -88,10 +89,11 @@ def channels(
     return {"time": t, "speed": u, "lateral_acceleration": ay, "yaw_rate": ay / u}, markers, tops
 
 
-def run_json(cli, *args: str) -> list[dict]:
+def run_json(cli, *args: str) -> list[dict[str, Any]]:
     run = cli("calibrate", *args, "-f", "json")
     assert run.exit_code == 0, run.stderr
-    return json.loads(run.stdout)
+    rows: list[dict[str, Any]] = json.loads(run.stdout)
+    return rows
 
 
 @pytest.fixture
@@ -174,7 +176,7 @@ def test_the_written_config_round_trips_through_show(cli, synthetic, tmp_path) -
     assert by["name"]["value"] == "Lot & Dal Bianco 2016 kart (fastest-lap) (calibrated)"
     changed = {"name", "front_tyre.lambda_muy", "rear_tyre.lambda_muy"}
 
-    def rest(found: list[dict]) -> list[tuple]:
+    def rest(found: list[dict[str, Any]]) -> list[tuple[Any, ...]]:
         return [
             (r["parameter"], r["value"], r["unit"]) for r in found if r["parameter"] not in changed
         ]
@@ -315,6 +317,6 @@ def test_the_library_gives_the_command_s_numbers(cli, synthetic) -> None:
     assert found.interval == (rows[-1]["grip_factor_low"], rows[-1]["grip_factor_high"])
     assert found.bands.to_dicts() == rows
     used = [r for r in rows if r["part"] == "band" and r["used"]]
-    after = found.kart.limit([r["median_speed"] for r in used])
+    after = found.kart.limit(np.array([r["median_speed"] for r in used]))
     assert after["max_lateral_acceleration"].to_list() == [r["limit_after"] for r in used]
     assert found.kart.name.endswith(" (calibrated)")
