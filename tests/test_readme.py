@@ -145,7 +145,7 @@ def columns_table() -> str:
 
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
-    from kartcli.analysis import nonlinear
+    from kartcli.analysis import calibrate, nonlinear
     from kartcli.analysis import target as target_rows
     from kartcli.cli.commands import (
         check,
@@ -197,6 +197,7 @@ def command_columns() -> list[tuple[str, str]]:
         ("`log`", listed(log.LOG_COLUMNS)),
         ("`replay`", listed(replay.REPLAY_COLUMNS)),
         ("`replay --samples-out`", listed(("setup", *replay.SAMPLE_COLUMNS))),
+        ("`calibrate`", listed(calibrate.CALIBRATE_COLUMNS)),
     ]
 
 
@@ -209,7 +210,7 @@ def command_columns_table() -> str:
 def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
-    from kartcli.analysis import nonlinear
+    from kartcli.analysis import calibrate, nonlinear
     from kartcli.analysis import target as target_rows
     from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
@@ -259,6 +260,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
             ("", replay.REPLAY_COLUMNS),
             ("--samples-out", ("setup", *replay.SAMPLE_COLUMNS)),
         ],
+        "calibrate": [("", calibrate.CALIBRATE_COLUMNS)],
     }
 
 

@@ -31,6 +31,7 @@ TABLES = {
     "frequency-response": ["frequency-response", "reference", "--speed", "30,80km/h"],
     "turn": ["turn", "reference", "--radius", "10", "--lateral-acceleration", "0.5g"],
     "limit": ["limit", "lot-kart-2016", "--speed", "30,60km/h"],
+    "calibrate": ["calibrate", "lot-kart-2016", "--log", "sskc-laps.csv", "--bootstrap", "0"],
     "handling": ["handling", "lot-kart-2016", "--speed", "60km/h", "--points", "4"],
     "montecarlo": [
         "montecarlo",

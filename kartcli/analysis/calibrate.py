@@ -257,7 +257,7 @@ def calibrate(
         if not bands.used[i]:
             why = f"{bands.counts[i]} samples, fewer than {min_samples}"
         elif not math.isfinite(s_b[i]):
-            why = f"no factor from {FACTOR_RANGE[0]:g} to {FACTOR_RANGE[1]:g} reaches its envelope"
+            why = f"out of reach of factors {FACTOR_RANGE[0]:g} to {FACTOR_RANGE[1]:g}"
         rows.append(
             Band(
                 low=float(key * band_width),
@@ -469,7 +469,7 @@ def rows(label: str, fit: Calibration, source: str) -> Any:
             "residual_before": clean(fit.rms_before),
             "residual_after": clean(fit.rms_after),
             "share_above_limit": clean(fit.share_above),
-            "note": f"s: the median of {len(used)} bands' s_b"
+            "note": f"median of {len(used)} s_b"
             + (f"; no interval: {fit.interval_note}" if fit.interval is None else ""),
         }
     )
