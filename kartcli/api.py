@@ -611,14 +611,10 @@ class Kart:
             seed=seed,
         )
         config = self._config
-        given = {"front_tyre": model.front.lambda_muy, "rear_tyre": model.rear.lambda_muy}
+        found = calibrating.lambdas(model, fit.factor)
         tyres = {
-            block: replace(
-                tyre,
-                coefficients=tyre.coefficients
-                | {LAMBDA_MUY: float(np.multiply(given[block], fit.factor))},
-            )
-            if block in given
+            block: replace(tyre, coefficients=tyre.coefficients | {LAMBDA_MUY: found[block]})
+            if block in found
             else tyre
             for block, tyre in config.tyres.items()
         }

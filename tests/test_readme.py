@@ -476,7 +476,7 @@ def test_images_the_pages_show_exist() -> None:
         for path in pages()
         for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", path.read_text())
     ]
-    assert len(images) == 8
+    assert len(images) == 9
     for image in images:
         data = image.read_bytes()
         assert data.startswith(b"\x89PNG") and 5_000 < len(data) < 200_000, image

@@ -42,6 +42,7 @@ __all__ = [
     "Band",
     "Calibration",
     "calibrate",
+    "lambdas",
     "laps_text",
     "log_samples",
     "model_limit",
@@ -390,6 +391,18 @@ def _interval(
         return None, f"only {len(refits)} of {resamples} resamples could be refitted"
     low, high = np.percentile(refits, [2.5, 97.5])
     return (float(low), float(high)), ""
+
+
+def lambdas(kart: NonlinearKart, factor: float) -> dict[str, float]:
+    """λμy of each tyre block (``front_tyre``, ``rear_tyre``) times ``factor``, as
+    :func:`scaled` computes them: what a calibrated kart file holds."""
+    from kartcli.inputs.tyre_keys import BLOCKS
+
+    tyres = (kart.front, kart.rear)
+    return {
+        block: float(np.multiply(tyre.lambda_muy, factor))
+        for block, tyre in zip(BLOCKS, tyres, strict=True)
+    }
 
 
 def log_samples(

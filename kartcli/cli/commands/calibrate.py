@@ -225,17 +225,13 @@ def _write(
 ) -> None:
     """The calibrated kart file: λμy of both tyres × s, the name marked, a comment saying
     where s came from; complete or absent."""
-    import numpy as np
-
+    from kartcli.analysis import calibrate as calibrating
     from kartcli.analysis.calibrate import laps_text
     from kartcli.cli.destination import write_text
     from kartcli.inputs.calibrated import calibrated_text, check_calibrated
     from kartcli.inputs.karts import read_text
 
-    lambdas = {
-        "front_tyre": float(np.multiply(kart.front.lambda_muy, fit.factor)),
-        "rear_tyre": float(np.multiply(kart.rear.lambda_muy, fit.factor)),
-    }
+    lambdas = calibrating.lambdas(kart, fit.factor)
     name = (loaded.text.get("name") or loaded.label) + " (calibrated)"
     where = ", ".join(t for t in (log.info.get("Venue", ""), log.info.get("Date", "")) if t)
     interval = (
