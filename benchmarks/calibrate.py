@@ -9,7 +9,10 @@ Timings, each the median of ``--runs`` runs after one untimed warm-up:
 - ``fit``: :func:`kartcli.analysis.calibrate.calibrate` of the log's samples in this
   process, with the default bootstrap and with none;
 - ``limit solves``: the share of ``fit`` spent in
-  :func:`kartcli.dynamics.nonlinear.limit` (counted by wrapping it).
+  :func:`kartcli.dynamics.nonlinear.limit` (counted by wrapping it), call by call.
+
+Beside each wall time the CPU time (user + system) is printed: on a machine shared with
+other work the wall time is the CPU time plus the waiting.
 
     python benchmarks/calibrate.py [--log FILE] [--runs N]
 
@@ -21,6 +24,7 @@ The interpreter running this script must be the one kartcli is installed in.
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
 import subprocess
 import sys
@@ -28,20 +32,30 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parent.parent
 REAL_LOG = ROOT.parent / "shared" / "data" / "logs" / "aim-kart-sskc-2022-06-19.csv"
 
 
-def timed(work: object, runs: int) -> float:
-    """The median wall time of ``work()`` over ``runs`` runs after one warm-up, s."""
+def cpu() -> float:
+    """CPU time so far of this process and its waited-for children, s."""
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    children = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def timed(work: object, runs: int) -> tuple[float, float]:
+    """The median wall and CPU times of ``work()`` over ``runs`` runs after one warm-up, s."""
     assert callable(work)
     work()
-    times = []
+    times, used = [], []
     for _ in range(runs):
-        start = time.perf_counter()
+        start, spent = time.perf_counter(), cpu()
         work()
         times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        used.append(cpu() - spent)
+    return statistics.median(times), statistics.median(used)
 
 
 def main() -> None:
@@ -64,16 +78,15 @@ def main() -> None:
     def fit(resamples: int = 200) -> None:
         calibrating.calibrate(kart, speed, a_y, lap, resamples=resamples)
 
-    solving = [0.0, 0]
+    calls: list[tuple[int, float]] = []
     original = nonlinear.limit
 
-    def counted(*given: Any, **named: Any) -> Any:
-        start = time.perf_counter()
+    def counted(kart: Any, speed: Any, *given: Any, **named: Any) -> Any:
+        start = time.process_time()
         try:
-            return original(*given, **named)
+            return original(kart, speed, *given, **named)
         finally:
-            solving[0] += time.perf_counter() - start
-            solving[1] += 1
+            calls.append((int(np.size(speed)), time.process_time() - start))
 
     command = [sys.executable, "-m", "kartcli"]
     whole = [*command, "calibrate", "lot-kart-2016", "--log", str(log_path), "-f", "csv"]
@@ -87,21 +100,25 @@ def main() -> None:
     without = timed(lambda: fit(0), args.runs)
     nonlinear.limit = counted  # type: ignore[assignment]
     try:
-        start = time.perf_counter()
+        start = time.process_time()
         fit()
-        profiled = time.perf_counter() - start
+        profiled = time.process_time() - start
     finally:
         nonlinear.limit = original  # type: ignore[assignment]
+    solving = sum(t for _, t in calls)
     print(f"log: {log_path.name}, {len(log.laps)} laps, {speed.size:,} samples")
     print(
-        f"command: {total:6.2f} s, start-up {started:.2f} s, beyond start-up "
-        f"{total - started:.2f} s (median of {args.runs})"
+        f"command: {total[0]:6.2f} s wall ({total[1]:.2f} s CPU), start-up {started[0]:.2f} s "
+        f"({started[1]:.2f} s CPU); beyond start-up {total[0] - started[0]:.2f} s wall, "
+        f"{total[1] - started[1]:.2f} s CPU (median of {args.runs})"
     )
-    print(f"fit:     {in_process:6.2f} s with 200 resamples, {without:.2f} s without")
     print(
-        f"limit solves: {solving[0]:.2f} s of {profiled:.2f} s ({solving[0] / profiled:.0%}), "
-        f"{solving[1]} calls"
+        f"fit:     {in_process[0]:6.2f} s wall ({in_process[1]:.2f} s CPU) with 200 resamples, "
+        f"{without[0]:.2f} s ({without[1]:.2f} s CPU) without"
     )
+    print(f"limit solves: {solving:.2f} s of {profiled:.2f} s CPU ({solving / profiled:.0%})")
+    for size, seconds in calls:
+        print(f"  {size:5d} speeds: {seconds:.3f} s")
 
 
 if __name__ == "__main__":
