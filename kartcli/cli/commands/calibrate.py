@@ -60,8 +60,8 @@ def command(
         str,
         typer.Option(
             help="The laps whose samples are fitted: all (every lap the beacon markers give, "
-            "the first from the recording's start; not what follows the last marker), a lap, "
-            "a list or a range (3,5 or 3-14)."
+            "the first from the recording's start; not what follows the last marker), best, "
+            "a lap, a list or a range (3,5 or 3-14)."
         ),
     ] = "all",
     min_speed: Annotated[
@@ -127,7 +127,9 @@ def command(
     that the nonlinear model's grip limit meets a log's lateral-acceleration envelope: per
     speed band its envelope, s_b, the limit before and after and the residual, then s (the
     median of the s_b) with a bootstrap interval over laps and the rms residuals. Front and
-    rear cannot be told apart from a_y alone (a steering channel would tell them apart)."""
+    rear cannot be told apart from a_y alone (a steering channel would tell them apart).
+    --write-config writes the calibrated kart file; -o FILE.png|svg|pdf draws |a_y| against
+    speed with the band envelopes and the model's limit before and after."""
 
     from kartcli.analysis import calibrate as calibrating
     from kartcli.analysis.nonlinear import karts as nonlinear_karts
