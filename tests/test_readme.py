@@ -145,7 +145,7 @@ def columns_table() -> str:
 
 def command_columns() -> list[tuple[str, str]]:
     """Each command's output (or output option) and its columns, from the code."""
-    from kartcli.analysis import nonlinear
+    from kartcli.analysis import calibrate, nonlinear
     from kartcli.analysis import target as target_rows
     from kartcli.cli.commands import (
         check,
@@ -197,6 +197,7 @@ def command_columns() -> list[tuple[str, str]]:
         ("`log`", listed(log.LOG_COLUMNS)),
         ("`replay`", listed(replay.REPLAY_COLUMNS)),
         ("`replay --samples-out`", listed(("setup", *replay.SAMPLE_COLUMNS))),
+        ("`calibrate`", listed(calibrate.CALIBRATE_COLUMNS)),
     ]
 
 
@@ -209,7 +210,7 @@ def command_columns_table() -> str:
 def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
     """Each command's outputs (the option that selects one, or ``""``) and their columns,
     from the code: what its page's columns table lists."""
-    from kartcli.analysis import nonlinear
+    from kartcli.analysis import calibrate, nonlinear
     from kartcli.analysis import target as target_rows
     from kartcli.analysis.figures import FIGURES
     from kartcli.cli.commands import (
@@ -259,6 +260,7 @@ def command_outputs() -> dict[str, list[tuple[str, tuple[str, ...]]]]:
             ("", replay.REPLAY_COLUMNS),
             ("--samples-out", ("setup", *replay.SAMPLE_COLUMNS)),
         ],
+        "calibrate": [("", calibrate.CALIBRATE_COLUMNS)],
     }
 
 
@@ -474,7 +476,7 @@ def test_images_the_pages_show_exist() -> None:
         for path in pages()
         for image in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", path.read_text())
     ]
-    assert len(images) == 8
+    assert len(images) == 9
     for image in images:
         data = image.read_bytes()
         assert data.startswith(b"\x89PNG") and 5_000 < len(data) < 200_000, image

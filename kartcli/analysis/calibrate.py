@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -33,13 +33,45 @@ from kartcli.dynamics.nonlinear import NonlinearKart
 from kartcli.dynamics.roots import bracketed_root
 from kartcli.errors import NotComputableError
 
+if TYPE_CHECKING:
+    from kartcli.inputs.logs import Lap, Log
+
 __all__ = [
+    "CALIBRATE_COLUMNS",
     "FACTOR_RANGE",
     "Band",
     "Calibration",
     "calibrate",
+    "lambdas",
+    "laps_text",
+    "log_samples",
+    "model_limit",
+    "rows",
     "scaled",
 ]
+
+#: The columns of ``kartcli calibrate``: a row per band, then the fit's.
+CALIBRATE_COLUMNS = (
+    "config",
+    "part",
+    "band_low",
+    "band_high",
+    "median_speed",
+    "sample_count",
+    "used",
+    "envelope",
+    "envelope_left",
+    "envelope_right",
+    "grip_factor",
+    "grip_factor_low",
+    "grip_factor_high",
+    "limit_before",
+    "limit_after",
+    "residual_before",
+    "residual_after",
+    "share_above_limit",
+    "note",
+)
 
 #: The factors on λμy the fit searches.
 FACTOR_RANGE = (0.3, 3.0)
@@ -98,8 +130,9 @@ class Calibration:
     seed: int
 
 
-def _limit(kart: NonlinearKart, speed: Any, factor: Any) -> npt.NDArray[np.float64]:
-    """The model's ``max_lateral_acceleration`` at each (speed, factor), m/s²."""
+def model_limit(kart: NonlinearKart, speed: Any, factor: Any) -> npt.NDArray[np.float64]:
+    """The model's ``max_lateral_acceleration`` at each (speed, factor), m/s² (NaN where
+    there is no limit: the kart tips, or the solve stalled)."""
     result = nonlinear.limit(scaled(kart, factor), speed)
     value = np.where(result.status == nonlinear.Status.OK, result.max_lateral_acceleration, np.nan)
     return np.asarray(value, dtype=float)
@@ -190,7 +223,7 @@ def calibrate(
     solved = np.isfinite(factors)
     if not solved.any():
         low, high = FACTOR_RANGE
-        reach = _limit(kart, bands.median[used], high)
+        reach = model_limit(kart, bands.median[used], high)
         worst = int(np.argmax(bands.envelope[used] - reach))
         raise NotComputableError(
             f"no speed band's envelope is within the model's reach for a factor on lambda_muy "
@@ -203,8 +236,8 @@ def calibrate(
 
     # the model before and after at each band's median speed, and each sample's speed
     medians = bands.median
-    before = _limit(kart, medians, 1.0)
-    after = _limit(kart, medians, factor)
+    before = model_limit(kart, medians, 1.0)
+    after = model_limit(kart, medians, factor)
     s_b = np.full(bands.keys.size, np.nan)
     s_b[used] = factors
     residual_before = bands.envelope - before
@@ -215,7 +248,7 @@ def calibrate(
     share = _share_above(kart, factor, bands, fitted)
 
     interval, note = _interval(
-        kart, u, a_y, laps, bands, band_width, quantile, min_samples, resamples, seed
+        kart, u, a_y, laps, bands, band_width, quantile, min_samples, resamples, seed, factor
     )
     rows = []
     for i, key in enumerate(bands.keys):
@@ -225,7 +258,7 @@ def calibrate(
         if not bands.used[i]:
             why = f"{bands.counts[i]} samples, fewer than {min_samples}"
         elif not math.isfinite(s_b[i]):
-            why = f"no factor from {FACTOR_RANGE[0]:g} to {FACTOR_RANGE[1]:g} reaches its envelope"
+            why = f"out of reach of factors {FACTOR_RANGE[0]:g} to {FACTOR_RANGE[1]:g}"
         rows.append(
             Band(
                 low=float(key * band_width),
@@ -266,7 +299,9 @@ def _band_factors(
     step = 1e-3  # relative, for the slope: well above the limit's own ~1e-6
 
     def f(s: npt.NDArray[np.float64]) -> tuple[Any, Any]:
-        both = _limit(kart, np.concatenate([speed, speed]), np.concatenate([s, s * (1 + step)]))
+        both = model_limit(
+            kart, np.concatenate([speed, speed]), np.concatenate([s, s * (1 + step)])
+        )
         value, moved = both[: s.size], both[s.size :]
         return value - envelope, (moved - value) / (s * step)
 
@@ -282,7 +317,7 @@ def _share_above(kart: NonlinearKart, factor: float, bands: _Bands, fitted: Any)
     a_y = np.concatenate([bands.a_y[i] for i in fitted])
     grid = np.round(speeds / SHARE_RESOLUTION)
     levels, where = np.unique(grid, return_inverse=True)
-    limits = _limit(kart, levels * SHARE_RESOLUTION, factor)
+    limits = model_limit(kart, levels * SHARE_RESOLUTION, factor)
     return float(np.mean(np.abs(a_y) > limits[np.reshape(where, -1)]))
 
 
@@ -297,8 +332,14 @@ def _interval(
     min_samples: int,
     resamples: int,
     seed: int,
+    factor: float,
 ) -> tuple[tuple[float, float] | None, str]:
-    """The bootstrap's 2.5 and 97.5 percentiles of the refitted factor, or why there are none."""
+    """The bootstrap's 2.5 and 97.5 percentiles of the refitted factor, or why there are none.
+
+    The refits read the tabulated limit; each is shifted by ``factor`` (the exact fit) less
+    the table's fit of all the samples, so that the table's interpolation error (about
+    1e-5 of the factor) does not leave the fit outside an interval as narrow as that.
+    """
     used_keys = bands.keys[bands.used]
     in_used = np.isin(np.floor(u / width).astype(np.int64), used_keys)
     lap_numbers = np.unique(laps[in_used])
@@ -314,15 +355,13 @@ def _interval(
     speeds = np.concatenate(
         [np.linspace(k * width, (k + 1) * width, TABLE_SPEEDS) for k in used_keys]
     )
-    table = _limit(kart, np.repeat(speeds, factors.size), np.tile(factors, speeds.size))
+    table = model_limit(kart, np.repeat(speeds, factors.size), np.tile(factors, speeds.size))
     table = table.reshape(used_keys.size, TABLE_SPEEDS, factors.size)
 
     rng = np.random.default_rng(seed)
     per_lap = [np.flatnonzero(laps == n) for n in lap_numbers]
-    refits = []
-    for _ in range(resamples):
-        drawn = rng.integers(0, lap_numbers.size, lap_numbers.size)
-        index = np.concatenate([per_lap[d] for d in drawn])
+
+    def refit(index: npt.NDArray[np.int64]) -> float | None:
         resample = _Bands(u[index], a_y[index], width, quantile, min_samples)
         s_b = []
         for key, median, envelope, ok in zip(
@@ -338,9 +377,124 @@ def _interval(
             )
             if np.all(np.isfinite(at_speed)) and at_speed[0] <= envelope <= at_speed[-1]:
                 s_b.append(float(np.interp(envelope, at_speed, factors)))
-        if s_b:
-            refits.append(float(np.median(s_b)))
+        return float(np.median(s_b)) if s_b else None
+
+    whole = refit(np.arange(u.size))
+    shift = factor - whole if whole is not None else 0.0
+    refits = []
+    for _ in range(resamples):
+        drawn = rng.integers(0, lap_numbers.size, lap_numbers.size)
+        found = refit(np.concatenate([per_lap[d] for d in drawn]))
+        if found is not None:
+            refits.append(found + shift)
     if len(refits) < resamples // 2:
         return None, f"only {len(refits)} of {resamples} resamples could be refitted"
     low, high = np.percentile(refits, [2.5, 97.5])
     return (float(low), float(high)), ""
+
+
+def lambdas(kart: NonlinearKart, factor: float) -> dict[str, float]:
+    """λμy of each tyre block (``front_tyre``, ``rear_tyre``) times ``factor``, as
+    :func:`scaled` computes them: what a calibrated kart file holds."""
+    from kartcli.inputs.tyre_keys import BLOCKS
+
+    tyres = (kart.front, kart.rear)
+    return {
+        block: float(np.multiply(tyre.lambda_muy, factor))
+        for block, tyre in zip(BLOCKS, tyres, strict=True)
+    }
+
+
+def log_samples(
+    log: Log, laps: list[Lap]
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """The raw (not smoothed) speed (m/s) and a_y (m/s²) of the samples of ``laps``, with
+    each sample's lap number."""
+    picks = [log.samples(each) for each in laps]
+    index = np.concatenate([np.arange(p.start, p.stop) for p in picks])
+    lap = np.concatenate(
+        [np.full(p.stop - p.start, each.number) for p, each in zip(picks, laps, strict=True)]
+    )
+    return log.data["speed"][index], log.data["lateral_acceleration"][index], lap
+
+
+def laps_text(laps: list[int]) -> str:
+    """``1-3, 5, 7-15``: lap numbers with their runs as ranges."""
+    runs: list[list[int]] = []
+    for n in sorted(laps):
+        if runs and n == runs[-1][-1] + 1:
+            runs[-1].append(n)
+        else:
+            runs.append([n])
+    return ", ".join(f"{r[0]}-{r[-1]}" if len(r) > 2 else ", ".join(map(str, r)) for r in runs)
+
+
+def rows(label: str, fit: Calibration, source: str) -> Any:
+    """The rows of ``kartcli calibrate``: one per band, then the fit's (SI, the columns of
+    :data:`CALIBRATE_COLUMNS`), as a :class:`~kartcli.analysis.result.Result`; ``source``
+    (the log as the user named it) goes in its notes."""
+    from kartcli.analysis.result import Result, Value, clean
+
+    found: list[dict[str, Value]] = []
+    for band in fit.bands:
+        found.append(
+            {
+                "config": label,
+                "part": "band",
+                "band_low": clean(band.low),
+                "band_high": clean(band.high),
+                "median_speed": clean(band.median_speed),
+                "sample_count": band.samples,
+                "used": band.used,
+                "envelope": clean(band.envelope),
+                "envelope_left": clean(band.envelope_left),
+                "envelope_right": clean(band.envelope_right),
+                "grip_factor": clean(band.factor),
+                "grip_factor_low": None,
+                "grip_factor_high": None,
+                "limit_before": clean(band.limit_before),
+                "limit_after": clean(band.limit_after),
+                "residual_before": clean(band.residual_before),
+                "residual_after": clean(band.residual_after),
+                "share_above_limit": None,
+                "note": band.why_not or None,
+            }
+        )
+    used = [band for band in fit.bands if band.used]
+    low, high = fit.interval if fit.interval is not None else (None, None)
+    found.append(
+        {
+            "config": label,
+            "part": "fit",
+            "band_low": None,
+            "band_high": None,
+            "median_speed": None,
+            "sample_count": sum(band.samples for band in used),
+            "used": None,
+            "envelope": None,
+            "envelope_left": None,
+            "envelope_right": None,
+            "grip_factor": clean(fit.factor),
+            "grip_factor_low": clean(low),
+            "grip_factor_high": clean(high),
+            "limit_before": None,
+            "limit_after": None,
+            "residual_before": clean(fit.rms_before),
+            "residual_after": clean(fit.rms_after),
+            "share_above_limit": clean(fit.share_above),
+            "note": f"median of {len(used)} s_b"
+            + (f"; no interval: {fit.interval_note}" if fit.interval is None else ""),
+        }
+    )
+    interval = (
+        f"95 % interval {low:.4g} to {high:.4g} (bootstrap: {fit.resamples} resamples of the "
+        f"laps, seed {fit.seed})"
+        if low is not None and high is not None
+        else f"no interval: {fit.interval_note}"
+    )
+    notes = [
+        f"{source}: laps {laps_text(fit.laps)}; λμy of both tyres × {fit.factor:.4g}, {interval}.",
+        "Front and rear grip cannot be told apart from lateral acceleration alone: one factor "
+        "scales both (a steering channel would tell them apart).",
+    ]
+    return Result("Tyre grip calibrated from a log", CALIBRATE_COLUMNS, found, notes=notes)
