@@ -315,6 +315,7 @@ def test_the_limit_against_a_scan() -> None:
 
 
 def linear_twin(kart: NonlinearKart) -> Kart:
+    # built here from the stiffnesses, not by linear_kart, which the model itself uses
     C1, C2, Cx2 = linear_stiffnesses(kart)
     return Kart(m=kart.m, J=kart.J, a=kart.a, b=kart.b, t2=kart.t2, C1=C1, C2=C2, Cx2=Cx2)
 

@@ -13,8 +13,9 @@ Equilibria are found by continuation from straight running, a = 0: the given
 variables other than speed are moved from zero to their values in steps, each
 solved by Newton's method from the last, the step halved where it fails. A
 branch that cannot be followed further has reached its fold (the grip limit)
-or the kart tips. Jacobians are taken by the complex step, so they are exact to
-rounding and the code has one statement of each equation.
+or the kart tips. Newton's Jacobians are forward differences of the one statement
+of each equation; the stability matrix, an output, is taken by the complex step, so
+it is exact to rounding.
 
 Every function is vectorised over points (lanes): the kart's numeric fields
 may be arrays that broadcast against the points, so a sweep of setups is one
@@ -30,7 +31,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 import numpy as np
 
 from kartcli.dynamics.magic_formula import MagicFormulaTyre
-from kartcli.dynamics.parameters import ArrayLike
+from kartcli.dynamics.parameters import ArrayLike, Kart
 from kartcli.dynamics.stability import Modes
 
 if TYPE_CHECKING:
@@ -45,6 +46,7 @@ __all__ = [
     "Status",
     "handling",
     "limit",
+    "linear_kart",
     "linear_stiffnesses",
     "state_matrix",
     "steady_turn",
@@ -136,6 +138,12 @@ def linear_stiffnesses(kart: NonlinearKart) -> tuple[Any, Any, Any]:
         2 * kart.rear.cornering_stiffness(rear_load),
         2 * kart.rear.slip_stiffness(rear_load),
     )
+
+
+def linear_kart(kart: NonlinearKart) -> Kart:
+    """The linear model's kart of the same geometry, with :func:`linear_stiffnesses`."""
+    C1, C2, Cx2 = linear_stiffnesses(kart)
+    return Kart(m=kart.m, J=kart.J, a=kart.a, b=kart.b, t2=kart.t2, C1=C1, C2=C2, Cx2=Cx2)
 
 
 class Status(IntEnum):
@@ -790,11 +798,9 @@ def _linear_guess(kart: NonlinearKart, kinds: tuple[str, str], values: Any) -> A
     speed: the linear model's steady state (docs/model.md, "The steady turn in
     full"), from the tyres' static stiffnesses.
     """
-    from kartcli.dynamics.parameters import Kart
     from kartcli.dynamics.turn import turn
 
-    C1, C2, Cx2 = linear_stiffnesses(kart)
-    linear = Kart(m=kart.m, J=kart.J, a=kart.a, b=kart.b, t2=kart.t2, C1=C1, C2=C2, Cx2=Cx2)
+    linear = linear_kart(kart)
     given: dict[str, Any] = {}
     for kind, value in zip(kinds, values, strict=True):
         if kind == "curvature":
@@ -1069,12 +1075,11 @@ def _lift(
 
 def _linear_gradient(kart: NonlinearKart, u: Any) -> Any:
     """The constant-speed understeer gradient of the linearised kart at ``u``, rad/(m/s²)."""
-    from kartcli.dynamics.parameters import Kart
     from kartcli.dynamics.steady_state import understeer_gradient
 
-    C1, C2, Cx2 = linear_stiffnesses(kart)
-    linear = Kart(m=kart.m, J=kart.J, a=kart.a, b=kart.b, t2=kart.t2, C1=C1, C2=C2, Cx2=Cx2)
-    return np.asarray(understeer_gradient(linear, "constant-speed", speed=u), dtype=float)
+    return np.asarray(
+        understeer_gradient(linear_kart(kart), "constant-speed", speed=u), dtype=float
+    )
 
 
 def limit(kart: NonlinearKart, speed: ArrayLike) -> Limit:
